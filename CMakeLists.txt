@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.20)
+project(jamscale VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# The simulator's inner loop is the product's heart: let the compiler use the
+# machine's instruction set (rounding, FMA). Off for portable binaries.
+option(JAMSCALE_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+if(JAMSCALE_NATIVE)
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-march=native>)
+endif()
+add_compile_options(-Wall -Wextra)
+
+find_package(GSL REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark QUIET)
+
+# Provenance: version and git commit baked into the binary.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE JAMSCALE_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+execute_process(COMMAND git status --porcelain --untracked-files=no
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE JAMSCALE_GIT_DIRTY OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT JAMSCALE_GIT_COMMIT)
+  set(JAMSCALE_GIT_COMMIT "unknown")
+elseif(JAMSCALE_GIT_DIRTY)
+  set(JAMSCALE_GIT_COMMIT "${JAMSCALE_GIT_COMMIT}-dirty")
+endif()
+configure_file(apps/version.h.in ${CMAKE_BINARY_DIR}/generated/version.h @ONLY)
+
+add_subdirectory(sim)
+add_subdirectory(fit)
+add_subdirectory(apps)
+
+enable_testing()
+add_subdirectory(tests)
+if(benchmark_FOUND)
+  add_subdirectory(bench)
+endif()

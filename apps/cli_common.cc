@@ -1,0 +1,171 @@
+#include "cli_common.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "version.h"
+
+namespace jamscale::cli {
+
+namespace {
+std::string g_command_line;
+}
+
+void reject(const std::string& option, const std::string& value, const std::string& range) {
+  throw InvalidValue(option + " " + value + ": accepted range " + range);
+}
+
+std::string str(double x) {
+  std::ostringstream os;
+  os << std::setprecision(10) << x;
+  return os.str();
+}
+
+void add_law_options(CLI::App& app, LawOptions& o) {
+  app.add_option("--law", o.law,
+                 "Elastic contact law: 'power' = k xi^Delta, Eq. (elastic:force); 'lj' = repulsive "
+                 "Lennard-Jones cut at sigma_ij, Eq. (repLJ)")
+      ->capture_default_str();
+  app.add_option("--delta", o.delta, "Exponent Delta of the power law (> 0; 1 = linear spring, 1.5 = Hertz)")
+      ->capture_default_str();
+  app.add_option("--damping", o.damping,
+                 "Dashpot: 'linear' f_vis = -eta v_n, Eq. (dis:lin); 'hertz' f_vis = -eta sqrt(xi) v_n, "
+                 "Eq. (dis:her)")
+      ->capture_default_str();
+  app.add_option("--k", o.k, "Spring constant k of the power law (> 0; the unit of force, k = 1)")
+      ->capture_default_str();
+  app.add_option("--eta", o.eta,
+                 "Viscous constant eta (>= 0); eta = 1 gives restitution e = 0.043 for the linear "
+                 "model, eta = 0.018 gives e = 0.96")
+      ->capture_default_str();
+  app.add_option("--epsilon", o.epsilon, "Energy scale epsilon of the LJ law (> 0; the unit of energy)")
+      ->capture_default_str();
+}
+
+LawParams validate_law(const LawOptions& o) {
+  LawParams p;
+  if (o.law == "power")
+    p.law = ElasticLaw::power;
+  else if (o.law == "lj")
+    p.law = ElasticLaw::lj;
+  else
+    reject("--law", o.law, "power or lj");
+  if (o.damping == "linear")
+    p.damping = Damping::linear;
+  else if (o.damping == "hertz")
+    p.damping = Damping::hertz;
+  else
+    reject("--damping", o.damping, "linear or hertz");
+  if (!(o.delta > 0.0) || !std::isfinite(o.delta)) reject("--delta", str(o.delta), "Delta > 0");
+  if (!(o.k > 0.0) || !std::isfinite(o.k)) reject("--k", str(o.k), "k > 0");
+  if (!(o.eta >= 0.0) || !std::isfinite(o.eta)) reject("--eta", str(o.eta), "eta >= 0");
+  if (!(o.epsilon > 0.0) || !std::isfinite(o.epsilon)) reject("--epsilon", str(o.epsilon), "epsilon > 0");
+  p.delta = o.delta;
+  p.k = o.k;
+  p.eta = o.eta;
+  p.epsilon = o.epsilon;
+  return p;
+}
+
+nlohmann::json law_json(const LawParams& law) {
+  nlohmann::json j;
+  j["law"] = to_string(law.law);
+  j["damping"] = to_string(law.damping);
+  j["eta"] = law.eta;
+  if (law.law == ElasticLaw::power) {
+    j["delta"] = law.delta;
+    j["k"] = law.k;
+  } else {
+    j["delta"] = 1.0;  // the LJ law behaves as Delta = 1 near contact
+    j["epsilon"] = law.epsilon;
+  }
+  return j;
+}
+
+void set_command_line(int argc, char** argv) {
+  g_command_line.clear();
+  for (int i = 0; i < argc; ++i) {
+    if (i) g_command_line += ' ';
+    g_command_line += argv[i];
+  }
+}
+
+nlohmann::json provenance() {
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  const std::time_t now = std::time(nullptr);
+  char date[64];
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return {{"program", "jamscale"},
+          {"version", JAMSCALE_VERSION},
+          {"git_commit", JAMSCALE_GIT_COMMIT},
+          {"command_line", g_command_line},
+          {"host", host},
+          {"date", date}};
+}
+
+nlohmann::json to_json(const Estimate& e) {
+  nlohmann::json j;
+  j["value"] = e.value;
+  j["err"] = e.err;
+  if (!e.converged) j["converged"] = false;
+  return j;
+}
+
+std::string plus_minus(const Estimate& e) {
+  std::ostringstream os;
+  os << std::setprecision(6) << e.value << " +- " << std::setprecision(2) << e.err;
+  if (!e.converged) os << "  (error bar not converged: run longer)";
+  return os.str();
+}
+
+void write_json_atomic(const std::string& path, const nlohmann::json& j) {
+  namespace fs = std::filesystem;
+  const std::string tmp = path + ".tmp." + std::to_string(getpid());
+  {
+    std::ofstream out(tmp);
+    if (!out) throw InvalidValue("--json " + path + ": cannot write there");
+    out << j.dump(2) << '\n';
+    out.flush();
+    if (!out) {
+      out.close();
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw InvalidValue("--json " + path + ": write failed (disk full?)");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw InvalidValue("--json " + path + ": cannot rename into place");
+  }
+}
+
+ProgressLine::ProgressLine(std::string label)
+    : label_(std::move(label)), tty_(isatty(fileno(stderr))), t0_(std::chrono::steady_clock::now()) {}
+
+void ProgressLine::update(double done, double total) {
+  if (!tty_ || total <= 0) return;
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  const double frac = std::min(1.0, done / total);
+  const double eta = frac > 0 ? sec * (1.0 - frac) / frac : 0.0;
+  std::fprintf(stderr, "\r%s %.3g / %.3g (%3.0f%%)  elapsed %.0f s  ETA %.0f s   ", label_.c_str(), done,
+               total, 100.0 * frac, sec, eta);
+  std::fflush(stderr);
+  shown_ = true;
+}
+
+void ProgressLine::finish() {
+  if (shown_) std::fprintf(stderr, "\r%*s\r", 79, "");
+  shown_ = false;
+}
+
+}  // namespace jamscale::cli

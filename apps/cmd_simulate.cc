@@ -1,0 +1,220 @@
+// jamscale simulate: one state point (phi, gdot) in steady shear.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "dispersion.h"
+#include "run.h"
+
+namespace jamscale::cli {
+
+namespace {
+
+struct SimulateOptions {
+  int dim = 2;
+  std::string dispersion = "poly";
+  LawOptions law;
+  double phi = 0.84;
+  double gdot = 1e-3;
+  int n = 500;
+  double dt = 0.0;
+  bool dt_given = false;  // else the law's default
+  double strain = 10.0;
+  double discard_strain = 1.0;
+  double target_error = 0.0;
+  std::string target_observable = "S";
+  std::uint64_t seed = 1;
+  int sample_every = 10;
+  double skin = 0.3;
+  std::string json;
+  bool quiet = false;
+};
+
+RunParams validate(const SimulateOptions& o) {
+  RunParams p;
+  if (o.dim < 2 || o.dim > 4) reject("--dim", std::to_string(o.dim), "2, 3 or 4");
+  p.dim = o.dim;
+  const auto disp = parse_dispersion(o.dispersion);
+  if (!disp) reject("--dispersion", o.dispersion, "poly, bi or mono");
+  p.dispersion = *disp;
+  p.law = validate_law(o.law);
+  if (!(o.phi > 0.0 && o.phi < 1.0)) reject("--phi", str(o.phi), "0 < phi < 1");
+  p.phi = o.phi;
+  if (!(o.gdot > 0.0) || !std::isfinite(o.gdot))
+    reject("--gdot", str(o.gdot), "gdot > 0 (the run length is a strain)");
+  p.gdot = o.gdot;
+  const int species = static_cast<int>(species_diameters(p.dispersion).size());
+  if (o.n < 2 * species)
+    reject("--n", std::to_string(o.n), "N >= " + std::to_string(2 * species) + " for " + o.dispersion);
+  if (o.n % species != 0)
+    reject("--n", std::to_string(o.n),
+           "a multiple of " + std::to_string(species) + " (equal numbers of each of the " + o.dispersion +
+               " species)");
+  p.n = o.n;
+  if (!(o.skin > 0.0 && o.skin <= 2.0)) reject("--skin", str(o.skin), "0 < skin <= 2 (units of sigma_0)");
+  p.skin = o.skin;
+  if (const auto why = check_box(p); !why.empty()) throw InvalidValue(why);
+
+  if (o.dt_given && (!(o.dt > 0.0) || !std::isfinite(o.dt))) reject("--dt", str(o.dt), "dt > 0");
+  p.dt = o.dt_given ? o.dt : (p.law.law == ElasticLaw::lj ? 0.01 : 0.2);
+  bool exact = false;
+  const double bound = dt_bound(p.law, &exact);
+  if (p.dt >= bound) {
+    if (exact)
+      reject("--dt", str(p.dt), "dt < " + str(bound) + " (leap-frog stability bound of one colliding pair)");
+    std::fprintf(stderr,
+                 "jamscale: warning: --dt %g is above the estimated stability bound %.3g of this law at "
+                 "overlap 0.1; the run may blow up\n",
+                 p.dt, bound);
+  }
+  if (!(o.discard_strain >= 0.0)) reject("--discard-strain", str(o.discard_strain), "discard strain >= 0");
+  p.discard_strain = o.discard_strain;
+  if (!(o.strain > o.discard_strain) || !std::isfinite(o.strain))
+    reject("--strain", str(o.strain), "strain > --discard-strain (" + str(o.discard_strain) + ")");
+  p.strain = o.strain;
+  if (!(o.target_error >= 0.0 && o.target_error < 1.0))
+    reject("--target-error", str(o.target_error), "0 <= target error < 1 (0: off)");
+  p.target_error = o.target_error;
+  if (o.target_observable != "S" && o.target_observable != "P" && o.target_observable != "T" &&
+      o.target_observable != "Z")
+    reject("--target-observable", o.target_observable, "S, P, T or Z");
+  p.target_observable = o.target_observable;
+  if (o.sample_every < 1) reject("--sample-every", std::to_string(o.sample_every), ">= 1 step");
+  p.sample_every = o.sample_every;
+  p.seed = o.seed;
+  const double steps = p.strain / (p.gdot * p.dt);
+  if (steps > 1e13) reject("--strain", str(p.strain), "at most 1e13 steps (strain / (gdot dt))");
+  return p;
+}
+
+nlohmann::json inputs_json(const RunParams& p) {
+  nlohmann::json j = law_json(p.law);
+  j["dim"] = p.dim;
+  j["dispersion"] = to_string(p.dispersion);
+  j["phi"] = p.phi;
+  j["gdot"] = p.gdot;
+  j["n"] = p.n;
+  j["dt"] = p.dt;
+  j["strain"] = p.strain;
+  j["discard_strain"] = p.discard_strain;
+  j["target_error"] = p.target_error;
+  j["target_observable"] = p.target_observable;
+  j["seed"] = p.seed;
+  j["sample_every"] = p.sample_every;
+  j["skin"] = p.skin;
+  j["mass"] = 1.0;
+  return j;
+}
+
+void run(const SimulateOptions& o) {
+  const RunParams p = validate(o);
+  if (!o.json.empty()) {  // fail before the run, not after it
+    std::FILE* probe = std::fopen((o.json + ".tmp.probe").c_str(), "w");
+    if (!probe) reject("--json", o.json, "a path in a writable directory");
+    std::fclose(probe);
+    std::remove((o.json + ".tmp.probe").c_str());
+  }
+  ProgressLine bar("strain");
+  const RunResult r = run_state_point(p, [&](double done, double total) { bar.update(done, total); });
+  bar.finish();
+
+  nlohmann::json j;
+  j["command"] = "simulate";
+  j["provenance"] = provenance();
+  j["inputs"] = inputs_json(p);
+  j["T"] = to_json(r.T);
+  j["S"] = to_json(r.S);
+  j["P"] = to_json(r.P);
+  j["omega"] = to_json(r.omega);
+  j["Z"] = to_json(r.Z);
+  j["S_contact"] = to_json(r.S_contact);
+  j["S_kinetic"] = to_json(r.S_kinetic);
+  j["P_contact"] = to_json(r.P_contact);
+  j["P_kinetic"] = to_json(r.P_kinetic);
+  j["strain"] = r.strain;
+  j["steps"] = r.steps;
+  j["discarded_strain"] = r.discarded_strain;
+  j["samples_used"] = r.samples_used;
+  j["target_reached"] = r.target_reached;
+  j["wall_seconds"] = r.wall_seconds;
+  j["production_wall_seconds"] = r.production_wall_seconds;
+  j["particle_steps_per_second"] = r.particle_steps_per_second;
+  j["neighbour_list_builds"] = r.list_builds;
+  j["soft_start_iterations"] = r.relax_iterations;
+  j["box_side"] = r.box_side;
+  j["number_density"] = r.number_density;
+  j["conventions"] = {
+      {"T", "Eq. (T:calc): (1/(N D)) sum |p|^2/(2m), p = m (v - gdot y e_x)"},
+      {"S", "Eq. (S:calc): contact (elastic + viscous) + kinetic sum p_x p_y/(2m), S > 0 resists shear"},
+      {"P", "Eq. (P:ex): contact + kinetic sum |p|^2/(2m) / (D V)"},
+      {"omega", "Eq. (omega): gdot S / (n T)"},
+      {"Z", "contacts per particle, 2 N_contacts / N"},
+      {"err", "one standard error of the time average (automated blocking)"}};
+  if (!o.json.empty()) write_json_atomic(o.json, j);
+
+  if (!o.quiet) {
+    std::printf("jamscale simulate: D=%d %s N=%d phi=%g gdot=%g, %s law Delta=%g, %s damping eta=%g, dt=%g\n",
+                p.dim, to_string(p.dispersion).c_str(), p.n, p.phi, p.gdot, to_string(p.law.law).c_str(),
+                p.law.law == ElasticLaw::lj ? 1.0 : p.law.delta, to_string(p.law.damping).c_str(), p.law.eta,
+                p.dt);
+    std::printf("  strain %.4g in %ld steps (transient discarded: %.3g strain), %.3g s, %.1f ns/particle-step\n",
+                r.strain, r.steps, r.discarded_strain, r.wall_seconds,
+                r.particle_steps_per_second > 0 ? 1e9 / r.particle_steps_per_second : 0.0);
+    std::printf("  T     = %s\n", plus_minus(r.T).c_str());
+    std::printf("  S     = %s\n", plus_minus(r.S).c_str());
+    std::printf("  P     = %s\n", plus_minus(r.P).c_str());
+    std::printf("  omega = %s\n", plus_minus(r.omega).c_str());
+    std::printf("  Z     = %s\n", plus_minus(r.Z).c_str());
+    if (p.target_error > 0 && !r.target_reached)
+      std::printf("  target relative error %g on %s not reached within strain %g\n", p.target_error,
+                  p.target_observable.c_str(), p.strain);
+    if (!o.json.empty()) std::printf("  written: %s\n", o.json.c_str());
+  }
+}
+
+}  // namespace
+
+void add_simulate(CLI::App& root) {
+  auto o = std::make_shared<SimulateOptions>();
+  CLI::App* sub = root.add_subcommand(
+      "simulate",
+      "Shear one state point (phi, gdot) under Lees-Edwards boundaries and print T, S, P, omega and Z\n"
+      "with standard errors (blocking analysis of the steady-state time series).");
+  sub->add_option("--dim", o->dim, "Spatial dimension D: 2, 3 or 4")->capture_default_str();
+  sub->add_option("--dispersion", o->dispersion,
+                  "Diameters: poly (0.7, 0.8, 0.9, 1.0, N/4 each), bi (5/7 and 1, N/2 each), mono (1)")
+      ->capture_default_str();
+  add_law_options(*sub, o->law);
+  sub->add_option("--phi", o->phi, "Packing fraction phi, sum of ball volumes / box volume (0 < phi < 1)")
+      ->capture_default_str();
+  sub->add_option("--gdot", o->gdot, "Shear rate gdot (> 0), in inverse time units")->capture_default_str();
+  sub->add_option("--n", o->n, "Number of particles N (a multiple of the number of species)")
+      ->capture_default_str();
+  CLI::Option* dt = sub->add_option("--dt", o->dt, "Time step (default 0.2, or 0.01 for the LJ law, as in the paper)");
+  sub->add_option("--strain", o->strain,
+                  "Total strain gdot t to run; with --target-error, the strain cap")
+      ->capture_default_str();
+  sub->add_option("--discard-strain", o->discard_strain,
+                  "Strain discarded as transient at least (more if the automated test finds more)")
+      ->capture_default_str();
+  sub->add_option("--target-error", o->target_error,
+                  "Stop once the relative standard error of --target-observable is below this (0: off)")
+      ->capture_default_str();
+  sub->add_option("--target-observable", o->target_observable, "Observable for --target-error: S, P, T or Z")
+      ->capture_default_str();
+  sub->add_option("--seed", o->seed, "Random seed (same inputs and seed give identical results)")
+      ->capture_default_str();
+  sub->add_option("--sample-every", o->sample_every, "Steps between measurements")->capture_default_str();
+  sub->add_option("--skin", o->skin, "Verlet-list skin, units of sigma_0")->capture_default_str();
+  sub->add_option("--json", o->json, "Write the results, inputs and provenance to this JSON file");
+  sub->add_flag("--quiet", o->quiet, "No summary on stdout");
+  sub->callback([o, dt] {
+    o->dt_given = dt->count() > 0;
+    run(*o);
+  });
+}
+
+}  // namespace jamscale::cli

@@ -1,0 +1,12 @@
+// Subcommands of the jamscale command, one file each.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace jamscale::cli {
+
+void add_simulate(CLI::App& root);
+void add_collide(CLI::App& root);
+void add_bench(CLI::App& root);
+
+}  // namespace jamscale::cli

@@ -1,0 +1,8 @@
+add_library(jamscale_sim
+  collide.cc
+  dispersion.cc
+  run.cc
+  statistics.cc
+)
+target_include_directories(jamscale_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(jamscale_sim PUBLIC GSL::gsl)

@@ -1,0 +1,228 @@
+// Neighbour search under Lees-Edwards shear.
+//
+// A half Verlet list in compressed-row form: the pairs (i, j), j > i, whose
+// separation was below sigma_ij + skin when the list was built. The fast
+// builder bins particles into cells; its slow, obviously correct twin checks
+// all N(N-1)/2 pairs (STYLE.md, 3). Both use the box's sheared minimum image,
+// and the pair loop recomputes the image of every listed pair at every step,
+// so a list never goes stale because the offset moved.
+#pragma once
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "box.h"
+#include "particles.h"
+
+namespace jamscale {
+
+struct NeighbourList {
+  std::vector<std::uint32_t> start;  // pairs of i are nbr[start[i] .. start[i+1])
+  std::vector<std::uint32_t> nbr;
+  std::size_t pairs() const { return nbr.size(); }
+};
+
+// Reference: every pair j > i within sigma_ij + skin, by brute force.
+template <int D>
+NeighbourList build_all_pairs(const Particles<D>& p, const LeesEdwardsBox<D>& box, double skin) {
+  const std::size_t n = p.size();
+  NeighbourList nl;
+  nl.start.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    nl.start[i] = static_cast<std::uint32_t>(nl.nbr.size());
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const auto s = box.separation(p.position(i), p.position(j));
+      double r2 = 0.0;
+      for (int d = 0; d < D; ++d) r2 += s.dr[d] * s.dr[d];
+      const double rc = 0.5 * (p.sigma[i] + p.sigma[j]) + skin;
+      if (r2 < rc * rc) nl.nbr.push_back(static_cast<std::uint32_t>(j));
+    }
+  }
+  nl.start[n] = static_cast<std::uint32_t>(nl.nbr.size());
+  return nl;
+}
+
+// Fast builder: cells of side >= sigma_max + skin. Rows of cells that meet
+// across the y boundary are shifted in x by the current offset.
+// Precondition: positions wrapped into the primary box; every box side
+// exceeds 2 (sigma_max + skin) (checked at the edge).
+template <int D>
+NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& box, double skin) {
+  const std::size_t n = p.size();
+  const double sigma_max = *std::max_element(p.sigma.begin(), p.sigma.end());
+  const double rc = sigma_max + skin;
+
+  std::array<int, D> nc;
+  Vec<D> cell_side;
+  std::size_t ncells = 1;
+  for (int d = 0; d < D; ++d) {
+    nc[d] = std::max(1, static_cast<int>(std::floor(box.length(d) / rc)));
+    cell_side[d] = box.length(d) / nc[d];
+    ncells *= nc[d];
+  }
+  auto flat = [&](const std::array<int, D>& c) {
+    std::size_t k = 0;
+    for (int d = D - 1; d >= 0; --d) k = k * nc[d] + c[d];
+    return k;
+  };
+  auto wrap_index = [](int c, int m) { return ((c % m) + m) % m; };
+
+  // Counting sort of particles by cell.
+  std::vector<std::uint32_t> cell_of(n);
+  std::vector<std::uint32_t> cell_start(ncells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::array<int, D> c;
+    for (int d = 0; d < D; ++d) {
+      c[d] = std::min(nc[d] - 1, static_cast<int>(p.x[d][i] / cell_side[d]));
+      assert(c[d] >= 0);
+    }
+    cell_of[i] = static_cast<std::uint32_t>(flat(c));
+    ++cell_start[cell_of[i] + 1];
+  }
+  for (std::size_t c = 0; c < ncells; ++c) cell_start[c + 1] += cell_start[c];
+  std::vector<std::uint32_t> members(n);
+  {
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) members[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  }
+
+  // Neighbour cells of every cell, deduplicated (small boxes wrap onto
+  // themselves).
+  const double shift = box.offset() / cell_side[0];
+  std::vector<std::uint32_t> stencil_start(ncells + 1, 0);
+  std::vector<std::uint32_t> stencil;
+  std::vector<std::uint32_t> local;
+  for (std::size_t cflat = 0; cflat < ncells; ++cflat) {
+    std::array<int, D> c;
+    std::size_t rest = cflat;
+    for (int d = 0; d < D; ++d) {
+      c[d] = static_cast<int>(rest % nc[d]);
+      rest /= nc[d];
+    }
+    local.clear();
+    // Iterate over the cells of the other axes (y and beyond) in {-1,0,1}.
+    std::array<int, D> o;
+    o.fill(-1);
+    while (true) {
+      std::array<int, D> cc;
+      int x_lo = c[0] - 1, x_hi = c[0] + 1;
+      const int cy = c[1] + o[1];
+      if (cy < 0) {  // image one period down: displaced by -offset in x
+        x_lo = static_cast<int>(std::floor(c[0] - 1 + shift));
+        x_hi = static_cast<int>(std::floor(c[0] + 2 + shift));
+      } else if (cy >= nc[1]) {  // image one period up: displaced by +offset
+        x_lo = static_cast<int>(std::floor(c[0] - 1 - shift));
+        x_hi = static_cast<int>(std::floor(c[0] + 2 - shift));
+      }
+      for (int d = 1; d < D; ++d) cc[d] = wrap_index(c[d] + o[d], nc[d]);
+      for (int cx = x_lo; cx <= x_hi; ++cx) {
+        cc[0] = wrap_index(cx, nc[0]);
+        local.push_back(static_cast<std::uint32_t>(flat(cc)));
+      }
+      int d = 1;
+      while (d < D && o[d] == 1) o[d++] = -1;
+      if (d == D) break;
+      ++o[d];
+    }
+    std::sort(local.begin(), local.end());
+    local.erase(std::unique(local.begin(), local.end()), local.end());
+    stencil.insert(stencil.end(), local.begin(), local.end());
+    stencil_start[cflat + 1] = static_cast<std::uint32_t>(stencil.size());
+  }
+
+  NeighbourList nl;
+  nl.start.assign(n + 1, 0);
+  nl.nbr.reserve(n * 4);
+  std::vector<std::uint32_t> found;
+  for (std::size_t i = 0; i < n; ++i) {
+    nl.start[i] = static_cast<std::uint32_t>(nl.nbr.size());
+    const Vec<D> ri = p.position(i);
+    const std::uint32_t ci = cell_of[i];
+    found.clear();
+    for (std::uint32_t s = stencil_start[ci]; s < stencil_start[ci + 1]; ++s) {
+      const std::uint32_t cj = stencil[s];
+      for (std::uint32_t m = cell_start[cj]; m < cell_start[cj + 1]; ++m) {
+        const std::uint32_t j = members[m];
+        if (j <= i) continue;
+        const auto sep = box.separation(ri, p.position(j));
+        double r2 = 0.0;
+        for (int d = 0; d < D; ++d) r2 += sep.dr[d] * sep.dr[d];
+        const double rcij = 0.5 * (p.sigma[i] + p.sigma[j]) + skin;
+        if (r2 < rcij * rcij) found.push_back(j);
+      }
+    }
+    // Ascending j: the list is then independent of the cell layout.
+    std::sort(found.begin(), found.end());
+    nl.nbr.insert(nl.nbr.end(), found.begin(), found.end());
+  }
+  nl.start[n] = static_cast<std::uint32_t>(nl.nbr.size());
+  return nl;
+}
+
+// Keeps a cell-built Verlet list valid under shear. Between builds it tracks
+// each particle's displacement relative to the affine flow,
+//   u_i = r_i(t) - r_i(t0) - gdot (t - t0) y_i(t0) e_x,
+// and the accumulated strain dgamma = gdot (t - t0). A pair that was farther
+// than sigma_ij + skin apart can have come into contact only if
+//   2 u_max + dgamma (sigma_max + 2 u_max) >= skin,
+// because its separation changed by (u_i - u_j) + dgamma dy_ij(t0) e_x and
+// |dy_ij(t0)| < sigma_max + 2 u_max for any pair now in contact. The list is
+// rebuilt when that bound reaches the skin, never on a lab-frame criterion
+// alone (which would fail for pairs far apart in y).
+template <int D>
+class VerletList {
+ public:
+  explicit VerletList(double skin = 0.3) : skin_(skin) {}
+
+  double skin() const { return skin_; }
+  const NeighbourList& list() const { return list_; }
+  long builds() const { return builds_; }
+
+  // Wraps every particle into the primary box, then builds.
+  void build(Particles<D>& p, const LeesEdwardsBox<D>& box, double strain_now) {
+    const std::size_t n = p.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      Vec<D> r = p.position(i);
+      box.wrap(r, p.v[0][i]);
+      p.set_position(i, r);
+    }
+    list_ = build_cell_list(p, box, skin_);
+    for (int d = 0; d < D; ++d) x0_[d] = p.x[d];
+    strain0_ = strain_now;
+    sigma_max_ = *std::max_element(p.sigma.begin(), p.sigma.end());
+    ++builds_;
+  }
+
+  bool needs_rebuild(const Particles<D>& p, double strain_now) const {
+    if (list_.start.empty()) return true;
+    const double dgamma = std::abs(strain_now - strain0_);
+    const std::size_t n = p.size();
+    double u2max = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      double ux = p.x[0][i] - x0_[0][i] - dgamma_signed(strain_now) * x0_[1][i];
+      double u2 = ux * ux;
+      for (int d = 1; d < D; ++d) {
+        const double ud = p.x[d][i] - x0_[d][i];
+        u2 += ud * ud;
+      }
+      u2max = std::max(u2max, u2);
+    }
+    const double umax = std::sqrt(u2max);
+    return 2.0 * umax + dgamma * (sigma_max_ + 2.0 * umax) >= skin_;
+  }
+
+ private:
+  double dgamma_signed(double strain_now) const { return strain_now - strain0_; }
+
+  double skin_;
+  NeighbourList list_;
+  std::array<std::vector<double>, D> x0_;
+  double strain0_ = 0.0;
+  double sigma_max_ = 1.0;
+  long builds_ = 0;
+};
+
+}  // namespace jamscale

@@ -1,0 +1,105 @@
+// The one generic pair loop: applies any contact law (contact.h) to the pairs
+// of a neighbour list under the box's sheared minimum image. Newton's third
+// law, the image velocity and the virial live here once for every law
+// (STYLE.md, 1).
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include "box.h"
+#include "neighbour_list.h"
+#include "particles.h"
+
+namespace jamscale {
+
+// Sums over contacts, gathered only on measurement steps.
+template <int D>
+struct ContactSums {
+  // sum over pairs of r_ij,a F_ij,b with F_ij the force on i from j (elastic
+  // plus viscous): the contact part of Eqs. (S:calc) and (P:ex).
+  std::array<double, D * D> virial{};
+  std::array<double, D * D> virial_elastic{};
+  double potential_energy = 0.0;
+  long contacts = 0;
+  double worst_overlap_ratio = 0.0;  // max over contacts of xi / min(sigma_i, sigma_j)
+  std::uint32_t worst_i = 0, worst_j = 0;
+};
+
+// F(t) on every particle from positions x(t) and the velocities the caller
+// keeps in p.v (the integrator passes the half-step velocities, see
+// integrator.h). With Measure, also fills *sums.
+template <bool Measure, int D, class Law>
+void compute_forces(Particles<D>& p, const LeesEdwardsBox<D>& box, const NeighbourList& nl,
+                    const Law& law, ContactSums<D>* sums) {
+  const std::size_t n = p.size();
+  for (int d = 0; d < D; ++d) std::fill(p.f[d].begin(), p.f[d].end(), 0.0);
+
+  const std::uint32_t* start = nl.start.data();
+  const std::uint32_t* nbr = nl.nbr.data();
+  const double* sigma = p.sigma.data();
+  std::array<const double*, D> x, v;
+  std::array<double*, D> f;
+  for (int d = 0; d < D; ++d) {
+    x[d] = p.x[d].data();
+    v[d] = p.v[d].data();
+    f[d] = p.f[d].data();
+  }
+
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec<D> ri, vi, fi{};
+    for (int d = 0; d < D; ++d) {
+      ri[d] = x[d][i];
+      vi[d] = v[d][i];
+    }
+    const double si = sigma[i];
+    for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
+      const std::uint32_t j = nbr[k];
+      Vec<D> rj;
+      for (int d = 0; d < D; ++d) rj[d] = x[d][j];
+      const auto sep = box.separation(ri, rj);
+      double r2 = 0.0;
+      for (int d = 0; d < D; ++d) r2 += sep.dr[d] * sep.dr[d];
+      const double sij = 0.5 * (si + sigma[j]);
+      if (r2 >= sij * sij) continue;
+
+      const double r = std::sqrt(r2);
+      const double inv_r = 1.0 / r;
+      const double xi = sij - r;
+      // Normal relative velocity v_ij,n = (v_i - v_j) . r_ij / r_ij, with the
+      // image of j moving faster by image_y * gdot * L_y along x.
+      double v_n = box.relative_velocity_x(vi[0], v[0][j], sep.image_y) * sep.dr[0];
+      for (int d = 1; d < D; ++d) v_n += (vi[d] - v[d][j]) * sep.dr[d];
+      v_n *= inv_r;
+
+      const ContactForce fc = law(xi, sij, v_n);
+      const double f_over_r = fc.total() * inv_r;
+      for (int d = 0; d < D; ++d) {
+        const double fd = f_over_r * sep.dr[d];
+        fi[d] += fd;
+        f[d][j] -= fd;
+      }
+      if constexpr (Measure) {
+        const double fel_over_r = fc.elastic * inv_r;
+        for (int a = 0; a < D; ++a)
+          for (int b = 0; b < D; ++b) {
+            sums->virial[a * D + b] += sep.dr[a] * (f_over_r * sep.dr[b]);
+            sums->virial_elastic[a * D + b] += sep.dr[a] * (fel_over_r * sep.dr[b]);
+          }
+        sums->potential_energy += law.energy(xi, sij);
+        ++sums->contacts;
+        const double ratio = xi / std::min(si, sigma[j]);
+        if (ratio > sums->worst_overlap_ratio) {
+          sums->worst_overlap_ratio = ratio;
+          sums->worst_i = static_cast<std::uint32_t>(i);
+          sums->worst_j = j;
+        }
+      }
+    }
+    for (int d = 0; d < D; ++d) f[d][i] += fi[d];
+  }
+}
+
+}  // namespace jamscale

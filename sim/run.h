@@ -1,0 +1,88 @@
+// One state point (phi, gdot): set up, soft start, shear, measure, analyse.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "contact.h"
+#include "dispersion.h"
+#include "statistics.h"
+
+namespace jamscale {
+
+struct RunParams {
+  int dim = 2;
+  Dispersion dispersion = Dispersion::poly;
+  LawParams law;
+  double phi = 0.84;
+  double gdot = 1e-3;
+  int n = 500;
+  double dt = 0.2;
+  double strain = 10.0;          // total strain; the cap when target_error > 0
+  double discard_strain = 1.0;   // at least this much strain is discarded
+  double target_error = 0.0;     // relative standard error to stop at (0: off)
+  std::string target_observable = "S";
+  std::uint64_t seed = 1;
+  int sample_every = 10;         // steps between measurements
+  double skin = 0.3;             // Verlet skin, units of sigma_0
+};
+
+// One measurement, as stored in the time series.
+struct SeriesRow {
+  double strain, T, S, P, Z, S_kinetic, P_kinetic;
+};
+
+struct RunResult {
+  Estimate T, S, P, omega, Z;
+  Estimate S_contact, S_kinetic, P_contact, P_kinetic;
+  double strain = 0;            // total strain run
+  long steps = 0;
+  double discarded_strain = 0;  // transient actually discarded
+  long samples_used = 0;
+  double wall_seconds = 0;
+  double production_wall_seconds = 0;
+  double particle_steps_per_second = 0;  // over the steps after the transient
+  long list_builds = 0;
+  int relax_iterations = 0;
+  double box_side = 0;
+  double number_density = 0;
+  bool target_reached = false;
+  std::vector<SeriesRow> series;
+};
+
+// Progress: strain done, strain planned (the cap for target-error runs).
+using Progress = std::function<void(double strain_done, double strain_planned)>;
+
+// Checks that the box can hold the list: every side above 2 (sigma_max + skin).
+// Returns an empty string or a one-line explanation naming --n.
+std::string check_box(const RunParams& p);
+
+// The single-pair leap-frog dt bound for the law (stability.h), and whether
+// it is exact for it.
+double dt_bound(const LawParams& law, bool* exact);
+
+RunResult run_state_point(const RunParams& params, const Progress& progress = {});
+
+// omega = gdot S / (n T), Eq. (omega), with the error of the ratio from the
+// blocked series of its linearisation omega (S_i / S - T_i / T + 1).
+Estimate omega_estimate(double gdot, double number_density, const std::vector<double>& S,
+                        const std::vector<double>& T, const Estimate& S_mean, const Estimate& T_mean);
+
+}  // namespace jamscale
+
+namespace jamscale {
+
+// Speed of the production loop in steady state: soft start, warm_strain of
+// shear, then timed_steps steps (measuring every sample_every, as a run does).
+struct Throughput {
+  double ns_per_particle_step = 0;
+  long steps = 0;
+  double seconds = 0;
+  double mean_pairs_per_particle = 0;  // listed pairs / N
+  long list_builds = 0;                // during the timed steps
+};
+Throughput measure_throughput(const RunParams& params, double warm_strain, long timed_steps);
+
+}  // namespace jamscale

@@ -1,0 +1,167 @@
+// One sheared system advanced by the leap-frog (integrator of Sec. III A).
+//
+// Leap-frog with the dashpot on the half-step velocity: velocities are kept at
+// half steps, v(t - dt/2); the force F(t) is evaluated from x(t) and, for the
+// viscous part, v(t - dt/2); then
+//   v(t + dt/2) = v(t - dt/2) + F(t) dt / m,   x(t + dt) = x(t) + v(t + dt/2) dt.
+// The dashpot thus lags by half a step, as in velocity-Verlet codes such as
+// LAMMPS's gran/hooke. docs/model.md gives the realised restitution. Observables
+// use the on-step velocity v(t) = v(t - dt/2) + F(t) dt / (2m).
+#pragma once
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "box.h"
+#include "contact.h"
+#include "neighbour_list.h"
+#include "observables.h"
+#include "pair_loop.h"
+#include "particles.h"
+
+namespace jamscale {
+
+// A run that went wrong: a NaN or an overlap beyond the smaller diameter.
+struct BlowUp : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+template <int D, class Law>
+class Simulation {
+ public:
+  Simulation(Particles<D> particles, LeesEdwardsBox<D> box, Law law, double dt, double skin)
+      : p_(std::move(particles)), box_(box), law_(law), dt_(dt), list_(skin) {}
+
+  const Particles<D>& particles() const { return p_; }
+  Particles<D>& particles() { return p_; }
+  const LeesEdwardsBox<D>& box() const { return box_; }
+  const Law& law() const { return law_; }
+  const VerletList<D>& verlet() const { return list_; }
+  double dt() const { return dt_; }
+  double time() const { return time_; }
+  double strain() const { return box_.gdot() * time_; }
+  long steps() const { return steps_; }
+  const ContactSums<D>& last_contact_sums() const { return csum_; }
+
+  // One step without measurement.
+  void step() { advance<false>(nullptr); }
+  // One step that measures at the current time t (before advancing).
+  Sample step_measured() {
+    Sample s;
+    advance<true>(&s);
+    return s;
+  }
+
+  // Soft start: steepest descent on the elastic energy (no dashpot, no
+  // motion of the boundary) until no overlap exceeds max_ratio of the smaller
+  // diameter, so that random positions at the requested phi cannot blow up
+  // the first steps. The state measured later does not depend on this: the
+  // transient is discarded.
+  int relax(int max_iterations, double max_ratio, double step_per_stiffness, double max_move) {
+    using Elastic = typename Law::elastic_type;
+    const Contact<Elastic, NoDashpot> elastic_only{law_.elastic, {}};
+    const std::size_t n = p_.size();
+    int it = 0;
+    for (; it < max_iterations; ++it) {
+      if (list_.needs_rebuild(p_, strain())) rebuild();
+      ContactSums<D> sums;
+      compute_forces<true>(p_, box_, list_.list(), elastic_only, &sums);
+      if (sums.worst_overlap_ratio <= max_ratio) break;
+      for (std::size_t i = 0; i < n; ++i) {
+        double f2 = 0.0;
+        for (int d = 0; d < D; ++d) f2 += p_.f[d][i] * p_.f[d][i];
+        double scale = step_per_stiffness;
+        const double move = scale * std::sqrt(f2);
+        if (move > max_move) scale *= max_move / move;
+        for (int d = 0; d < D; ++d) p_.x[d][i] += scale * p_.f[d][i];
+      }
+    }
+    // Velocities back on the shear profile at the relaxed positions.
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int d = 0; d < D; ++d) p_.v[d][i] = 0.0;
+      p_.v[0][i] = box_.streaming_velocity(p_.x[1][i]);
+    }
+    return it;
+  }
+
+  // Restores time and boundary offset (checkpoints, tests).
+  void set_time(double t, long steps) {
+    time_ = t;
+    steps_ = steps;
+    box_.set_offset(box_.gdot() * box_.length(1) * t);
+  }
+
+ private:
+  void rebuild() {
+    const std::size_t n = p_.size();
+    for (int d = 0; d < D; ++d)
+      for (std::size_t i = 0; i < n; ++i)
+        if (!std::isfinite(p_.x[d][i]) || !std::isfinite(p_.v[d][i]))
+          fail("a position or velocity is not finite", i, i);
+    list_.build(p_, box_, strain());
+  }
+
+  [[noreturn]] void fail(const std::string& what, std::size_t i, std::size_t j) const {
+    std::ostringstream os;
+    os << "simulation blew up at step " << steps_ << " (t = " << time_ << "): " << what
+       << " (particles " << i << ", " << j << "); try a smaller --dt";
+    throw BlowUp(os.str());
+  }
+
+  template <bool Measure>
+  void advance(Sample* out) {
+    if (list_.needs_rebuild(p_, strain())) rebuild();
+    if constexpr (Measure) csum_ = ContactSums<D>{};
+    compute_forces<Measure>(p_, box_, list_.list(), law_, &csum_);
+
+    const std::size_t n = p_.size();
+    const double h = dt_ / p_.mass;
+    if constexpr (Measure) {
+      if (csum_.worst_overlap_ratio >= 1.0) {
+        std::ostringstream os;
+        os << "overlap " << csum_.worst_overlap_ratio << " of the smaller diameter";
+        fail(os.str(), csum_.worst_i, csum_.worst_j);
+      }
+      KineticSums<D> ks;
+      const double m = p_.mass;
+      for (std::size_t i = 0; i < n; ++i) {
+        Vec<D> vt, pec;
+        for (int d = 0; d < D; ++d) vt[d] = p_.v[d][i] + 0.5 * h * p_.f[d][i];
+        pec = vt;
+        pec[0] -= box_.streaming_velocity(p_.x[1][i]);
+        for (int a = 0; a < D; ++a) {
+          ks.lab_kinetic_energy += 0.5 * m * vt[a] * vt[a];
+          for (int b = 0; b < D; ++b) ks.pp_over_m[a * D + b] += m * pec[a] * pec[b];
+        }
+      }
+      *out = make_sample(csum_, ks, n, box_.volume());
+      if (!std::isfinite(out->T) || !std::isfinite(out->P) || !std::isfinite(out->S))
+        fail("T, S or P is not finite", 0, 0);
+    }
+    for (int d = 0; d < D; ++d) {
+      double* v = p_.v[d].data();
+      const double* f = p_.f[d].data();
+      double* x = p_.x[d].data();
+      for (std::size_t i = 0; i < n; ++i) {
+        v[i] += h * f[i];
+        x[i] += dt_ * v[i];
+      }
+    }
+    time_ += dt_;
+    ++steps_;
+    box_.set_offset(box_.gdot() * box_.length(1) * time_);
+  }
+
+  Particles<D> p_;
+  LeesEdwardsBox<D> box_;
+  Law law_;
+  double dt_;
+  VerletList<D> list_;
+  ContactSums<D> csum_;
+  double time_ = 0.0;
+  long steps_ = 0;
+};
+
+}  // namespace jamscale
