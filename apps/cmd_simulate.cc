@@ -62,14 +62,15 @@ RunParams validate(const SimulateOptions& o) {
   p.dt = o.dt_given ? o.dt : (p.law.law == ElasticLaw::lj ? 0.01 : 0.2);
   bool exact = false;
   const double bound = dt_bound(p.law, &exact);
-  if (p.dt >= bound) {
-    if (exact)
-      reject("--dt", str(p.dt), "dt < " + str(bound) + " (leap-frog stability bound of one colliding pair)");
+  if (p.dt >= bound && exact)
+    reject("--dt", str(p.dt), "dt < " + str(bound) + " (leap-frog stability bound of one colliding pair)");
+  // A grain with several contacts is stiffer than one pair: warn well below
+  // the single-pair bound, and whenever the bound is only an estimate.
+  if (p.dt >= 0.5 * bound)
     std::fprintf(stderr,
-                 "jamscale: warning: --dt %g is above the estimated stability bound %.3g of this law at "
-                 "overlap 0.1; the run may blow up\n",
-                 p.dt, bound);
-  }
+                 "jamscale: warning: --dt %g is above half the %s single-pair stability bound %.3g; a grain "
+                 "with several contacts may go unstable\n",
+                 p.dt, exact ? "exact" : "estimated (overlap 0.1)", bound);
   if (!(o.discard_strain >= 0.0)) reject("--discard-strain", str(o.discard_strain), "discard strain >= 0");
   p.discard_strain = o.discard_strain;
   if (!(o.strain > o.discard_strain) || !std::isfinite(o.strain))

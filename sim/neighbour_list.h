@@ -76,8 +76,9 @@ NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& bo
   for (std::size_t i = 0; i < n; ++i) {
     std::array<int, D> c;
     for (int d = 0; d < D; ++d) {
-      c[d] = std::min(nc[d] - 1, static_cast<int>(p.x[d][i] / cell_side[d]));
-      assert(c[d] >= 0);
+      // Clamped: round-off in wrapping can leave x a hair outside [0, L).
+      const double cd = std::floor(p.x[d][i] / cell_side[d]);
+      c[d] = cd < 0.0 ? 0 : (cd >= nc[d] ? nc[d] - 1 : static_cast<int>(cd));
     }
     cell_of[i] = static_cast<std::uint32_t>(flat(c));
     ++cell_start[cell_of[i] + 1];

@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #include "box.h"
 #include "neighbour_list.h"
@@ -33,7 +34,7 @@ struct ContactSums {
 // integrator.h). With Measure, also fills *sums.
 template <bool Measure, int D, class Law>
 void compute_forces(Particles<D>& p, const LeesEdwardsBox<D>& box, const NeighbourList& nl,
-                    const Law& law, ContactSums<D>* sums) {
+                    const Law& law, std::type_identity_t<ContactSums<D>>* sums) {
   const std::size_t n = p.size();
   for (int d = 0; d < D; ++d) std::fill(p.f[d].begin(), p.f[d].end(), 0.0);
 

@@ -112,7 +112,7 @@ RunResult run_with(const RunParams& p, const Law& law, const Progress& progress)
   Simulation<D, Law> sim(random_start<D>(p, box), box, law, p.dt, p.skin);
   const double k_ref = reference_stiffness(law.elastic);
   const double sigma_min = *std::min_element(sigma.begin(), sigma.end());
-  res.relax_iterations = sim.relax(20000, 0.25, 0.2 / k_ref, 0.02 * sigma_min);
+  res.relax_iterations = sim.relax(20000, soft_start_overlap(law.elastic), 0.2 / k_ref, 0.02 * sigma_min);
 
   const double strain_per_step = p.gdot * p.dt;
   const long steps_cap = static_cast<long>(std::ceil(p.strain / strain_per_step));
@@ -198,7 +198,7 @@ Throughput throughput_with(const RunParams& p, const Law& law, double warm_strai
   LeesEdwardsBox<D> box(L, p.gdot);
   Simulation<D, Law> sim(random_start<D>(p, box), box, law, p.dt, p.skin);
   const double sigma_min = *std::min_element(sigma.begin(), sigma.end());
-  sim.relax(20000, 0.25, 0.2 / reference_stiffness(law.elastic), 0.02 * sigma_min);
+  sim.relax(20000, soft_start_overlap(law.elastic), 0.2 / reference_stiffness(law.elastic), 0.02 * sigma_min);
   const long warm_steps = static_cast<long>(std::ceil(warm_strain / (p.gdot * p.dt)));
   for (long s = 0; s < warm_steps; ++s) sim.step();
   const long builds0 = sim.verlet().builds();

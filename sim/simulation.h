@@ -9,6 +9,7 @@
 // use the on-step velocity v(t) = v(t - dt/2) + F(t) dt / (2m).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -32,7 +33,9 @@ template <int D, class Law>
 class Simulation {
  public:
   Simulation(Particles<D> particles, LeesEdwardsBox<D> box, Law law, double dt, double skin)
-      : p_(std::move(particles)), box_(box), law_(law), dt_(dt), list_(skin) {}
+      : p_(std::move(particles)), box_(box), law_(law), dt_(dt), list_(skin) {
+    sigma_min_ = p_.size() ? *std::min_element(p_.sigma.begin(), p_.sigma.end()) : 1.0;
+  }
 
   const Particles<D>& particles() const { return p_; }
   Particles<D>& particles() { return p_; }
@@ -126,19 +129,36 @@ class Simulation {
       }
       KineticSums<D> ks;
       const double m = p_.mass;
+      double pec2_max = 0.0;
+      std::size_t fastest = 0;
       for (std::size_t i = 0; i < n; ++i) {
         Vec<D> vt, pec;
         for (int d = 0; d < D; ++d) vt[d] = p_.v[d][i] + 0.5 * h * p_.f[d][i];
         pec = vt;
         pec[0] -= box_.streaming_velocity(p_.x[1][i]);
+        double pec2 = 0.0;
         for (int a = 0; a < D; ++a) {
           ks.lab_kinetic_energy += 0.5 * m * vt[a] * vt[a];
+          pec2 += pec[a] * pec[a];
           for (int b = 0; b < D; ++b) ks.pp_over_m[a * D + b] += m * pec[a] * pec[b];
+        }
+        if (pec2 > pec2_max) {
+          pec2_max = pec2;
+          fastest = i;
         }
       }
       *out = make_sample(csum_, ks, n, box_.volume());
       if (!std::isfinite(out->T) || !std::isfinite(out->P) || !std::isfinite(out->S))
         fail("T, S or P is not finite", 0, 0);
+      // A grain crossing a quarter of the smallest diameter in one step
+      // relative to the flow means the contacts are no longer resolved: the
+      // energy is exploding (stiff laws) even if no overlap is large yet.
+      const double jump = std::sqrt(pec2_max) * dt_;
+      if (jump > 0.25 * sigma_min_) {
+        std::ostringstream os;
+        os << "a grain moves " << jump << " sigma_0 per step relative to the flow";
+        fail(os.str(), fastest, fastest);
+      }
     }
     for (int d = 0; d < D; ++d) {
       double* v = p_.v[d].data();
@@ -160,6 +180,7 @@ class Simulation {
   double dt_;
   VerletList<D> list_;
   ContactSums<D> csum_;
+  double sigma_min_ = 1.0;
   double time_ = 0.0;
   long steps_ = 0;
 };

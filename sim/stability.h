@@ -20,6 +20,12 @@ inline double reference_stiffness(const PowerLaw& e) {
 }
 inline double reference_stiffness(const RepulsiveLJ& e) { return e.stiffness_at_contact(1.0); }
 
+// Soft-start target: the largest overlap (fraction of the smaller diameter)
+// left by the energy minimisation, so that the first steps stay resolved.
+inline double soft_start_overlap(const LinearSpring&) { return 0.25; }
+inline double soft_start_overlap(const PowerLaw&) { return 0.25; }
+inline double soft_start_overlap(const RepulsiveLJ&) { return 0.02; }
+
 inline double reference_damping(const LinearDashpot& d) { return d.eta; }
 inline double reference_damping(const HertzDashpot& d) { return d.eta * std::sqrt(kReferenceOverlap); }
 inline double reference_damping(const NoDashpot&) { return 0.0; }

@@ -17,7 +17,9 @@ struct Estimate {
 // Petersen 1989), with the level chosen automatically by Jonsson's test
 // (Phys. Rev. E 98, 043304 (2018)): the first level k at which
 //   M_k = sum_{j>=k} n_j (gamma_j / s2_j)^2  <  chi2_{0.99}(levels - k),
-// gamma_j being the lag-one autocovariance of the blocked series at level j.
+// gamma_j being the lag-one autocovariance of the blocked series at level j;
+// then var(mean) = s2_k / (n_k - 1) (1 + 2 rho1_k), the last factor being the
+// first-order correction for the residual correlation of the block means.
 Estimate blocking_mean(std::span<const double> x);
 
 // Statistical inefficiency g = n var(mean) / var(x) (1 for independent data).

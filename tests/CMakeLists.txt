@@ -1,1 +1,19 @@
-# tests
+include(GoogleTest)
+
+function(jamscale_test name)
+  add_executable(${name} ${name}.cc)
+  target_link_libraries(${name} PRIVATE jamscale_sim GTest::gtest_main ${ARGN})
+  target_compile_definitions(${name} PRIVATE JAMSCALE_BINARY="$<TARGET_FILE:jamscale>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+jamscale_test(contact_test)
+jamscale_test(box_test)
+jamscale_test(neighbour_list_test)
+jamscale_test(pair_loop_test)
+jamscale_test(energy_test)
+jamscale_test(collide_test)
+jamscale_test(statistics_test)
+jamscale_test(steady_state_test)
+jamscale_test(cli_test nlohmann_json::nlohmann_json)
+add_dependencies(cli_test jamscale)

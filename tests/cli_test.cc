@@ -1,0 +1,133 @@
+// The command line: bad input gets one line naming the option, the value and
+// the accepted range, a non-zero exit, and no output file.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
+
+namespace {
+
+struct Outcome {
+  int status;
+  std::string err;
+  std::string out;
+};
+
+Outcome run(const std::string& args) {
+  // ctest runs the tests of this file as parallel processes: unique names.
+  static int calls = 0;
+  const std::string tag = std::to_string(getpid()) + "_" + std::to_string(++calls);
+  const std::string errf = ::testing::TempDir() + "/cli_err_" + tag + ".txt";
+  const std::string outf = ::testing::TempDir() + "/cli_out_" + tag + ".txt";
+  const std::string cmd = std::string(JAMSCALE_BINARY) + " " + args + " >" + outf + " 2>" + errf;
+  const int rc = std::system(cmd.c_str());
+  auto slurp = [](const std::string& f) {
+    std::ifstream in(f);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  return {WEXITSTATUS(rc), slurp(errf), slurp(outf)};
+}
+
+int lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+void expect_rejected(const std::string& args, const std::string& option, const std::string& value) {
+  const std::string json = ::testing::TempDir() + "/never_" + std::to_string(getpid()) + ".json";
+  std::filesystem::remove(json);
+  const Outcome o = run("simulate " + args + " --json " + json);
+  EXPECT_NE(o.status, 0) << args;
+  EXPECT_EQ(lines(o.err), 1) << args << ": " << o.err;
+  EXPECT_NE(o.err.find(option), std::string::npos) << args << ": " << o.err;
+  EXPECT_NE(o.err.find(value), std::string::npos) << args << ": " << o.err;
+  EXPECT_FALSE(std::filesystem::exists(json)) << args;
+}
+
+TEST(Cli, RejectsValuesOutOfRange) {
+  expect_rejected("--phi 1.5", "--phi", "1.5");
+  expect_rejected("--phi 0", "--phi", "0 < phi < 1");
+  expect_rejected("--gdot -1e-3", "--gdot", "-0.001");
+  expect_rejected("--dt 0", "--dt", "dt > 0");
+  expect_rejected("--dt -0.1", "--dt", "-0.1");
+  expect_rejected("--dt 5", "--dt", "stability");
+  expect_rejected("--n 501", "--n", "multiple of 4");
+  expect_rejected("--n 8", "--n", "use --n >=");
+  expect_rejected("--delta 0", "--delta", "Delta > 0");
+  expect_rejected("--dim 5", "--dim", "2, 3 or 4");
+  expect_rejected("--dispersion tri", "--dispersion", "poly, bi or mono");
+  expect_rejected("--law hooke", "--law", "power or lj");
+  expect_rejected("--damping coulomb", "--damping", "linear or hertz");
+  expect_rejected("--strain 1 --discard-strain 2", "--strain", "--discard-strain");
+  expect_rejected("--eta -1", "--eta", "eta >= 0");
+}
+
+TEST(Cli, RejectsUnknownOptionsAndBadTypes) {
+  Outcome o = run("simulate --bogus 3");
+  EXPECT_NE(o.status, 0);
+  EXPECT_EQ(lines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find("--bogus"), std::string::npos) << o.err;
+  o = run("simulate --phi lots");
+  EXPECT_NE(o.status, 0);
+  EXPECT_EQ(lines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find("phi"), std::string::npos) << o.err;
+}
+
+TEST(Cli, HelpExplainsUnitsAndDefaults) {
+  const Outcome o = run("simulate --help");
+  EXPECT_EQ(o.status, 0);
+  for (const char* s : {"--phi", "--gdot", "--dt", "0.84", "0.001", "sigma_0", "Eq. (dis:her)", "--target-error"})
+    EXPECT_NE(o.out.find(s), std::string::npos) << s;
+}
+
+TEST(Cli, SimulateWritesTheDocumentedJson) {
+  const std::string json = ::testing::TempDir() + "/sim.json";
+  std::filesystem::remove(json);
+  const Outcome o = run("simulate --n 200 --phi 0.8 --gdot 2e-3 --strain 3 --seed 4 --json " + json);
+  ASSERT_EQ(o.status, 0) << o.err;
+  std::ifstream in(json);
+  const auto j = nlohmann::json::parse(in);
+  for (const char* k : {"T", "S", "P", "omega", "Z"}) {
+    ASSERT_TRUE(j.contains(k)) << k;
+    EXPECT_GT(j[k]["err"].get<double>(), 0.0) << k;
+    EXPECT_TRUE(j[k]["value"].is_number()) << k;
+  }
+  for (const char* k : {"strain", "steps", "wall_seconds", "particle_steps_per_second"}) EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_NEAR(j["strain"].get<double>(), 3.0, 1e-9);
+  EXPECT_EQ(j["inputs"]["n"], 200);
+  EXPECT_EQ(j["inputs"]["seed"], 4);
+  EXPECT_EQ(j["inputs"]["dt"], 0.2);
+  EXPECT_EQ(j["inputs"]["law"], "power");
+  EXPECT_TRUE(j["provenance"].contains("git_commit"));
+  EXPECT_NE(o.out.find("S     ="), std::string::npos);
+}
+
+TEST(Cli, CollideReportsMeasuredAndAnalyticRestitution) {
+  const std::string json = ::testing::TempDir() + "/collide.json";
+  const Outcome o = run("collide --eta 1 --dt 0.001 --json " + json);
+  ASSERT_EQ(o.status, 0) << o.err;
+  std::ifstream in(json);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_NEAR(j["e_analytic"].get<double>(), 0.0432139, 1e-6);
+  EXPECT_NEAR(j["e_measured"].get<double>(), 0.043, 5e-4);
+}
+
+TEST(Cli, ABlownUpRunStopsWithAMessageNamingTheStep) {
+  // Repulsive LJ is stiff (72 eps / sigma^2 at contact, more when deeper):
+  // dt = 0.15 passes the single-pair estimate with a warning, then blows up.
+  const std::string json = ::testing::TempDir() + "/blown.json";
+  std::filesystem::remove(json);
+  const Outcome o = run("simulate --law lj --dim 3 --dispersion mono --n 500 --phi 0.7 --gdot 1e-3 --dt 0.15 "
+                        "--strain 2 --json " + json);
+  EXPECT_NE(o.status, 0);
+  EXPECT_NE(o.err.find("blew up at step"), std::string::npos) << o.err;
+  EXPECT_FALSE(std::filesystem::exists(json));
+}
+
+}  // namespace

@@ -1,0 +1,61 @@
+// Contact laws against their potentials and their defining properties.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "contact.h"
+
+namespace jamscale {
+namespace {
+
+// f_el = -dU/dr = dU/dxi, by central differences in the separation r.
+template <class Elastic>
+void expect_force_is_minus_gradient(const Elastic& e, double sigma, double r) {
+  const double h = 1e-6;
+  const double xi = sigma - r;
+  const double dU_dr = (e.energy(sigma - (r + h), sigma) - e.energy(sigma - (r - h), sigma)) / (2 * h);
+  const double f = e.force(xi, sigma);
+  EXPECT_NEAR(f, -dU_dr, 1e-7 * std::max(1.0, std::abs(f))) << "r = " << r;
+}
+
+TEST(PowerLaw, ForceIsMinusGradientOfEnergyForAnyDelta) {
+  for (double delta : {0.5, 1.0, 1.5, 2.0, 2.5}) {
+    const PowerLaw law{1.3, delta};
+    for (double r : {0.99, 0.95, 0.9, 0.8, 0.7}) expect_force_is_minus_gradient(law, 1.0, r);
+  }
+}
+
+TEST(LinearSpring, IsTheDeltaOneTwinOfPowerLaw) {
+  const PowerLaw slow{0.7, 1.0};
+  const LinearSpring fast{0.7};
+  for (double xi : {1e-6, 0.01, 0.1, 0.3}) {
+    EXPECT_DOUBLE_EQ(fast.force(xi, 1.0), slow.force(xi, 1.0));
+    EXPECT_DOUBLE_EQ(fast.energy(xi, 1.0), slow.energy(xi, 1.0));
+  }
+  expect_force_is_minus_gradient(fast, 0.85, 0.8);
+}
+
+TEST(RepulsiveLJ, ForceIsMinusGradientAndVanishesAtContact) {
+  const RepulsiveLJ lj{1.0};
+  for (double sigma : {0.7, 1.0})
+    for (double r : {0.999, 0.98, 0.95, 0.9}) expect_force_is_minus_gradient(lj, sigma, r * sigma);
+  // F(sigma_ij) = 0 and U(sigma_ij) = 0: the law is continuous at contact.
+  EXPECT_NEAR(lj.force(0.0, 0.85), 0.0, 1e-14);
+  EXPECT_NEAR(lj.energy(0.0, 0.85), 0.0, 1e-14);
+  // Delta = 1 near contact: F ~ F'(sigma) (sigma - r) with F' = 72 eps / sigma^2.
+  const double xi = 1e-6;
+  EXPECT_NEAR(lj.force(xi, 1.0) / xi, 72.0, 1e-3);
+}
+
+TEST(Dashpots, OpposeTheNormalRelativeVelocity) {
+  const LinearDashpot lin{1.0};
+  const HertzDashpot her{1.0};
+  // Approaching (v_n < 0) pushes apart; receding pulls together.
+  EXPECT_DOUBLE_EQ(lin.force(0.1, -0.2), 0.2);
+  EXPECT_DOUBLE_EQ(lin.force(0.1, 0.2), -0.2);
+  EXPECT_DOUBLE_EQ(her.force(0.04, -0.5), 0.5 * std::sqrt(0.04));
+  EXPECT_DOUBLE_EQ(her.force(0.0, -0.5), 0.0);
+}
+
+}  // namespace
+}  // namespace jamscale

@@ -1,0 +1,72 @@
+// The cell-built Verlet list against its all-pairs twin, under shear.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <utility>
+
+#include "contact.h"
+#include "helpers.h"
+#include "neighbour_list.h"
+#include "simulation.h"
+
+namespace jamscale {
+namespace {
+
+using PairSet = std::set<std::pair<std::uint32_t, std::uint32_t>>;
+
+PairSet as_set(const NeighbourList& nl) {
+  PairSet s;
+  for (std::uint32_t i = 0; i + 1 < nl.start.size(); ++i)
+    for (std::uint32_t k = nl.start[i]; k < nl.start[i + 1]; ++k) s.insert({i, nl.nbr[k]});
+  return s;
+}
+
+template <int D>
+void check_cell_list_equals_all_pairs(int n, double phi) {
+  auto box = testing::cubic_box<D>(n, phi, 1e-3);
+  auto p = testing::random_particles<D>(n, phi, box, 11 * D);
+  // Many offsets, wrapping the boundary many times over, including offsets
+  // that are not multiples of the cell side.
+  for (int k = 0; k < 60; ++k) {
+    box.set_offset(k * 0.713 * box.length(0) + 0.01 * k);
+    const auto fast = build_cell_list(p, box, 0.3);
+    const auto slow = build_all_pairs(p, box, 0.3);
+    ASSERT_GT(slow.pairs(), 0u);
+    ASSERT_EQ(as_set(fast), as_set(slow)) << "offset " << box.offset();
+    ASSERT_EQ(fast.nbr, slow.nbr);  // same order too: j ascending
+  }
+}
+
+TEST(CellList, EqualsAllPairsUnderShear2D) { check_cell_list_equals_all_pairs<2>(400, 0.84); }
+TEST(CellList, EqualsAllPairsUnderShear3D) { check_cell_list_equals_all_pairs<3>(400, 0.64); }
+TEST(CellList, EqualsAllPairsUnderShear4D) { check_cell_list_equals_all_pairs<4>(800, 0.46); }
+TEST(CellList, EqualsAllPairsInASmallBox) { check_cell_list_equals_all_pairs<2>(24, 0.5); }
+
+// During a sheared run the kept list must contain every pair in contact at
+// every step, however far the offset has travelled.
+template <int D>
+void check_verlet_list_never_misses_a_contact(int n, double phi, double gdot, int steps) {
+  auto box = testing::cubic_box<D>(n, phi, gdot);
+  auto p = testing::random_particles<D>(n, phi, box, 5, 0.05);
+  using Law = Contact<LinearSpring, LinearDashpot>;
+  Simulation<D, Law> sim(std::move(p), box, Law{{1.0}, {1.0}}, 0.1, 0.3);
+  sim.relax(5000, 0.2, 0.2, 0.02);
+  long checked = 0;
+  for (int s = 0; s < steps; ++s) {
+    sim.step();
+    const auto kept = as_set(sim.verlet().list());
+    const auto contacts = as_set(build_all_pairs(sim.particles(), sim.box(), 0.0));
+    for (const auto& pr : contacts) ASSERT_TRUE(kept.count(pr)) << "step " << s << " pair " << pr.first << "," << pr.second;
+    checked += static_cast<long>(contacts.size());
+  }
+  EXPECT_GT(checked, 0);
+  EXPECT_GT(sim.strain(), 1.0) << "the offset should wrap several times";
+  EXPECT_GT(sim.verlet().builds(), 2);
+}
+
+TEST(VerletList, NeverMissesAContactUnderShear2D) { check_verlet_list_never_misses_a_contact<2>(200, 0.86, 0.02, 1500); }
+TEST(VerletList, NeverMissesAContactUnderShear3D) { check_verlet_list_never_misses_a_contact<3>(300, 0.66, 0.02, 800); }
+TEST(VerletList, NeverMissesAContactUnderShear4D) { check_verlet_list_never_misses_a_contact<4>(600, 0.48, 0.02, 600); }
+
+}  // namespace
+}  // namespace jamscale

@@ -1,0 +1,111 @@
+// The generic pair loop: Newton's third law, central forces, the virial,
+// and the fast list against the all-pairs reference kernel.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "contact.h"
+#include "helpers.h"
+#include "pair_loop.h"
+#include "run.h"
+#include "simulation.h"
+
+namespace jamscale {
+namespace {
+
+using Linear = Contact<LinearSpring, LinearDashpot>;
+
+TEST(PairLoop, TwoGrainsFeelEqualAndOppositeCentralForces) {
+  LeesEdwardsBox<3> box({10.0, 10.0, 10.0}, 0.0);
+  Particles<3> p;
+  p.resize(2);
+  p.sigma = {1.0, 0.8};
+  p.set_position(0, {5.0, 5.0, 5.0});
+  p.set_position(1, {5.5, 5.3, 5.2});
+  p.set_velocity(0, {0.1, -0.2, 0.05});
+  p.set_velocity(1, {-0.3, 0.1, 0.2});
+  const Linear law{{1.0}, {1.0}};
+  const auto nl = build_all_pairs(p, box, 0.3);
+  ContactSums<3> sums;
+  compute_forces<true>(p, box, nl, law, &sums);
+  const Vec<3> dr{-0.5, -0.3, -0.2};
+  const double r = std::sqrt(0.25 + 0.09 + 0.04);
+  const double xi = 0.9 - r;
+  const Vec<3> dv{0.4, -0.3, -0.15};
+  const double vn = (dv[0] * dr[0] + dv[1] * dr[1] + dv[2] * dr[2]) / r;
+  const double f = xi - vn;  // k xi - eta v_n
+  for (int d = 0; d < 3; ++d) {
+    EXPECT_NEAR(p.f[d][0], f * dr[d] / r, 1e-14);
+    EXPECT_NEAR(p.f[d][0] + p.f[d][1], 0.0, 1e-15);
+  }
+  EXPECT_EQ(sums.contacts, 1);
+}
+
+TEST(PairLoop, ViscousForceActsAlongTheNormalOnly) {
+  // Purely tangential relative motion: no viscous force at all.
+  LeesEdwardsBox<2> box({10.0, 10.0}, 0.0);
+  Particles<2> p;
+  p.resize(2);
+  p.set_position(0, {5.0, 5.0});
+  p.set_position(1, {5.9, 5.0});
+  p.set_velocity(0, {0.0, 0.7});
+  p.set_velocity(1, {0.0, -0.7});
+  const auto nl = build_all_pairs(p, box, 0.3);
+  compute_forces<false>(p, box, nl, Linear{{1.0}, {5.0}}, nullptr);
+  EXPECT_NEAR(p.f[0][0], -0.1, 1e-14);  // elastic only, along x
+  EXPECT_NEAR(p.f[1][0], 0.0, 1e-14);   // nothing along y
+}
+
+template <int D>
+void check_momentum_and_twin(int n, double phi) {
+  auto box = testing::cubic_box<D>(n, phi, 0.01);
+  box.set_offset(0.37 * box.length(0));
+  auto p = testing::random_particles<D>(n, phi, box, 3);
+  const Contact<PowerLaw, HertzDashpot> law{{1.0, 1.5}, {1.0}};
+  auto q = p;
+  compute_forces<false>(p, box, build_cell_list(p, box, 0.3), law, nullptr);
+  // Reference kernel: every pair, no cells.
+  compute_forces<false>(q, box, build_all_pairs(q, box, box.length(0)), law, nullptr);
+  for (int d = 0; d < D; ++d) {
+    double sum = 0, scale = 0;
+    for (int i = 0; i < n; ++i) {
+      sum += p.f[d][i];
+      scale += std::abs(p.f[d][i]);
+      ASSERT_NEAR(p.f[d][i], q.f[d][i], 1e-12 * (1 + std::abs(q.f[d][i])));
+    }
+    EXPECT_LT(std::abs(sum), 1e-12 * scale) << "axis " << d;
+    EXPECT_GT(scale, 0.0);
+  }
+}
+
+TEST(PairLoop, ForcesSumToZeroAndMatchTheAllPairsKernel2D) { check_momentum_and_twin<2>(300, 0.84); }
+TEST(PairLoop, ForcesSumToZeroAndMatchTheAllPairsKernel3D) { check_momentum_and_twin<3>(300, 0.64); }
+TEST(PairLoop, ForcesSumToZeroAndMatchTheAllPairsKernel4D) { check_momentum_and_twin<4>(500, 0.46); }
+
+TEST(Stress, TensorIsSymmetricAndSAndPArePositiveInADenseShearedSystem) {
+  auto box = testing::cubic_box<2>(400, 0.86, 1e-3);
+  auto p = testing::random_particles<2>(400, 0.86, box, 9, 0.0);
+  Simulation<2, Linear> sim(std::move(p), box, Linear{{1.0}, {1.0}}, 0.2, 0.3);
+  sim.relax(5000, 0.2, 0.2, 0.02);
+  double S = 0, P = 0;
+  int samples = 0;
+  for (int s = 0; s < 20000; ++s) {
+    if (s % 10) {
+      sim.step();
+      continue;
+    }
+    const Sample m = sim.step_measured();
+    const auto& v = sim.last_contact_sums().virial;
+    EXPECT_LE(std::abs(v[0 * 2 + 1] - v[1 * 2 + 0]), 1e-12 * (std::abs(v[1]) + std::abs(v[0]))) << "step " << s;
+    if (s > 10000) {  // strain > 2
+      S += m.S;
+      P += m.P;
+      ++samples;
+    }
+  }
+  EXPECT_GT(S / samples, 0.0) << "a sheared packing resists the shear";
+  EXPECT_GT(P / samples, 0.0);
+}
+
+}  // namespace
+}  // namespace jamscale

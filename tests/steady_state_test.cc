@@ -1,0 +1,90 @@
+// Steady shear: independent seeds agree within their error bars, runs are
+// reproducible, and the measured state is the paper's.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "run.h"
+
+namespace jamscale {
+namespace {
+
+RunParams paper_point(std::uint64_t seed) {
+  RunParams p;  // 2D poly, Delta = 1, linear damping, eta = 1, dt = 0.2
+  p.dim = 2;
+  p.dispersion = Dispersion::poly;
+  p.phi = 0.84;
+  p.gdot = 1e-3;
+  p.n = 500;
+  p.strain = 30.0;
+  p.seed = seed;
+  return p;
+}
+
+void expect_agree(const Estimate& a, const Estimate& b, const char* what) {
+  const double combined = std::sqrt(a.err * a.err + b.err * b.err);
+  EXPECT_GT(a.err, 0.0) << what;
+  EXPECT_LT(std::abs(a.value - b.value), 3.0 * combined)
+      << what << ": " << a.value << " +- " << a.err << " vs " << b.value << " +- " << b.err;
+}
+
+TEST(SteadyState, TwoSeedsAgreeWithinThreeCombinedStandardErrors) {
+  const RunResult a = run_state_point(paper_point(1));
+  const RunResult b = run_state_point(paper_point(2));
+  expect_agree(a.S, b.S, "S");
+  expect_agree(a.P, b.P, "P");
+  expect_agree(a.T, b.T, "T");
+  // Sheared, dense: positive stress and pressure, discarded at least 1 strain.
+  EXPECT_GT(a.S.value, 0.0);
+  EXPECT_GT(a.P.value, 0.0);
+  EXPECT_GE(a.discarded_strain, 1.0);
+  // omega = gdot S / (n T) is what it says.
+  EXPECT_NEAR(a.omega.value, 1e-3 * a.S.value / (a.number_density * a.T.value), 1e-12 * a.omega.value);
+  // Components add up: S = S_contact + S_kinetic, P likewise.
+  EXPECT_NEAR(a.S_contact.value + a.S_kinetic.value, a.S.value, 1e-9 * std::abs(a.S.value));
+  EXPECT_NEAR(a.P_contact.value + a.P_kinetic.value, a.P.value, 1e-9 * a.P.value);
+  // The paper's kinetic pressure is n T (Eqs. (T:calc) and (P:ex)).
+  EXPECT_NEAR(a.P_kinetic.value, a.number_density * a.T.value, 1e-9 * a.P_kinetic.value);
+}
+
+TEST(SteadyState, SameInputsAndSeedGiveIdenticalResults) {
+  RunParams p = paper_point(7);
+  p.strain = 3.0;
+  const RunResult a = run_state_point(p);
+  const RunResult b = run_state_point(p);
+  EXPECT_EQ(a.S.value, b.S.value);
+  EXPECT_EQ(a.P.value, b.P.value);
+  EXPECT_EQ(a.T.value, b.T.value);
+  EXPECT_EQ(a.S.err, b.S.err);
+  EXPECT_EQ(a.steps, b.steps);
+  p.seed = 8;
+  EXPECT_NE(run_state_point(p).S.value, a.S.value);
+}
+
+TEST(SteadyState, TargetErrorStopsEarlyOnceReached) {
+  RunParams p = paper_point(3);
+  p.strain = 200.0;       // cap
+  p.target_error = 0.05;  // 5 % on S
+  const RunResult r = run_state_point(p);
+  EXPECT_TRUE(r.target_reached);
+  EXPECT_LT(r.strain, 200.0);
+  EXPECT_LE(r.S.err, 0.05 * r.S.value * 1.0001);
+}
+
+TEST(SteadyState, UnjammedStressFollowsBagnoldScalingInGdot) {
+  // Far below phi_J, S ~ gdot^2 (Eq. (unjammed:scaling), Bagnold): halving
+  // gdot divides S by about 4.
+  RunParams p = paper_point(5);
+  p.phi = 0.70;
+  p.gdot = 2e-3;
+  p.strain = 20.0;
+  const RunResult a = run_state_point(p);
+  p.gdot = 1e-3;
+  const RunResult b = run_state_point(p);
+  const double ratio = a.S.value / b.S.value;
+  const double err = ratio * std::hypot(a.S.err / a.S.value, b.S.err / b.S.value);
+  EXPECT_NEAR(ratio, 4.0, std::max(4.0 * err, 0.4));
+}
+
+}  // namespace
+}  // namespace jamscale
