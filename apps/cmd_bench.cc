@@ -37,7 +37,7 @@ std::vector<BenchCase> standard_cases() {
 
 struct BenchOptions {
   long steps = 20000;
-  double warm_strain = 0.2;
+  double warm_strain = 1.0;
   std::string json;
 };
 

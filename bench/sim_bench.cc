@@ -21,7 +21,7 @@ void run_case(benchmark::State& state, const jamscale::RunParams& p) {
   double ns = 0.0;
   long iterations = 0;
   for (auto _ : state) {
-    const auto t = jamscale::measure_throughput(p, 0.2, 20000);
+    const auto t = jamscale::measure_throughput(p, 1.0, 20000);
     state.SetIterationTime(t.seconds);
     ns += t.ns_per_particle_step;
     ++iterations;
