@@ -51,6 +51,9 @@ class LeesEdwardsBox {
   }
   // Advance the boundary by time dt: the images above slide by gdot L_y dt.
   void advance(double dt) { set_offset(offset_ + gdot_ * L_[1] * dt); }
+  // The boundary at time t since the start of the shear: offset gdot L_y t.
+  // The one expression used everywhere, so that a restored run is identical.
+  void set_time(double t) { set_offset(gdot_ * L_[1] * t); }
 
   // Sheared minimum image of r_i - r_j. Positions need not be wrapped: any
   // number of periods is folded back.

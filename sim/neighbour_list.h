@@ -176,14 +176,24 @@ NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& bo
 template <int D>
 class VerletList {
  public:
+  // What a checkpoint needs to continue bit for bit: the wrapped positions
+  // and the time of the last build (the list itself is rebuilt from them).
+  struct State {
+    std::array<std::vector<double>, D> x0;
+    double time0 = 0.0;
+    long builds = 0;
+  };
+
   explicit VerletList(double skin = 0.3) : skin_(skin) {}
 
   double skin() const { return skin_; }
   const NeighbourList& list() const { return list_; }
-  long builds() const { return builds_; }
+  long builds() const { return state_.builds; }
+  const State& state() const { return state_; }
 
-  // Wraps every particle into the primary box, then builds.
-  void build(Particles<D>& p, const LeesEdwardsBox<D>& box, double strain_now) {
+  // Wraps every particle into the primary box, then builds. box must be at
+  // time_now.
+  void build(Particles<D>& p, const LeesEdwardsBox<D>& box, double time_now) {
     const std::size_t n = p.size();
     for (std::size_t i = 0; i < n; ++i) {
       Vec<D> r = p.position(i);
@@ -191,39 +201,45 @@ class VerletList {
       p.set_position(i, r);
     }
     list_ = build_cell_list(p, box, skin_);
-    for (int d = 0; d < D; ++d) x0_[d] = p.x[d];
-    strain0_ = strain_now;
+    for (int d = 0; d < D; ++d) state_.x0[d] = p.x[d];
+    state_.time0 = time_now;
     sigma_max_ = *std::max_element(p.sigma.begin(), p.sigma.end());
-    ++builds_;
+    ++state_.builds;
   }
 
-  bool needs_rebuild(const Particles<D>& p, double strain_now) const {
+  // Rebuilds the list exactly as it was built at s.time0.
+  void restore(const State& s, const Particles<D>& p, LeesEdwardsBox<D> box) {
+    state_ = s;
+    Particles<D> at_build = p;
+    for (int d = 0; d < D; ++d) at_build.x[d] = s.x0[d];
+    box.set_time(s.time0);
+    list_ = build_cell_list(at_build, box, skin_);
+    sigma_max_ = *std::max_element(p.sigma.begin(), p.sigma.end());
+  }
+
+  bool needs_rebuild(const Particles<D>& p, double gdot, double time_now) const {
     if (list_.start.empty()) return true;
-    const double dgamma = std::abs(strain_now - strain0_);
+    const double dgamma = gdot * (time_now - state_.time0);
     const std::size_t n = p.size();
     double u2max = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
-      double ux = p.x[0][i] - x0_[0][i] - dgamma_signed(strain_now) * x0_[1][i];
+      const double ux = p.x[0][i] - state_.x0[0][i] - dgamma * state_.x0[1][i];
       double u2 = ux * ux;
       for (int d = 1; d < D; ++d) {
-        const double ud = p.x[d][i] - x0_[d][i];
+        const double ud = p.x[d][i] - state_.x0[d][i];
         u2 += ud * ud;
       }
       u2max = std::max(u2max, u2);
     }
     const double umax = std::sqrt(u2max);
-    return 2.0 * umax + dgamma * (sigma_max_ + 2.0 * umax) >= skin_;
+    return 2.0 * umax + std::abs(dgamma) * (sigma_max_ + 2.0 * umax) >= skin_;
   }
 
  private:
-  double dgamma_signed(double strain_now) const { return strain_now - strain0_; }
-
   double skin_;
   NeighbourList list_;
-  std::array<std::vector<double>, D> x0_;
-  double strain0_ = 0.0;
+  State state_;
   double sigma_max_ = 1.0;
-  long builds_ = 0;
 };
 
 }  // namespace jamscale

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <stdexcept>
 #include <type_traits>
@@ -97,97 +98,186 @@ double SeriesRow::*field_of(const std::string& name) {
 }
 
 template <int D, class Law>
-RunResult run_with(const RunParams& p, const Law& law, const Progress& progress) {
+class PointRunImpl final : public PointRun {
+ public:
   using clock = std::chrono::steady_clock;
-  const auto t_start = clock::now();
 
-  RunResult res;
-  const auto sigma = make_diameters(p.dispersion, p.n);
-  res.box_side = box_side(D, sigma, p.phi);
-  Vec<D> L;
-  L.fill(res.box_side);
-  LeesEdwardsBox<D> box(L, p.gdot);
-  res.number_density = p.n / box.volume();
-
-  Simulation<D, Law> sim(random_start<D>(p, box), box, law, p.dt, p.skin);
-  const double k_ref = reference_stiffness(law.elastic);
-  const double sigma_min = *std::min_element(sigma.begin(), sigma.end());
-  res.relax_iterations = sim.relax(20000, soft_start_overlap(law.elastic), 0.2 / k_ref, 0.02 * sigma_min);
-
-  const double strain_per_step = p.gdot * p.dt;
-  const long steps_cap = static_cast<long>(std::ceil(p.strain / strain_per_step));
-  // Target-error runs look at their error bar every check_steps.
-  const long check_steps = std::max<long>(
-      p.sample_every, static_cast<long>(std::ceil(std::min(1.0, p.strain / 20.0) / strain_per_step)));
-  const long progress_steps = std::max<long>(1, steps_cap / 200);
-
-  std::vector<double> wall_at;  // seconds since start, per sample
-  const auto t_dyn = clock::now();
-  const double relax_seconds = std::chrono::duration<double>(t_dyn - t_start).count();
-  std::size_t first = 0;
-  for (long s = 0; s < steps_cap; ++s) {
-    if (s % p.sample_every == 0) {
-      const double strain_now = sim.strain();
-      const Sample m = sim.step_measured();
-      res.series.push_back({strain_now, m.T, m.S, m.P, m.Z, m.S_kinetic, m.P_kinetic});
-      wall_at.push_back(std::chrono::duration<double>(clock::now() - t_start).count());
+  PointRunImpl(const RunParams& p, const Law& law, const PointCheckpoint* from)
+      : p_(p), sim_(initial(p, law)), t_start_(clock::now()) {
+    const auto& sigma = sim_.particles().sigma;
+    const double sigma_min = *std::min_element(sigma.begin(), sigma.end());
+    const double strain_per_step = p.gdot * p.dt;
+    steps_cap_ = static_cast<long>(std::ceil(p.strain / strain_per_step));
+    check_steps_ = std::max<long>(
+        p.sample_every, static_cast<long>(std::ceil(std::min(1.0, p.strain / 20.0) / strain_per_step)));
+    progress_steps_ = std::max<long>(1, steps_cap_ / 200);
+    if (from) {
+      restore(*from);
     } else {
-      sim.step();
+      relax_iterations_ = sim_.relax(20000, soft_start_overlap(law.elastic),
+                                     0.2 / reference_stiffness(law.elastic), 0.02 * sigma_min);
     }
-    if (progress && (s + 1) % progress_steps == 0) progress(sim.strain(), p.strain);
-    if (p.target_error > 0.0 && (s + 1) % check_steps == 0 && sim.strain() >= 2.0 * p.discard_strain) {
-      first = steady_start(res.series, p.discard_strain);
-      const auto c = column(res.series, first, field_of(p.target_observable));
-      const Estimate e = blocking_mean(c);
-      if (e.converged && c.size() >= 64 && std::abs(e.err) <= p.target_error * std::abs(e.value)) {
-        res.target_reached = true;
+  }
+
+  bool advance(long max_steps, const Progress& progress) override {
+    for (long k = 0; k < max_steps && !finished_; ++k) {
+      if (sim_.steps() >= steps_cap_) {
+        finished_ = true;
         break;
       }
+      if (sim_.steps() % p_.sample_every == 0) {
+        const double strain_now = sim_.strain();
+        const Sample m = sim_.step_measured();
+        series_.push_back({strain_now, m.T, m.S, m.P, m.Z, m.S_kinetic, m.P_kinetic});
+        series_wall_.push_back(wall());
+      } else {
+        sim_.step();
+      }
+      const long s = sim_.steps();
+      if (progress && s % progress_steps_ == 0) progress(sim_.strain(), p_.strain);
+      if (p_.target_error > 0.0 && s % check_steps_ == 0 && sim_.strain() >= 2.0 * p_.discard_strain &&
+          target_met()) {
+        target_reached_ = true;
+        finished_ = true;
+      }
     }
+    if (sim_.steps() >= steps_cap_) finished_ = true;
+    return finished_;
   }
-  const double wall_end = std::chrono::duration<double>(clock::now() - t_start).count();
 
-  first = steady_start(res.series, p.discard_strain);
-  if (first >= res.series.size()) first = res.series.empty() ? 0 : res.series.size() - 1;
-  res.strain = sim.strain();
-  res.steps = sim.steps();
-  res.discarded_strain = res.series.empty() ? 0.0 : res.series[first].strain;
-  res.samples_used = static_cast<long>(res.series.size() - first);
-  res.list_builds = sim.verlet().builds();
+  bool finished() const override { return finished_; }
+  double strain() const override { return sim_.strain(); }
+  long steps() const override { return sim_.steps(); }
+  long steps_planned() const override { return steps_cap_; }
 
-  const auto T = column(res.series, first, &SeriesRow::T);
-  const auto S = column(res.series, first, &SeriesRow::S);
-  res.T = blocking_mean(T);
-  res.S = blocking_mean(S);
-  res.P = blocking_mean(column(res.series, first, &SeriesRow::P));
-  res.Z = blocking_mean(column(res.series, first, &SeriesRow::Z));
-  res.S_kinetic = blocking_mean(column(res.series, first, &SeriesRow::S_kinetic));
-  res.P_kinetic = blocking_mean(column(res.series, first, &SeriesRow::P_kinetic));
-  {
+  PointCheckpoint checkpoint() const override {
+    PointCheckpoint c;
+    const auto st = sim_.state();
+    c.dim = D;
+    c.n = static_cast<long>(st.particles.size());
+    for (int d = 0; d < D; ++d) {
+      c.x.insert(c.x.end(), st.particles.x[d].begin(), st.particles.x[d].end());
+      c.v.insert(c.v.end(), st.particles.v[d].begin(), st.particles.v[d].end());
+      c.x0.insert(c.x0.end(), st.list.x0[d].begin(), st.list.x0[d].end());
+    }
+    c.time = st.time;
+    c.steps = st.steps;
+    c.time0 = st.list.time0;
+    c.builds = st.list.builds;
+    c.relax_iterations = relax_iterations_;
+    c.wall_seconds = wall();
+    c.series = series_;
+    c.series_wall = series_wall_;
+    c.target_reached = target_reached_;
+    c.finished = finished_;
+    return c;
+  }
+
+  RunResult result() const override {
+    RunResult res;
+    res.box_side = sim_.box().length(0);
+    res.number_density = static_cast<double>(p_.n) / sim_.box().volume();
+    res.relax_iterations = relax_iterations_;
+    res.target_reached = target_reached_;
+    res.series = series_;
+    std::size_t first = steady_start(series_, p_.discard_strain);
+    if (first >= series_.size()) first = series_.empty() ? 0 : series_.size() - 1;
+    res.strain = sim_.strain();
+    res.steps = sim_.steps();
+    res.discarded_strain = series_.empty() ? 0.0 : series_[first].strain;
+    res.samples_used = static_cast<long>(series_.size() - first);
+    res.list_builds = sim_.verlet().builds();
+
+    const auto T = column(series_, first, &SeriesRow::T);
+    const auto S = column(series_, first, &SeriesRow::S);
+    res.T = blocking_mean(T);
+    res.S = blocking_mean(S);
+    res.P = blocking_mean(column(series_, first, &SeriesRow::P));
+    res.Z = blocking_mean(column(series_, first, &SeriesRow::Z));
+    res.S_kinetic = blocking_mean(column(series_, first, &SeriesRow::S_kinetic));
+    res.P_kinetic = blocking_mean(column(series_, first, &SeriesRow::P_kinetic));
     auto Sc = S;
-    const auto Sk = column(res.series, first, &SeriesRow::S_kinetic);
+    const auto Sk = column(series_, first, &SeriesRow::S_kinetic);
     for (std::size_t i = 0; i < Sc.size(); ++i) Sc[i] -= Sk[i];
     res.S_contact = blocking_mean(Sc);
-    auto Pc = column(res.series, first, &SeriesRow::P);
-    const auto Pk = column(res.series, first, &SeriesRow::P_kinetic);
+    auto Pc = column(series_, first, &SeriesRow::P);
+    const auto Pk = column(series_, first, &SeriesRow::P_kinetic);
     for (std::size_t i = 0; i < Pc.size(); ++i) Pc[i] -= Pk[i];
     res.P_contact = blocking_mean(Pc);
-  }
-  res.omega = omega_estimate(p.gdot, res.number_density, S, T, res.S, res.T);
+    res.omega = omega_estimate(p_.gdot, res.number_density, S, T, res.S, res.T);
 
-  res.wall_seconds = wall_end;
-  const double wall_first = wall_at.empty() ? relax_seconds : wall_at[first];
-  res.production_wall_seconds = wall_end - wall_first;
-  const long steps_first = static_cast<long>(first) * p.sample_every;
-  const double prod_steps = static_cast<double>(res.steps - steps_first);
-  res.particle_steps_per_second =
-      res.production_wall_seconds > 0 ? prod_steps * p.n / res.production_wall_seconds : 0.0;
-  return res;
-}
+    res.wall_seconds = wall();
+    const double wall_first = series_wall_.empty() ? 0.0 : series_wall_[first];
+    res.production_wall_seconds = res.wall_seconds - wall_first;
+    const long steps_first = static_cast<long>(first) * p_.sample_every;
+    const double prod_steps = static_cast<double>(res.steps - steps_first);
+    res.particle_steps_per_second =
+        res.production_wall_seconds > 0 ? prod_steps * p_.n / res.production_wall_seconds : 0.0;
+    return res;
+  }
+
+ private:
+  static Simulation<D, Law> initial(const RunParams& p, const Law& law) {
+    const auto sigma = make_diameters(p.dispersion, p.n);
+    Vec<D> L;
+    L.fill(box_side(D, sigma, p.phi));
+    LeesEdwardsBox<D> box(L, p.gdot);
+    return Simulation<D, Law>(random_start<D>(p, box), box, law, p.dt, p.skin);
+  }
+
+  void restore(const PointCheckpoint& c) {
+    typename Simulation<D, Law>::State st;
+    st.particles = sim_.particles();
+    const std::size_t n = st.particles.size();
+    if (c.dim != D || static_cast<std::size_t>(c.n) != n || c.x.size() != D * n || c.v.size() != D * n ||
+        c.x0.size() != D * n)
+      throw std::invalid_argument("checkpoint does not match the state point");
+    for (int d = 0; d < D; ++d) {
+      st.particles.x[d].assign(c.x.begin() + d * n, c.x.begin() + (d + 1) * n);
+      st.particles.v[d].assign(c.v.begin() + d * n, c.v.begin() + (d + 1) * n);
+      st.list.x0[d].assign(c.x0.begin() + d * n, c.x0.begin() + (d + 1) * n);
+    }
+    st.time = c.time;
+    st.steps = c.steps;
+    st.list.time0 = c.time0;
+    st.list.builds = c.builds;
+    sim_.restore(st);
+    relax_iterations_ = c.relax_iterations;
+    wall_offset_ = c.wall_seconds;
+    series_ = c.series;
+    series_wall_ = c.series_wall;
+    target_reached_ = c.target_reached;
+    finished_ = c.finished;
+  }
+
+  bool target_met() const {
+    const std::size_t first = steady_start(series_, p_.discard_strain);
+    const auto c = column(series_, first, field_of(p_.target_observable));
+    const Estimate e = blocking_mean(c);
+    return e.converged && c.size() >= 64 && std::abs(e.err) <= p_.target_error * std::abs(e.value);
+  }
+
+  double wall() const {
+    return wall_offset_ + std::chrono::duration<double>(clock::now() - t_start_).count();
+  }
+
+  RunParams p_;
+  Simulation<D, Law> sim_;
+  clock::time_point t_start_;
+  double wall_offset_ = 0.0;
+  long steps_cap_ = 0, check_steps_ = 1, progress_steps_ = 1;
+  int relax_iterations_ = 0;
+  std::vector<SeriesRow> series_;
+  std::vector<double> series_wall_;
+  bool target_reached_ = false;
+  bool finished_ = false;
+};
 
 template <int D>
-RunResult run_dim(const RunParams& p, const Progress& progress) {
-  return with_contact_law(p.law, [&](auto law) { return run_with<D>(p, law, progress); });
+std::unique_ptr<PointRun> make_point_run(const RunParams& p, const PointCheckpoint* from) {
+  return with_contact_law(p.law, [&](auto law) -> std::unique_ptr<PointRun> {
+    return std::make_unique<PointRunImpl<D, decltype(law)>>(p, law, from);
+  });
 }
 
 template <int D, class Law>
@@ -221,13 +311,22 @@ Throughput throughput_with(const RunParams& p, const Law& law, double warm_strai
 
 }  // namespace
 
-RunResult run_state_point(const RunParams& params, const Progress& progress) {
-  switch (params.dim) {
-    case 2: return run_dim<2>(params, progress);
-    case 3: return run_dim<3>(params, progress);
-    case 4: return run_dim<4>(params, progress);
+std::unique_ptr<PointRun> PointRun::start(const RunParams& p) { return resume(p, nullptr); }
+
+std::unique_ptr<PointRun> PointRun::resume(const RunParams& p, const PointCheckpoint* from) {
+  switch (p.dim) {
+    case 2: return make_point_run<2>(p, from);
+    case 3: return make_point_run<3>(p, from);
+    case 4: return make_point_run<4>(p, from);
   }
   throw std::invalid_argument("dimension must be 2, 3 or 4");
+}
+
+RunResult run_state_point(const RunParams& params, const Progress& progress) {
+  auto run = PointRun::start(params);
+  while (!run->advance(1L << 40, progress)) {
+  }
+  return run->result();
 }
 
 Throughput measure_throughput(const RunParams& p, double warm_strain, long timed_steps) {

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,43 @@ std::string check_box(const RunParams& p);
 double dt_bound(const LawParams& law, bool* exact);
 
 RunResult run_state_point(const RunParams& params, const Progress& progress = {});
+
+// Everything needed to continue a run bit for bit (positions, velocities,
+// the neighbour list's reference state, time, the series so far). The random
+// generator is used only to place the grains at the start, so no generator
+// state is needed after it.
+struct PointCheckpoint {
+  int dim = 0;
+  long n = 0;
+  std::vector<double> x, v, x0;  // axis-major, D * N each
+  double time = 0, time0 = 0;
+  long steps = 0, builds = 0;
+  int relax_iterations = 0;
+  double wall_seconds = 0;  // spent before the checkpoint
+  std::vector<SeriesRow> series;
+  std::vector<double> series_wall;
+  bool target_reached = false;
+  bool finished = false;
+};
+
+// One state point that can be advanced in slices, checkpointed and resumed.
+class PointRun {
+ public:
+  virtual ~PointRun() = default;
+  // Random start at the requested phi and soft start.
+  static std::unique_ptr<PointRun> start(const RunParams& params);
+  // From a checkpoint (nullptr: a fresh start).
+  static std::unique_ptr<PointRun> resume(const RunParams& params, const PointCheckpoint* from);
+  // Advances at most max_steps; true once the run is finished (strain or
+  // target error reached). The result does not depend on how it is sliced.
+  virtual bool advance(long max_steps, const Progress& progress = {}) = 0;
+  virtual bool finished() const = 0;
+  virtual double strain() const = 0;
+  virtual long steps() const = 0;
+  virtual long steps_planned() const = 0;
+  virtual PointCheckpoint checkpoint() const = 0;
+  virtual RunResult result() const = 0;
+};
 
 // omega = gdot S / (n T), Eq. (omega), with the error of the ratio from the
 // blocked series of its linearisation omega (S_i / S - T_i / T + 1).

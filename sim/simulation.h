@@ -68,7 +68,7 @@ class Simulation {
     const std::size_t n = p_.size();
     int it = 0;
     for (; it < max_iterations; ++it) {
-      if (list_.needs_rebuild(p_, strain())) rebuild();
+      if (list_.needs_rebuild(p_, box_.gdot(), time_)) rebuild();
       ContactSums<D> sums;
       compute_forces<true>(p_, box_, list_.list(), elastic_only, &sums);
       if (sums.worst_overlap_ratio <= max_ratio) break;
@@ -89,11 +89,20 @@ class Simulation {
     return it;
   }
 
-  // Restores time and boundary offset (checkpoints, tests).
-  void set_time(double t, long steps) {
-    time_ = t;
-    steps_ = steps;
-    box_.set_offset(box_.gdot() * box_.length(1) * t);
+  // Everything a checkpoint holds; restore() continues bit for bit.
+  struct State {
+    Particles<D> particles;
+    double time = 0.0;
+    long steps = 0;
+    typename VerletList<D>::State list;
+  };
+  State state() const { return {p_, time_, steps_, list_.state()}; }
+  void restore(const State& s) {
+    p_ = s.particles;
+    time_ = s.time;
+    steps_ = s.steps;
+    box_.set_time(time_);
+    list_.restore(s.list, p_, box_);
   }
 
  private:
@@ -103,7 +112,7 @@ class Simulation {
       for (std::size_t i = 0; i < n; ++i)
         if (!std::isfinite(p_.x[d][i]) || !std::isfinite(p_.v[d][i]))
           fail("a position or velocity is not finite", i, i);
-    list_.build(p_, box_, strain());
+    list_.build(p_, box_, time_);
   }
 
   [[noreturn]] void fail(const std::string& what, std::size_t i, std::size_t j) const {
@@ -115,7 +124,7 @@ class Simulation {
 
   template <bool Measure>
   void advance(Sample* out) {
-    if (list_.needs_rebuild(p_, strain())) rebuild();
+    if (list_.needs_rebuild(p_, box_.gdot(), time_)) rebuild();
     if constexpr (Measure) csum_ = ContactSums<D>{};
     compute_forces<Measure>(p_, box_, list_.list(), law_, &csum_);
 
@@ -171,7 +180,7 @@ class Simulation {
     }
     time_ += dt_;
     ++steps_;
-    box_.set_offset(box_.gdot() * box_.length(1) * time_);
+    box_.set_time(time_);
   }
 
   Particles<D> p_;

@@ -88,3 +88,38 @@ TEST(SteadyState, UnjammedStressFollowsBagnoldScalingInGdot) {
 
 }  // namespace
 }  // namespace jamscale
+
+namespace jamscale {
+namespace {
+
+TEST(Checkpoint, ResumedRunIsIdenticalToTheBitToAnUninterruptedOne) {
+  for (int dim : {2, 3}) {
+    RunParams p = paper_point(9);
+    p.dim = dim;
+    p.phi = dim == 2 ? 0.84 : 0.64;
+    p.n = 256;
+    p.gdot = 1e-2;
+    p.strain = 4.0;
+    const RunResult whole = run_state_point(p);
+    auto first = PointRun::start(p);
+    first->advance(7777);  // not a multiple of the sampling interval
+    const PointCheckpoint c = first->checkpoint();
+    first.reset();
+    auto second = PointRun::resume(p, &c);
+    while (!second->advance(3001)) {
+    }
+    const RunResult resumed = second->result();
+    EXPECT_EQ(resumed.steps, whole.steps);
+    EXPECT_EQ(resumed.S.value, whole.S.value) << "D = " << dim;
+    EXPECT_EQ(resumed.P.value, whole.P.value);
+    EXPECT_EQ(resumed.T.value, whole.T.value);
+    EXPECT_EQ(resumed.Z.value, whole.Z.value);
+    EXPECT_EQ(resumed.S.err, whole.S.err);
+    EXPECT_EQ(resumed.list_builds, whole.list_builds);
+    ASSERT_EQ(resumed.series.size(), whole.series.size());
+    EXPECT_EQ(resumed.series.back().S, whole.series.back().S);
+  }
+}
+
+}  // namespace
+}  // namespace jamscale
