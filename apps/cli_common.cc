@@ -10,6 +10,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "params_check.h"
 #include "version.h"
 
 namespace jamscale::cli {
@@ -63,14 +64,11 @@ LawParams validate_law(const LawOptions& o) {
     p.damping = Damping::hertz;
   else
     reject("--damping", o.damping, "linear or hertz");
-  if (!(o.delta > 0.0) || !std::isfinite(o.delta)) reject("--delta", str(o.delta), "Delta > 0");
-  if (!(o.k > 0.0) || !std::isfinite(o.k)) reject("--k", str(o.k), "k > 0");
-  if (!(o.eta >= 0.0) || !std::isfinite(o.eta)) reject("--eta", str(o.eta), "eta >= 0");
-  if (!(o.epsilon > 0.0) || !std::isfinite(o.epsilon)) reject("--epsilon", str(o.epsilon), "epsilon > 0");
   p.delta = o.delta;
   p.k = o.k;
   p.eta = o.eta;
   p.epsilon = o.epsilon;
+  if (const auto e = check_law(p)) reject("--" + e->field, e->value, e->range);
   return p;
 }
 

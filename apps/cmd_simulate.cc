@@ -7,6 +7,7 @@
 #include "cli_common.h"
 #include "commands.h"
 #include "dispersion.h"
+#include "params_check.h"
 #include "run.h"
 
 namespace jamscale::cli {
@@ -33,61 +34,38 @@ struct SimulateOptions {
   bool quiet = false;
 };
 
+// Option names of RunParams fields on the command line.
+std::string option_of(const std::string& field) {
+  std::string o = "--" + field;
+  for (auto& c : o)
+    if (c == '_') c = '-';
+  return o;
+}
+
 RunParams validate(const SimulateOptions& o) {
   RunParams p;
-  if (o.dim < 2 || o.dim > 4) reject("--dim", std::to_string(o.dim), "2, 3 or 4");
-  p.dim = o.dim;
   const auto disp = parse_dispersion(o.dispersion);
   if (!disp) reject("--dispersion", o.dispersion, "poly, bi or mono");
   p.dispersion = *disp;
   p.law = validate_law(o.law);
-  if (!(o.phi > 0.0 && o.phi < 1.0)) reject("--phi", str(o.phi), "0 < phi < 1");
+  p.dim = o.dim;
   p.phi = o.phi;
-  if (!(o.gdot > 0.0) || !std::isfinite(o.gdot))
-    reject("--gdot", str(o.gdot), "gdot > 0 (the run length is a strain)");
   p.gdot = o.gdot;
-  const int species = static_cast<int>(species_diameters(p.dispersion).size());
-  if (o.n < 2 * species)
-    reject("--n", std::to_string(o.n), "N >= " + std::to_string(2 * species) + " for " + o.dispersion);
-  if (o.n % species != 0)
-    reject("--n", std::to_string(o.n),
-           "a multiple of " + std::to_string(species) + " (equal numbers of each of the " + o.dispersion +
-               " species)");
   p.n = o.n;
-  if (!(o.skin > 0.0 && o.skin <= 2.0)) reject("--skin", str(o.skin), "0 < skin <= 2 (units of sigma_0)");
   p.skin = o.skin;
-  if (const auto why = check_box(p); !why.empty()) throw InvalidValue(why);
-
-  if (o.dt_given && (!(o.dt > 0.0) || !std::isfinite(o.dt))) reject("--dt", str(o.dt), "dt > 0");
-  p.dt = o.dt_given ? o.dt : (p.law.law == ElasticLaw::lj ? 0.01 : 0.2);
-  bool exact = false;
-  const double bound = dt_bound(p.law, &exact);
-  if (p.dt >= bound && exact)
-    reject("--dt", str(p.dt), "dt < " + str(bound) + " (leap-frog stability bound of one colliding pair)");
-  // A grain with several contacts is stiffer than one pair: warn well below
-  // the single-pair bound, and whenever the bound is only an estimate.
-  if (p.dt >= 0.5 * bound)
-    std::fprintf(stderr,
-                 "jamscale: warning: --dt %g is above half the %s single-pair stability bound %.3g; a grain "
-                 "with several contacts may go unstable\n",
-                 p.dt, exact ? "exact" : "estimated (overlap 0.1)", bound);
-  if (!(o.discard_strain >= 0.0)) reject("--discard-strain", str(o.discard_strain), "discard strain >= 0");
+  p.dt = o.dt;
   p.discard_strain = o.discard_strain;
-  if (!(o.strain > o.discard_strain) || !std::isfinite(o.strain))
-    reject("--strain", str(o.strain), "strain > --discard-strain (" + str(o.discard_strain) + ")");
   p.strain = o.strain;
-  if (!(o.target_error >= 0.0 && o.target_error < 1.0))
-    reject("--target-error", str(o.target_error), "0 <= target error < 1 (0: off)");
   p.target_error = o.target_error;
-  if (o.target_observable != "S" && o.target_observable != "P" && o.target_observable != "T" &&
-      o.target_observable != "Z")
-    reject("--target-observable", o.target_observable, "S, P, T or Z");
   p.target_observable = o.target_observable;
-  if (o.sample_every < 1) reject("--sample-every", std::to_string(o.sample_every), ">= 1 step");
   p.sample_every = o.sample_every;
   p.seed = o.seed;
-  const double steps = p.strain / (p.gdot * p.dt);
-  if (steps > 1e13) reject("--strain", str(p.strain), "at most 1e13 steps (strain / (gdot dt))");
+  if (const auto e = check_run_params(p, o.dt_given)) {
+    // check_box explains itself in a full sentence naming --n.
+    if (e->range.rfind("--n ", 0) == 0) throw InvalidValue(e->range);
+    reject(option_of(e->field), e->value, e->range);
+  }
+  if (const auto w = dt_warning(p); !w.empty()) std::fprintf(stderr, "jamscale: warning: --%s\n", w.c_str());
   return p;
 }
 

@@ -1,6 +1,7 @@
 add_library(jamscale_sim
   collide.cc
   dispersion.cc
+  params_check.cc
   run.cc
   statistics.cc
 )

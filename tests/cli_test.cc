@@ -64,7 +64,7 @@ TEST(Cli, RejectsValuesOutOfRange) {
   expect_rejected("--dispersion tri", "--dispersion", "poly, bi or mono");
   expect_rejected("--law hooke", "--law", "power or lj");
   expect_rejected("--damping coulomb", "--damping", "linear or hertz");
-  expect_rejected("--strain 1 --discard-strain 2", "--strain", "--discard-strain");
+  expect_rejected("--strain 1 --discard-strain 2", "--strain", "discard_strain (2)");
   expect_rejected("--eta -1", "--eta", "eta >= 0");
 }
 

@@ -1,0 +1,78 @@
+#include "params_check.h"
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace jamscale {
+
+std::string format_number(double x) {
+  std::ostringstream os;
+  os << std::setprecision(10) << x;
+  return os.str();
+}
+
+std::optional<ParamError> check_law(const LawParams& law) {
+  auto bad = [](double x) { return !std::isfinite(x); };
+  if (!(law.delta > 0.0) || bad(law.delta)) return ParamError{"delta", format_number(law.delta), "Delta > 0"};
+  if (!(law.k > 0.0) || bad(law.k)) return ParamError{"k", format_number(law.k), "k > 0"};
+  if (!(law.eta >= 0.0) || bad(law.eta)) return ParamError{"eta", format_number(law.eta), "eta >= 0"};
+  if (!(law.epsilon > 0.0) || bad(law.epsilon))
+    return ParamError{"epsilon", format_number(law.epsilon), "epsilon > 0"};
+  return std::nullopt;
+}
+
+std::optional<ParamError> check_run_params(RunParams& p, bool dt_given) {
+  auto num = format_number;
+  auto bad = [](double x) { return !std::isfinite(x); };
+  if (p.dim < 2 || p.dim > 4) return ParamError{"dim", std::to_string(p.dim), "2, 3 or 4"};
+  if (auto e = check_law(p.law)) return e;
+  if (!(p.phi > 0.0 && p.phi < 1.0)) return ParamError{"phi", num(p.phi), "0 < phi < 1"};
+  if (!(p.gdot > 0.0) || bad(p.gdot)) return ParamError{"gdot", num(p.gdot), "gdot > 0 (the run length is a strain)"};
+  const int species = static_cast<int>(species_diameters(p.dispersion).size());
+  const std::string disp = to_string(p.dispersion);
+  if (p.n < 2 * species)
+    return ParamError{"n", std::to_string(p.n), "N >= " + std::to_string(2 * species) + " for " + disp};
+  if (p.n % species != 0)
+    return ParamError{"n", std::to_string(p.n),
+                      "a multiple of " + std::to_string(species) + " (equal numbers of each " + disp + " species)"};
+  if (p.n > 50'000'000) return ParamError{"n", std::to_string(p.n), "N <= 5e7"};
+  if (!(p.skin > 0.0 && p.skin <= 2.0)) return ParamError{"skin", num(p.skin), "0 < skin <= 2 (units of sigma_0)"};
+  if (const auto why = check_box(p); !why.empty()) return ParamError{"n", std::to_string(p.n), why};
+
+  if (dt_given) {
+    if (!(p.dt > 0.0) || bad(p.dt)) return ParamError{"dt", num(p.dt), "dt > 0"};
+  } else {
+    p.dt = p.law.law == ElasticLaw::lj ? 0.01 : 0.2;
+  }
+  bool exact = false;
+  const double bound = dt_bound(p.law, &exact);
+  if (exact && p.dt >= bound)
+    return ParamError{"dt", num(p.dt), "dt < " + num(bound) + " (leap-frog stability bound of one colliding pair)"};
+  if (!(p.discard_strain >= 0.0) || bad(p.discard_strain))
+    return ParamError{"discard_strain", num(p.discard_strain), "discard strain >= 0"};
+  if (!(p.strain > p.discard_strain) || bad(p.strain))
+    return ParamError{"strain", num(p.strain), "strain > discard_strain (" + num(p.discard_strain) + ")"};
+  if (!(p.target_error >= 0.0 && p.target_error < 1.0))
+    return ParamError{"target_error", num(p.target_error), "0 <= target error < 1 (0: off)"};
+  const auto& t = p.target_observable;
+  if (t != "S" && t != "P" && t != "T" && t != "Z")
+    return ParamError{"target_observable", t, "S, P, T or Z"};
+  if (p.sample_every < 1) return ParamError{"sample_every", std::to_string(p.sample_every), ">= 1 step"};
+  if (p.strain / (p.gdot * p.dt) > 1e13)
+    return ParamError{"strain", num(p.strain), "at most 1e13 steps (strain / (gdot dt))"};
+  return std::nullopt;
+}
+
+std::string dt_warning(const RunParams& p) {
+  bool exact = false;
+  const double bound = dt_bound(p.law, &exact);
+  if (p.dt < 0.5 * bound) return {};
+  std::ostringstream os;
+  os << "dt " << p.dt << " is above half the " << (exact ? "exact" : "estimated (overlap 0.1)")
+     << " single-pair stability bound " << std::setprecision(3) << bound
+     << "; a grain with several contacts may go unstable";
+  return os.str();
+}
+
+}  // namespace jamscale
