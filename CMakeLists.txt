@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(jamscale VERSION 0.1.0 LANGUAGES CXX)
+project(jamscale VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -20,6 +20,9 @@ add_compile_options(-Wall -Wextra)
 find_package(GSL REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(MPI COMPONENTS CXX)
 find_package(GTest REQUIRED)
 find_package(benchmark QUIET)
 

@@ -3,7 +3,8 @@ add_library(jamscale_sim
   dispersion.cc
   params_check.cc
   run.cc
+  scene.cc
   statistics.cc
 )
 target_include_directories(jamscale_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(jamscale_sim PUBLIC GSL::gsl)
+target_link_libraries(jamscale_sim PUBLIC GSL::gsl tomlplusplus::tomlplusplus)

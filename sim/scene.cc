@@ -1,0 +1,257 @@
+#include "scene.h"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "params_check.h"
+
+namespace jamscale {
+
+namespace {
+
+struct Reader {
+  const std::string& path;
+
+  [[noreturn]] void fail(const std::string& key, const std::string& value, const std::string& range) const {
+    throw SceneError("scene " + path + ": " + key + " = " + value + ": accepted " + range);
+  }
+
+  void only_keys(const toml::table& t, const std::string& where, const std::set<std::string>& allowed) const {
+    for (const auto& [k, v] : t) {
+      const std::string key(k.str());
+      if (!allowed.count(key)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        throw SceneError("scene " + path + ": unknown key '" + (where.empty() ? "" : where + ".") + key +
+                         "' (accepted: " + list + ")");
+      }
+    }
+  }
+
+  static std::string shown(const toml::node& n) {
+    std::ostringstream os;
+    n.visit([&](auto&& x) { os << x; });
+    return os.str();
+  }
+
+  double number(const toml::table& t, const std::string& where, const char* key, double def) const {
+    const toml::node* n = t.get(key);
+    if (!n) return def;
+    if (auto v = n->value<double>(); v && (n->is_floating_point() || n->is_integer())) return *v;
+    fail(where + "." + key, shown(*n), "range: a number");
+  }
+  long integer(const toml::table& t, const std::string& where, const char* key, long def) const {
+    const toml::node* n = t.get(key);
+    if (!n) return def;
+    if (n->is_integer()) return static_cast<long>(*n->value<std::int64_t>());
+    fail(where + "." + key, shown(*n), "range: an integer");
+  }
+  std::string string(const toml::table& t, const std::string& where, const char* key, const std::string& def) const {
+    const toml::node* n = t.get(key);
+    if (!n) return def;
+    if (n->is_string()) return *n->value<std::string>();
+    fail(where + "." + key, shown(*n), "range: a string");
+  }
+  const toml::table* table(const toml::table& root, const char* key) const {
+    const toml::node* n = root.get(key);
+    if (!n) return nullptr;
+    if (!n->is_table()) fail(key, shown(*n), "range: a table [" + std::string(key) + "]");
+    return n->as_table();
+  }
+
+  // A list of numbers, or a range table.
+  std::vector<double> values(const toml::table& grid, const char* list_key, const char* range_key, bool log) const {
+    const toml::node* l = grid.get(list_key);
+    const toml::node* r = grid.get(range_key);
+    const std::string where = std::string("grid.");
+    if (l && r) fail(where + list_key, shown(*l), "range: give either " + std::string(list_key) + " or " + range_key);
+    std::vector<double> out;
+    if (l) {
+      if (!l->is_array()) fail(where + list_key, shown(*l), "range: a list of numbers");
+      for (const auto& e : *l->as_array()) {
+        auto v = e.value<double>();
+        if (!v || !(e.is_floating_point() || e.is_integer())) fail(where + list_key, shown(e), "range: numbers");
+        out.push_back(*v);
+      }
+    } else if (r) {
+      if (!r->is_table()) fail(where + range_key, shown(*r), "range: a table {from, to, ...}");
+      const auto& t = *r->as_table();
+      const std::string w = where + range_key;
+      if (log) {
+        only_keys(t, w, {"from", "to", "per_decade"});
+        const double from = number(t, w, "from", NAN), to = number(t, w, "to", NAN);
+        const long per = integer(t, w, "per_decade", 1);
+        if (!(from > 0.0)) fail(w + ".from", format_number(from), "range: from > 0");
+        if (!(to >= from)) fail(w + ".to", format_number(to), "range: to >= from");
+        if (per < 1 || per > 100) fail(w + ".per_decade", std::to_string(per), "range: 1 to 100");
+        const long count = std::lround(std::log10(to / from) * per);
+        for (long k = 0; k <= count; ++k) out.push_back(from * std::pow(10.0, double(k) / per));
+        out.back() = std::min(out.back(), to);
+      } else {
+        only_keys(t, w, {"from", "to", "count"});
+        const double from = number(t, w, "from", NAN), to = number(t, w, "to", NAN);
+        const long count = integer(t, w, "count", 2);
+        if (!std::isfinite(from)) fail(w + ".from", format_number(from), "range: a number");
+        if (!(to >= from)) fail(w + ".to", format_number(to), "range: to >= from");
+        if (count < 1 || count > 10000) fail(w + ".count", std::to_string(count), "range: 1 to 10000");
+        for (long k = 0; k < count; ++k) out.push_back(count == 1 ? from : from + (to - from) * k / (count - 1));
+      }
+    } else {
+      fail(where + list_key, "(missing)", "range: a list " + std::string(list_key) + " = [...] or " + range_key);
+    }
+    if (out.empty()) fail(where + list_key, "[]", "range: at least one value");
+    if (out.size() > 10000) fail(where + list_key, std::to_string(out.size()) + " values", "range: at most 10000");
+    return out;
+  }
+};
+
+// Scene key of a RunParams field.
+std::string key_of(const std::string& field) {
+  static const std::map<std::string, std::string> keys{
+      {"dim", "system.dim"},        {"n", "system.n"},
+      {"delta", "contact.delta"},   {"k", "contact.k"},
+      {"eta", "contact.eta"},       {"epsilon", "contact.epsilon"},
+      {"phi", "grid.phi"},          {"gdot", "grid.gdot"}};
+  const auto it = keys.find(field);
+  return it != keys.end() ? it->second : "run." + field;
+}
+
+}  // namespace
+
+RunParams Scene::point(std::size_t k) const {
+  RunParams p = base;
+  p.phi = phi[k / gdot.size()];
+  p.gdot = gdot[k % gdot.size()];
+  p.seed = base.seed + k;
+  return p;
+}
+
+std::string scene_hash(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  std::ostringstream os;
+  os << std::hex << std::setw(16) << std::setfill('0') << h;
+  return os.str();
+}
+
+Scene parse_scene_text(const std::string& text, const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << "scene " << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": "
+       << e.description();
+    throw SceneError(os.str());
+  }
+  const Reader rd{path};
+  rd.only_keys(root, "", {"scene", "system", "contact", "run", "grid"});
+  Scene s;
+  s.path = path;
+  s.text = text;
+  const toml::table empty;
+  const toml::table& meta = rd.table(root, "scene") ? *rd.table(root, "scene") : empty;
+  const toml::table& sys = rd.table(root, "system") ? *rd.table(root, "system") : empty;
+  const toml::table& con = rd.table(root, "contact") ? *rd.table(root, "contact") : empty;
+  const toml::table& run = rd.table(root, "run") ? *rd.table(root, "run") : empty;
+  const toml::table* grid = rd.table(root, "grid");
+  if (!grid) throw SceneError("scene " + path + ": missing table [grid] (phi and gdot lists)");
+
+  rd.only_keys(meta, "scene", {"name", "description"});
+  rd.only_keys(sys, "system", {"dim", "dispersion", "n"});
+  rd.only_keys(con, "contact", {"law", "delta", "damping", "k", "eta", "epsilon"});
+  rd.only_keys(run, "run", {"dt", "strain", "discard_strain", "target_error", "target_observable", "seed",
+                            "sample_every", "skin", "checkpoint_seconds"});
+  rd.only_keys(*grid, "grid", {"phi", "phi_range", "gdot", "gdot_log", "observables"});
+
+  s.name = rd.string(meta, "scene", "name", path);
+  s.description = rd.string(meta, "scene", "description", "");
+  RunParams& p = s.base;
+  p.dim = static_cast<int>(rd.integer(sys, "system", "dim", 2));
+  const std::string disp = rd.string(sys, "system", "dispersion", "poly");
+  const auto d = parse_dispersion(disp);
+  if (!d) rd.fail("system.dispersion", "\"" + disp + "\"", "range: poly, bi or mono");
+  p.dispersion = *d;
+  p.n = static_cast<int>(rd.integer(sys, "system", "n", 500));
+
+  const std::string law = rd.string(con, "contact", "law", "power");
+  if (law == "power")
+    p.law.law = ElasticLaw::power;
+  else if (law == "lj")
+    p.law.law = ElasticLaw::lj;
+  else
+    rd.fail("contact.law", "\"" + law + "\"", "range: power or lj");
+  const std::string damping = rd.string(con, "contact", "damping", "linear");
+  if (damping == "linear")
+    p.law.damping = Damping::linear;
+  else if (damping == "hertz")
+    p.law.damping = Damping::hertz;
+  else
+    rd.fail("contact.damping", "\"" + damping + "\"", "range: linear or hertz");
+  p.law.delta = rd.number(con, "contact", "delta", 1.0);
+  p.law.k = rd.number(con, "contact", "k", 1.0);
+  p.law.eta = rd.number(con, "contact", "eta", 1.0);
+  p.law.epsilon = rd.number(con, "contact", "epsilon", 1.0);
+
+  s.dt_given = run.contains("dt");
+  p.dt = rd.number(run, "run", "dt", 0.0);
+  p.strain = rd.number(run, "run", "strain", 10.0);
+  p.discard_strain = rd.number(run, "run", "discard_strain", 1.0);
+  p.target_error = rd.number(run, "run", "target_error", 0.0);
+  p.target_observable = rd.string(run, "run", "target_observable", "S");
+  const long seed = rd.integer(run, "run", "seed", 1);
+  if (seed < 0) rd.fail("run.seed", std::to_string(seed), "range: seed >= 0");
+  p.seed = static_cast<std::uint64_t>(seed);
+  p.sample_every = static_cast<int>(rd.integer(run, "run", "sample_every", 10));
+  p.skin = rd.number(run, "run", "skin", 0.3);
+  s.checkpoint_seconds = rd.number(run, "run", "checkpoint_seconds", 300.0);
+  if (!(s.checkpoint_seconds > 0.0))
+    rd.fail("run.checkpoint_seconds", format_number(s.checkpoint_seconds), "range: > 0");
+
+  s.phi = rd.values(*grid, "phi", "phi_range", false);
+  s.gdot = rd.values(*grid, "gdot", "gdot_log", true);
+  if (const toml::node* obs = grid->get("observables")) {
+    if (!obs->is_array()) rd.fail("grid.observables", Reader::shown(*obs), "range: a list of T, S, P, omega, Z");
+    s.observables.clear();
+    for (const auto& e : *obs->as_array()) {
+      const auto v = e.value<std::string>();
+      if (!v || (*v != "T" && *v != "S" && *v != "P" && *v != "omega" && *v != "Z"))
+        rd.fail("grid.observables", Reader::shown(e), "range: T, S, P, omega, Z");
+      s.observables.push_back(*v);
+    }
+    if (s.observables.empty()) rd.fail("grid.observables", "[]", "range: at least one observable");
+  }
+
+  // Every point's parameters, checked once here.
+  for (std::size_t k = 0; k < s.points(); ++k) {
+    RunParams q = s.point(k);
+    if (const auto e = check_run_params(q, s.dt_given)) {
+      std::string key = key_of(e->field);
+      if (e->field == "phi") key += "[" + std::to_string(k / s.gdot.size()) + "]";
+      if (e->field == "gdot") key += "[" + std::to_string(k % s.gdot.size()) + "]";
+      throw SceneError("scene " + path + ": " + key + " = " + e->value + ": accepted range " + e->range);
+    }
+    if (k == 0) s.base.dt = q.dt;  // the law's default, filled in
+  }
+  return s;
+}
+
+Scene load_scene(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw SceneError("scene " + path + ": cannot read the file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_scene_text(ss.str(), path);
+}
+
+}  // namespace jamscale
