@@ -23,6 +23,7 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(MPI COMPONENTS CXX)
+option(JAMSCALE_MPI "Build the MPI farm for generate (on where MPI is found)" ON)
 find_package(GTest REQUIRED)
 find_package(benchmark QUIET)
 

@@ -8,5 +8,9 @@ namespace jamscale::cli {
 void add_simulate(CLI::App& root);
 void add_collide(CLI::App& root);
 void add_bench(CLI::App& root);
+void add_generate(CLI::App& root);  // generate and merge
+
+class MpiFarm;
+void set_farm(MpiFarm* farm);
 
 }  // namespace jamscale::cli

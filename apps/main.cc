@@ -2,18 +2,23 @@
 // critical scaling to the results.
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <string>
 
 #include "cli_common.h"
 #include "commands.h"
+#include "mpi_farm.h"
 #include "simulation.h"
 #include "version.h"
 
 int main(int argc, char** argv) {
   using namespace jamscale;
   cli::set_command_line(argc, argv);
+  cli::MpiFarm farm(&argc, &argv);  // MPI_Init only when started by mpirun
+  cli::set_farm(&farm);
+  std::signal(SIGXFSZ, SIG_IGN);    // a file-size limit makes writes fail, not the process die
   CLI::App app{
       "jamscale " JAMSCALE_VERSION
       ": sheared frictionless soft spheres near the jamming transition (Otsuki & Hayakawa, PRE 2009).\n"
@@ -24,6 +29,7 @@ int main(int argc, char** argv) {
   cli::add_simulate(app);
   cli::add_collide(app);
   cli::add_bench(app);
+  cli::add_generate(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,3 +1,6 @@
+# The table module: schema and CSV/HDF5 I/O shared by generate (apps) and fit.
+add_library(jamscale_table table.cc)
+target_include_directories(jamscale_table PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(jamscale_table PUBLIC hdf5::hdf5_cpp hdf5::hdf5)
+
 # The collapse-fitting library (issue: collapse fitting with Ceres) lands here.
-add_library(jamscale_fit INTERFACE)
-target_include_directories(jamscale_fit INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})

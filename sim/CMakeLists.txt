@@ -2,9 +2,11 @@ add_library(jamscale_sim
   collide.cc
   dispersion.cc
   params_check.cc
+  grid.cc
+  point_file.cc
   run.cc
   scene.cc
   statistics.cc
 )
 target_include_directories(jamscale_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(jamscale_sim PUBLIC GSL::gsl tomlplusplus::tomlplusplus)
+target_link_libraries(jamscale_sim PUBLIC GSL::gsl tomlplusplus::tomlplusplus hdf5::hdf5_cpp hdf5::hdf5)

@@ -91,9 +91,10 @@ struct Reader {
         if (!(from > 0.0)) fail(w + ".from", format_number(from), "range: from > 0");
         if (!(to >= from)) fail(w + ".to", format_number(to), "range: to >= from");
         if (per < 1 || per > 100) fail(w + ".per_decade", std::to_string(per), "range: 1 to 100");
-        const long count = std::lround(std::log10(to / from) * per);
-        for (long k = 0; k <= count; ++k) out.push_back(from * std::pow(10.0, double(k) / per));
-        out.back() = std::min(out.back(), to);
+        // Both ends exactly, about per_decade values per decade between.
+        const long steps = std::max(0L, std::lround(std::log10(to / from) * per));
+        for (long k = 0; k <= steps; ++k)
+          out.push_back(k == steps ? to : from * std::pow(to / from, double(k) / double(std::max(1L, steps))));
       } else {
         only_keys(t, w, {"from", "to", "count"});
         const double from = number(t, w, "from", NAN), to = number(t, w, "to", NAN);

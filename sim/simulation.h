@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "blow_up.h"
 #include "box.h"
 #include "contact.h"
 #include "neighbour_list.h"
@@ -23,11 +24,6 @@
 #include "particles.h"
 
 namespace jamscale {
-
-// A run that went wrong: a NaN or an overlap beyond the smaller diameter.
-struct BlowUp : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 template <int D, class Law>
 class Simulation {

@@ -1,0 +1,227 @@
+#include "table.h"
+
+#include <H5Cpp.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <charconv>
+#include <string_view>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+
+namespace jamscale {
+
+namespace {
+
+// HDF5's C++ layer is not thread-safe: one lock for all of this file's calls.
+std::mutex& h5_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+std::string temp_name(const std::string& path) {
+  return path + ".tmp." + std::to_string(getpid());
+}
+
+void commit(const std::string& tmp, const std::string& path) {
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw TableError(path + ": cannot move the finished file into place");
+  }
+}
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : line) {
+    if (c == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else if (c != '\r') {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  for (auto& s : out) {
+    const auto b = s.find_first_not_of(" \t");
+    const auto e = s.find_last_not_of(" \t");
+    s = b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+  }
+  return out;
+}
+
+}  // namespace
+
+bool Table::has(const std::string& name) const {
+  return std::find(columns.begin(), columns.end(), name) != columns.end();
+}
+
+const std::vector<double>& Table::column(const std::string& name) const {
+  const auto it = std::find(columns.begin(), columns.end(), name);
+  if (it == columns.end()) throw TableError("the table has no column '" + name + "'");
+  return data[it - columns.begin()];
+}
+
+void Table::add_column(const std::string& name, std::vector<double> values) {
+  columns.push_back(name);
+  data.push_back(std::move(values));
+}
+
+void write_table_csv(const std::string& path, const Table& t) {
+  const std::string tmp = temp_name(path);
+  {
+    std::ofstream out(tmp);
+    if (!out) throw TableError(path + ": cannot write (" + std::strerror(errno) + ")");
+    for (const auto& [k, v] : t.metadata) {
+      std::string one = v;
+      std::replace(one.begin(), one.end(), '\n', ' ');
+      out << "# " << k << ": " << one << '\n';
+    }
+    for (std::size_t c = 0; c < t.columns.size(); ++c) out << (c ? "," : "") << t.columns[c];
+    out << '\n';
+    char buf[64];
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+      for (std::size_t c = 0; c < t.columns.size(); ++c) {
+        // Shortest form that reads back to the same double.
+        const auto res = std::to_chars(buf, buf + sizeof buf, t.data[c][r]);
+        out << (c ? "," : "") << std::string_view(buf, res.ptr - buf);
+      }
+      out << '\n';
+    }
+    out.flush();
+    if (!out) {
+      out.close();
+      std::filesystem::remove(tmp);
+      throw TableError(path + ": write failed (disk full?)");
+    }
+  }
+  commit(tmp, path);
+}
+
+void write_table_h5(const std::string& path, const Table& t) {
+  const std::string tmp = temp_name(path);
+  {
+    std::lock_guard<std::mutex> lock(h5_mutex());
+    try {
+      H5::Exception::dontPrint();
+      H5::H5File file(tmp, H5F_ACC_TRUNC);
+      H5::Group g = file.createGroup("/table");
+      const H5::StrType str(H5::PredType::C_S1, H5T_VARIABLE);
+      const H5::DataSpace scalar(H5S_SCALAR);
+      for (const auto& [k, v] : t.metadata) g.createAttribute(k, str, scalar).write(str, v);
+      std::string cols;
+      for (const auto& c : t.columns) cols += (cols.empty() ? "" : ",") + c;
+      g.createAttribute("columns", str, scalar).write(str, cols);
+      const hsize_t n = t.rows();
+      const H5::DataSpace space(1, &n);
+      for (std::size_t c = 0; c < t.columns.size(); ++c)
+        g.createDataSet(t.columns[c], H5::PredType::NATIVE_DOUBLE, space)
+            .write(t.data[c].data(), H5::PredType::NATIVE_DOUBLE);
+    } catch (const H5::Exception& e) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw TableError(path + ": HDF5 write failed (" + e.getDetailMsg() + ")");
+    }
+  }
+  commit(tmp, path);
+}
+
+Table read_table_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw TableError(path + ": cannot read the file");
+  Table t;
+  std::string line;
+  long lineno = 0;
+  bool header = false;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty() || line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    if (line[0] == '#') {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) {
+        std::string k = line.substr(1, colon - 1), v = line.substr(colon + 1);
+        k.erase(0, k.find_first_not_of(' '));
+        v.erase(0, v.find_first_not_of(' '));
+        if (!k.empty()) t.metadata.emplace_back(k, v);
+      }
+      continue;
+    }
+    const auto fields = split_csv(line);
+    if (!header) {
+      for (const auto& f : fields) {
+        if (f.empty()) throw TableError(path + ": line " + std::to_string(lineno) + ": empty column name");
+        if (t.has(f)) throw TableError(path + ": line " + std::to_string(lineno) + ": column '" + f + "' twice");
+        t.add_column(f, {});
+      }
+      header = true;
+      continue;
+    }
+    if (fields.size() != t.columns.size())
+      throw TableError(path + ": line " + std::to_string(lineno) + ": " + std::to_string(fields.size()) +
+                       " fields, the header has " + std::to_string(t.columns.size()));
+    for (std::size_t c = 0; c < fields.size(); ++c) {
+      char* end = nullptr;
+      const double v = std::strtod(fields[c].c_str(), &end);
+      if (fields[c].empty() || end != fields[c].c_str() + fields[c].size())
+        throw TableError(path + ": line " + std::to_string(lineno) + ": column '" + t.columns[c] +
+                         "': not a number: '" + fields[c] + "'");
+      t.data[c].push_back(v);
+    }
+  }
+  if (!header) throw TableError(path + ": empty table (no header row)");
+  return t;
+}
+
+Table read_table_h5(const std::string& path) {
+  std::lock_guard<std::mutex> lock(h5_mutex());
+  Table t;
+  try {
+    H5::Exception::dontPrint();
+    H5::H5File file(path, H5F_ACC_RDONLY);
+    H5::Group g = file.openGroup("/table");
+    const H5::StrType str(H5::PredType::C_S1, H5T_VARIABLE);
+    std::string cols;
+    g.openAttribute("columns").read(str, cols);
+    for (int a = 0; a < g.getNumAttrs(); ++a) {
+      H5::Attribute at = g.openAttribute(static_cast<unsigned>(a));
+      const std::string name = at.getName();
+      if (name == "columns") continue;
+      std::string v;
+      at.read(str, v);
+      t.metadata.emplace_back(name, v);
+    }
+    std::stringstream ss(cols);
+    std::string c;
+    while (std::getline(ss, c, ',')) {
+      H5::DataSet ds = g.openDataSet(c);
+      hsize_t n = 0;
+      ds.getSpace().getSimpleExtentDims(&n);
+      std::vector<double> v(n);
+      if (n) ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
+      t.add_column(c, std::move(v));
+    }
+  } catch (const H5::Exception& e) {
+    throw TableError(path + ": not a readable jamscale HDF5 table (" + e.getDetailMsg() + ")");
+  }
+  return t;
+}
+
+Table read_table(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw TableError(path + ": cannot read the file");
+  char sig[8] = {0};
+  in.read(sig, 8);
+  static const char h5sig[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
+  if (in.gcount() == 8 && std::memcmp(sig, h5sig, 8) == 0) return read_table_h5(path);
+  return read_table_csv(path);
+}
+
+}  // namespace jamscale

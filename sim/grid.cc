@@ -1,0 +1,278 @@
+#include "grid.h"
+
+#include "blow_up.h"
+#include "params_check.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+namespace jamscale {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+int lock_file(const std::string& path, bool shared, const std::string& what) {
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT, 0644);
+  if (fd < 0) throw GridError(path + ": cannot create the lock file (" + std::strerror(errno) + ")");
+  if (::flock(fd, (shared ? LOCK_SH : LOCK_EX) | LOCK_NB) != 0) {
+    char buf[64] = {0};
+    const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
+    ::close(fd);
+    std::string holder = n > 0 ? std::string(buf, n) : "unknown";
+    holder.erase(holder.find_last_not_of(" \n") + 1);
+    throw GridError(what + " is in use by another jamscale generate (pid " + holder +
+                    "); wait for it or use another --out");
+  }
+  if (!shared) {
+    const std::string pid = std::to_string(getpid()) + "\n";
+    if (::ftruncate(fd, 0) == 0) {
+      const ssize_t w = ::pwrite(fd, pid.data(), pid.size(), 0);
+      (void)w;
+    }
+  }
+  return fd;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+DirLock::DirLock(const std::string& dir, bool shared, const std::string& shard_tag) {
+  fd_ = lock_file(dir + "/.lock", shared, dir);
+  if (!shard_tag.empty()) {
+    try {
+      shard_fd_ = lock_file(dir + "/.lock." + shard_tag, false, dir + " shard " + shard_tag);
+    } catch (...) {
+      ::close(fd_);
+      throw;
+    }
+  }
+}
+
+DirLock::~DirLock() {
+  if (shard_fd_ >= 0) ::close(shard_fd_);
+  if (fd_ >= 0) ::close(fd_);
+}
+
+bool prepare_directory(const std::string& dir, const Scene& scene) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw GridError("--out " + dir + ": exists and is not a directory");
+  fs::create_directories(fs::path(dir) / "points", ec);
+  if (!ec) fs::create_directories(fs::path(dir) / "checkpoints", ec);
+  if (ec) throw GridError("--out " + dir + ": cannot create the directory (" + ec.message() + ")");
+  const std::string stored = dir + "/scene.toml";
+  if (fs::exists(stored)) {
+    if (read_file(stored) != scene.text)
+      throw GridError("--out " + dir + " holds another scene (" + stored +
+                      " differs from " + scene.path + "); use a new --out");
+    return true;
+  }
+  const std::string tmp = stored + ".tmp." + std::to_string(getpid());
+  {
+    std::ofstream out(tmp);
+    out << scene.text;
+    out.flush();
+    if (!out) {
+      fs::remove(tmp, ec);
+      throw GridError("--out " + dir + ": cannot write scene.toml (disk full or not writable?)");
+    }
+  }
+  fs::rename(tmp, stored, ec);
+  if (ec) throw GridError("--out " + dir + ": cannot write scene.toml (" + ec.message() + ")");
+  return false;
+}
+
+std::string point_path(const std::string& dir, std::size_t k) {
+  char name[64];
+  std::snprintf(name, sizeof name, "/points/point_%04zu.h5", k);
+  return dir + name;
+}
+
+std::string checkpoint_path(const std::string& dir, std::size_t k) {
+  char name[64];
+  std::snprintf(name, sizeof name, "/checkpoints/point_%04zu.h5", k);
+  return dir + name;
+}
+
+double planned_steps(const Scene& scene, std::size_t k) {
+  const RunParams p = scene.point(k);
+  return std::ceil(p.strain / (p.gdot * p.dt));
+}
+
+std::vector<std::size_t> shard_points(const Scene& scene, std::size_t index, std::size_t count) {
+  std::vector<std::size_t> ks;
+  for (std::size_t k = index; k < scene.points(); k += count) ks.push_back(k);
+  std::stable_sort(ks.begin(), ks.end(),
+                   [&](std::size_t a, std::size_t b) { return planned_steps(scene, a) > planned_steps(scene, b); });
+  return ks;
+}
+
+GridReport run_grid(const Scene& scene, const GridOptions& opt) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  const std::string hash = scene_hash(scene.text);
+  const double checkpoint_seconds = opt.checkpoint_seconds > 0 ? opt.checkpoint_seconds : scene.checkpoint_seconds;
+  const std::vector<std::size_t> mine = shard_points(scene, opt.shard_index, opt.shard_count);
+
+  GridReport report;
+  report.total = mine.size();
+  GridProgress progress;
+  progress.total = mine.size();
+  std::mutex mu;  // guards report, progress and the first error
+  std::exception_ptr first_error;
+  std::atomic<bool> stop{false};
+
+  std::map<std::size_t, std::pair<double, double>> running;  // point -> (strain, planned)
+  auto publish = [&](const std::string& line) {
+    std::ostringstream os;
+    for (const auto& [k, st] : running) os << (os.tellp() ? ", " : "") << "point " << k << " at strain " << std::setprecision(3) << st.first << "/" << st.second;
+    progress.running = os.str();
+    if (!line.empty()) progress.log.push_back(line);
+    if (opt.on_progress) opt.on_progress(progress);
+    progress.log.clear();
+  };
+
+  std::atomic<std::size_t> cursor{0};
+  auto next = [&]() -> std::optional<std::size_t> {
+    if (opt.next_point) return opt.next_point();
+    const std::size_t i = cursor.fetch_add(1);
+    if (i >= mine.size()) return std::nullopt;
+    return mine[i];
+  };
+
+  auto work = [&]() {
+    double busy = 0;
+    while (!stop) {
+      const auto k = next();
+      if (!k) break;
+      const auto tb = clock::now();
+      const RunParams p = scene.point(*k);
+      const std::string ppath = point_path(opt.dir, *k);
+      const std::string cpath = checkpoint_path(opt.dir, *k);
+      try {
+        if (fs::exists(ppath)) {
+          try {
+            read_point_file(ppath);
+            std::lock_guard<std::mutex> lock(mu);
+            ++report.skipped;
+            ++progress.done;
+            publish("");
+            continue;
+          } catch (const PointFileError& e) {
+            std::lock_guard<std::mutex> lock(mu);
+            ++report.corrupt;
+            publish(std::string(e.what()) + "; recomputing point " + std::to_string(*k));
+            fs::remove(ppath);
+          }
+        }
+        std::unique_ptr<PointRun> run;
+        if (fs::exists(cpath)) {
+          try {
+            const PointCheckpoint c = read_checkpoint(cpath, hash);
+            run = PointRun::resume(p, &c);
+            std::lock_guard<std::mutex> lock(mu);
+            ++report.resumed;
+            std::ostringstream os;
+            os << "point " << *k << ": resuming from its checkpoint at strain " << run->strain();
+            publish(os.str());
+          } catch (const std::exception& e) {
+            std::lock_guard<std::mutex> lock(mu);
+            publish(std::string(e.what()) + "; restarting point " + std::to_string(*k) + " from scratch");
+            std::error_code ec;
+            fs::remove(cpath, ec);
+            run.reset();
+          }
+        }
+        if (!run) run = PointRun::start(p);
+        const double planned = static_cast<double>(run->steps_planned());
+        {
+          std::lock_guard<std::mutex> lock(mu);
+          progress.steps_total += planned;
+          progress.steps_done += static_cast<double>(run->steps());
+        }
+        // Slices of about 1e6 particle-steps keep checkpoint and progress
+        // checks off the hot path.
+        const long slice = std::max<long>(p.sample_every, 1'000'000 / p.n);
+        auto last_ckpt = clock::now();
+        long reported = run->steps();
+        while (!run->advance(slice)) {
+          if (stop) return;
+          {
+            std::lock_guard<std::mutex> lock(mu);
+            progress.steps_done += static_cast<double>(run->steps() - reported);
+            reported = run->steps();
+            running[*k] = {run->strain(), p.strain};
+            publish("");
+          }
+          if (std::chrono::duration<double>(clock::now() - last_ckpt).count() >= checkpoint_seconds) {
+            write_checkpoint(cpath, run->checkpoint(), hash);
+            last_ckpt = clock::now();
+          }
+        }
+        const RunResult r = run->result();
+        Provenance prov = opt.provenance;
+        prov["seed"] = std::to_string(p.seed);
+        prov["scene"] = scene.name;
+        prov["scene_hash"] = hash;
+        write_point_file(ppath, p, r, prov);
+        std::error_code ec;
+        fs::remove(cpath, ec);
+        std::lock_guard<std::mutex> lock(mu);
+        running.erase(*k);
+        ++report.computed;
+        ++progress.done;
+        progress.steps_done += planned - static_cast<double>(reported);
+        std::ostringstream os;
+        os << "point " << *k << " done: phi " << p.phi << " gdot " << p.gdot << "  S " << r.S.value << " +- "
+           << r.S.err << "  (" << std::lround(r.wall_seconds) << " s)";
+        publish(os.str());
+      } catch (const BlowUp& e) {
+        std::lock_guard<std::mutex> lock(mu);
+        report.failures.push_back("point " + std::to_string(*k) + " (phi " + format_number(p.phi) + ", gdot " +
+                                  format_number(p.gdot) + "): " + e.what());
+        ++progress.done;
+        publish(report.failures.back());
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!first_error) first_error = std::current_exception();
+        stop = true;
+      }
+      busy += std::chrono::duration<double>(clock::now() - tb).count();
+    }
+    std::lock_guard<std::mutex> lock(mu);
+    report.busy_seconds += busy;
+  };
+
+  const int jobs = std::max(1, opt.jobs);
+  std::vector<std::thread> pool;
+  for (int j = 1; j < jobs; ++j) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  report.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();
+  if (first_error) std::rethrow_exception(first_error);
+  return report;
+}
+
+}  // namespace jamscale

@@ -1,0 +1,353 @@
+#include "point_file.h"
+
+#include <H5Cpp.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+#include <sstream>
+#include <vector>
+
+namespace jamscale {
+
+namespace {
+
+std::mutex& h5_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+// FNV-1a over the bytes of every number written.
+struct Checksum {
+  std::uint64_t h = 1469598103934665603ull;
+  void add(const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) {
+      h ^= b[i];
+      h *= 1099511628211ull;
+    }
+  }
+  void add(double x) { add(&x, sizeof x); }
+  void add(const std::vector<double>& v) { add(v.data(), v.size() * sizeof(double)); }
+  void add(const std::string& s) { add(s.data(), s.size()); }
+};
+
+const H5::StrType& str_type() {
+  static const H5::StrType t(H5::PredType::C_S1, H5T_VARIABLE);
+  return t;
+}
+
+struct Writer {
+  H5::Group g;
+  Checksum* sum;
+  void num(const std::string& name, double v) {
+    g.createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR))
+        .write(H5::PredType::NATIVE_DOUBLE, &v);
+    sum->add(v);
+  }
+  void text(const std::string& name, const std::string& v) {
+    g.createAttribute(name, str_type(), H5::DataSpace(H5S_SCALAR)).write(str_type(), v);
+    sum->add(v);
+  }
+  void array(const std::string& name, const std::vector<double>& v) {
+    const hsize_t n = v.size();
+    H5::DSetCreatPropList plist;
+    const hsize_t chunk = std::max<hsize_t>(1, std::min<hsize_t>(n, 65536));
+    plist.setChunk(1, &chunk);
+    plist.setFletcher32();  // HDF5 verifies each chunk on read
+    H5::DataSet ds = g.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, &n), plist);
+    if (n) ds.write(v.data(), H5::PredType::NATIVE_DOUBLE);
+    sum->add(v);
+  }
+};
+
+struct Reader {
+  H5::Group g;
+  Checksum* sum;
+  double num(const std::string& name) {
+    double v = 0;
+    g.openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v);
+    sum->add(v);
+    return v;
+  }
+  std::string text(const std::string& name) {
+    std::string v;
+    g.openAttribute(name).read(str_type(), v);
+    sum->add(v);
+    return v;
+  }
+  std::vector<double> array(const std::string& name) {
+    H5::DataSet ds = g.openDataSet(name);
+    hsize_t n = 0;
+    ds.getSpace().getSimpleExtentDims(&n);
+    std::vector<double> v(n);
+    if (n) ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
+    sum->add(v);
+    return v;
+  }
+};
+
+std::string temp_name(const std::string& path) {
+  std::ostringstream os;
+  os << path << ".tmp." << getpid() << "." << std::hash<std::thread::id>{}(std::this_thread::get_id());
+  return os.str();
+}
+
+// Flush to disk, then rename: a reader sees the old file or the whole new one.
+void commit(const std::string& tmp, const std::string& path) {
+  const int fd = ::open(tmp.c_str(), O_RDONLY);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw WriteError(path + ": cannot move the finished file into place (" + ec.message() + ")");
+  }
+}
+
+template <class Body>
+void write_h5(const std::string& path, Body&& body) {
+  const std::string tmp = temp_name(path);
+  {
+    std::lock_guard<std::mutex> lock(h5_mutex());
+    try {
+      H5::Exception::dontPrint();
+      H5::H5File file(tmp, H5F_ACC_TRUNC);
+      Checksum sum;
+      body(file, sum);
+      const double h = static_cast<double>(sum.h >> 11);  // exact in a double
+      file.openGroup("/").createAttribute("checksum", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR))
+          .write(H5::PredType::NATIVE_DOUBLE, &h);
+      file.close();
+    } catch (const H5::Exception& e) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw WriteError(path + ": cannot write (" + e.getDetailMsg() + "; disk full or directory not writable?)");
+    }
+  }
+  commit(tmp, path);
+}
+
+template <class Body>
+auto read_h5(const std::string& path, Body&& body) {
+  std::lock_guard<std::mutex> lock(h5_mutex());
+  try {
+    H5::Exception::dontPrint();
+    H5::H5File file(path, H5F_ACC_RDONLY);
+    Checksum sum;
+    auto out = body(file, sum);
+    double stored = -1;
+    file.openGroup("/").openAttribute("checksum").read(H5::PredType::NATIVE_DOUBLE, &stored);
+    if (stored != static_cast<double>(sum.h >> 11)) throw PointFileError(path + ": checksum mismatch (corrupt file)");
+    return out;
+  } catch (const H5::Exception& e) {
+    throw PointFileError(path + ": unreadable or truncated HDF5 file (" + e.getDetailMsg() + ")");
+  }
+}
+
+void write_params(Writer w, const RunParams& p) {
+  w.num("dim", p.dim);
+  w.text("dispersion", to_string(p.dispersion));
+  w.text("law", to_string(p.law.law));
+  w.num("delta", p.law.delta);
+  w.text("damping", to_string(p.law.damping));
+  w.num("k", p.law.k);
+  w.num("eta", p.law.eta);
+  w.num("epsilon", p.law.epsilon);
+  w.num("phi", p.phi);
+  w.num("gdot", p.gdot);
+  w.num("n", p.n);
+  w.num("dt", p.dt);
+  w.num("strain", p.strain);
+  w.num("discard_strain", p.discard_strain);
+  w.num("target_error", p.target_error);
+  w.text("target_observable", p.target_observable);
+  w.num("seed", static_cast<double>(p.seed));
+  w.num("sample_every", p.sample_every);
+  w.num("skin", p.skin);
+}
+
+RunParams read_params(Reader r) {
+  RunParams p;
+  p.dim = static_cast<int>(r.num("dim"));
+  p.dispersion = parse_dispersion(r.text("dispersion")).value_or(Dispersion::poly);
+  p.law.law = r.text("law") == "lj" ? ElasticLaw::lj : ElasticLaw::power;
+  p.law.delta = r.num("delta");
+  p.law.damping = r.text("damping") == "hertz" ? Damping::hertz : Damping::linear;
+  p.law.k = r.num("k");
+  p.law.eta = r.num("eta");
+  p.law.epsilon = r.num("epsilon");
+  p.phi = r.num("phi");
+  p.gdot = r.num("gdot");
+  p.n = static_cast<int>(r.num("n"));
+  p.dt = r.num("dt");
+  p.strain = r.num("strain");
+  p.discard_strain = r.num("discard_strain");
+  p.target_error = r.num("target_error");
+  p.target_observable = r.text("target_observable");
+  p.seed = static_cast<std::uint64_t>(r.num("seed"));
+  p.sample_every = static_cast<int>(r.num("sample_every"));
+  p.skin = r.num("skin");
+  return p;
+}
+
+using EstimateField = Estimate RunResult::*;
+const std::vector<std::pair<std::string, EstimateField>>& estimate_fields() {
+  static const std::vector<std::pair<std::string, EstimateField>> f{
+      {"T", &RunResult::T},
+      {"S", &RunResult::S},
+      {"P", &RunResult::P},
+      {"omega", &RunResult::omega},
+      {"Z", &RunResult::Z},
+      {"S_contact", &RunResult::S_contact},
+      {"S_kinetic", &RunResult::S_kinetic},
+      {"P_contact", &RunResult::P_contact},
+      {"P_kinetic", &RunResult::P_kinetic}};
+  return f;
+}
+
+using SeriesField = double SeriesRow::*;
+const std::vector<std::pair<std::string, SeriesField>>& series_fields() {
+  static const std::vector<std::pair<std::string, SeriesField>> f{
+      {"strain", &SeriesRow::strain}, {"T", &SeriesRow::T}, {"S", &SeriesRow::S},
+      {"P", &SeriesRow::P},           {"Z", &SeriesRow::Z}, {"S_kinetic", &SeriesRow::S_kinetic},
+      {"P_kinetic", &SeriesRow::P_kinetic}};
+  return f;
+}
+
+void write_series(Writer w, const std::vector<SeriesRow>& rows) {
+  for (const auto& [name, field] : series_fields()) {
+    std::vector<double> v(rows.size());
+    for (std::size_t i = 0; i < rows.size(); ++i) v[i] = rows[i].*field;
+    w.array(name, v);
+  }
+}
+
+std::vector<SeriesRow> read_series(Reader r) {
+  std::vector<SeriesRow> rows;
+  for (const auto& [name, field] : series_fields()) {
+    const auto v = r.array(name);
+    if (rows.empty()) rows.resize(v.size());
+    if (v.size() != rows.size()) throw PointFileError("series columns of different lengths");
+    for (std::size_t i = 0; i < v.size(); ++i) rows[i].*field = v[i];
+  }
+  return rows;
+}
+
+}  // namespace
+
+void write_point_file(const std::string& path, const RunParams& p, const RunResult& r, const Provenance& prov) {
+  write_h5(path, [&](H5::H5File& f, Checksum& sum) {
+    write_params({f.createGroup("/inputs"), &sum}, p);
+    Writer res{f.createGroup("/results"), &sum};
+    for (const auto& [name, field] : estimate_fields()) {
+      res.num(name, (r.*field).value);
+      res.num(name + "_err", (r.*field).err);
+      res.num(name + "_converged", (r.*field).converged ? 1.0 : 0.0);
+    }
+    res.num("strain", r.strain);
+    res.num("steps", static_cast<double>(r.steps));
+    res.num("discarded_strain", r.discarded_strain);
+    res.num("samples_used", static_cast<double>(r.samples_used));
+    res.num("list_builds", static_cast<double>(r.list_builds));
+    res.num("relax_iterations", r.relax_iterations);
+    res.num("box_side", r.box_side);
+    res.num("number_density", r.number_density);
+    res.num("target_reached", r.target_reached ? 1.0 : 0.0);
+    res.num("wall_seconds", r.wall_seconds);
+    res.num("production_wall_seconds", r.production_wall_seconds);
+    res.num("particle_steps_per_second", r.particle_steps_per_second);
+    write_series({f.createGroup("/series"), &sum}, r.series);
+    Writer pv{f.createGroup("/provenance"), &sum};
+    for (const auto& [k, v] : prov) pv.text(k, v);
+  });
+}
+
+PointRecord read_point_file(const std::string& path) {
+  return read_h5(path, [&](H5::H5File& f, Checksum& sum) {
+    PointRecord rec;
+    rec.params = read_params({f.openGroup("/inputs"), &sum});
+    Reader res{f.openGroup("/results"), &sum};
+    RunResult& r = rec.result;
+    for (const auto& [name, field] : estimate_fields()) {
+      (r.*field).value = res.num(name);
+      (r.*field).err = res.num(name + "_err");
+      (r.*field).converged = res.num(name + "_converged") != 0.0;
+    }
+    r.strain = res.num("strain");
+    r.steps = static_cast<long>(res.num("steps"));
+    r.discarded_strain = res.num("discarded_strain");
+    r.samples_used = static_cast<long>(res.num("samples_used"));
+    r.list_builds = static_cast<long>(res.num("list_builds"));
+    r.relax_iterations = static_cast<int>(res.num("relax_iterations"));
+    r.box_side = res.num("box_side");
+    r.number_density = res.num("number_density");
+    r.target_reached = res.num("target_reached") != 0.0;
+    r.wall_seconds = res.num("wall_seconds");
+    r.production_wall_seconds = res.num("production_wall_seconds");
+    r.particle_steps_per_second = res.num("particle_steps_per_second");
+    r.series = read_series({f.openGroup("/series"), &sum});
+    H5::Group pg = f.openGroup("/provenance");
+    Reader pv{pg, &sum};
+    for (int a = 0; a < pg.getNumAttrs(); ++a) {
+      const std::string name = pg.openAttribute(static_cast<unsigned>(a)).getName();
+      rec.provenance[name] = pv.text(name);
+    }
+    return rec;
+  });
+}
+
+void write_checkpoint(const std::string& path, const PointCheckpoint& c, const std::string& scene_hash) {
+  write_h5(path, [&](H5::H5File& f, Checksum& sum) {
+    Writer w{f.createGroup("/checkpoint"), &sum};
+    w.text("scene_hash", scene_hash);
+    w.num("dim", c.dim);
+    w.num("n", static_cast<double>(c.n));
+    w.array("x", c.x);
+    w.array("v", c.v);
+    w.array("x0", c.x0);
+    w.num("time", c.time);
+    w.num("time0", c.time0);
+    w.num("steps", static_cast<double>(c.steps));
+    w.num("builds", static_cast<double>(c.builds));
+    w.num("relax_iterations", c.relax_iterations);
+    w.num("wall_seconds", c.wall_seconds);
+    w.array("series_wall", c.series_wall);
+    w.num("target_reached", c.target_reached ? 1.0 : 0.0);
+    w.num("finished", c.finished ? 1.0 : 0.0);
+    write_series({f.createGroup("/series"), &sum}, c.series);
+  });
+}
+
+PointCheckpoint read_checkpoint(const std::string& path, const std::string& scene_hash) {
+  return read_h5(path, [&](H5::H5File& f, Checksum& sum) {
+    Reader r{f.openGroup("/checkpoint"), &sum};
+    PointCheckpoint c;
+    if (r.text("scene_hash") != scene_hash) throw PointFileError(path + ": checkpoint of another scene");
+    c.dim = static_cast<int>(r.num("dim"));
+    c.n = static_cast<long>(r.num("n"));
+    c.x = r.array("x");
+    c.v = r.array("v");
+    c.x0 = r.array("x0");
+    c.time = r.num("time");
+    c.time0 = r.num("time0");
+    c.steps = static_cast<long>(r.num("steps"));
+    c.builds = static_cast<long>(r.num("builds"));
+    c.relax_iterations = static_cast<int>(r.num("relax_iterations"));
+    c.wall_seconds = r.num("wall_seconds");
+    c.series_wall = r.array("series_wall");
+    c.target_reached = r.num("target_reached") != 0.0;
+    c.finished = r.num("finished") != 0.0;
+    c.series = read_series({f.openGroup("/series"), &sum});
+    return c;
+  });
+}
+
+}  // namespace jamscale
