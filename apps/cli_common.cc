@@ -10,6 +10,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "atomic_file.h"
 #include "params_check.h"
 #include "version.h"
 
@@ -125,25 +126,10 @@ std::string plus_minus(const Estimate& e) {
 }
 
 void write_json_atomic(const std::string& path, const nlohmann::json& j) {
-  namespace fs = std::filesystem;
-  const std::string tmp = path + ".tmp." + std::to_string(getpid());
-  {
-    std::ofstream out(tmp);
-    if (!out) throw InvalidValue("--json " + path + ": cannot write there");
-    out << j.dump(2) << '\n';
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw InvalidValue("--json " + path + ": write failed (disk full?)");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw InvalidValue("--json " + path + ": cannot rename into place");
+  try {
+    write_file_atomically(path, j.dump(2) + "\n");
+  } catch (const FileWriteError& e) {
+    throw InvalidValue(std::string("--json ") + e.what());
   }
 }
 

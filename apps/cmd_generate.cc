@@ -88,7 +88,8 @@ void dry_run(const Scene& scene, const std::vector<std::size_t>& mine, int jobs)
 // Progress: one line on a terminal, log lines otherwise.
 class Display {
  public:
-  explicit Display(bool quiet, int rank) : quiet_(quiet), rank_(rank), tty_(isatty(fileno(stdout))) {}
+  // Under MPI (rank >= 0) every rank writes log lines only.
+  explicit Display(bool quiet, int rank) : quiet_(quiet), rank_(rank), tty_(rank < 0 && isatty(fileno(stdout))) {}
   void operator()(const GridProgress& g) {
     using clock = std::chrono::steady_clock;
     const auto now = clock::now();
@@ -101,10 +102,10 @@ class Display {
     if (std::chrono::duration<double>(now - last_).count() < 0.25 && g.log.empty()) return;
     last_ = now;
     const double sec = std::chrono::duration<double>(now - t0_).count();
-    const double frac = g.steps_total > 0 ? g.steps_done / g.steps_total : 0.0;
-    std::string eta = frac > 0.001 ? duration(sec * (1 - frac) / frac) : "?";
-    std::printf("\r%spoints %zu/%zu  running: %s  work %.0f%%  ETA %s      ", prefix().c_str(), g.done, g.total,
-                g.running.c_str(), 100 * frac, eta.c_str());
+    const double frac = g.steps_total > 0 ? 1.0 - g.steps_left / g.steps_total : 0.0;
+    const std::string eta = g.steps_run > 0 ? duration(sec * std::max(0.0, g.steps_left) / g.steps_run) : "?";
+    std::printf("\rpoints %zu/%zu  %s  work %.0f%%  ETA %s      ", g.done, g.total, g.running.c_str(), 100 * frac,
+                eta.c_str());
     std::fflush(stdout);
     shown_ = true;
   }

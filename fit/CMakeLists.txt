@@ -1,5 +1,5 @@
 # The table module: schema and CSV/HDF5 I/O shared by generate (apps) and fit.
-add_library(jamscale_table table.cc)
+add_library(jamscale_table atomic_file.cc table.cc)
 target_include_directories(jamscale_table PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jamscale_table PUBLIC hdf5::hdf5_cpp hdf5::hdf5)
 

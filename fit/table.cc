@@ -1,5 +1,7 @@
 #include "table.h"
 
+#include "atomic_file.h"
+
 #include <H5Cpp.h>
 #include <unistd.h>
 
@@ -18,25 +20,6 @@
 namespace jamscale {
 
 namespace {
-
-// HDF5's C++ layer is not thread-safe: one lock for all of this file's calls.
-std::mutex& h5_mutex() {
-  static std::mutex m;
-  return m;
-}
-
-std::string temp_name(const std::string& path) {
-  return path + ".tmp." + std::to_string(getpid());
-}
-
-void commit(const std::string& tmp, const std::string& path) {
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw TableError(path + ": cannot move the finished file into place");
-  }
-}
 
 std::vector<std::string> split_csv(const std::string& line) {
   std::vector<std::string> out;
@@ -76,62 +59,41 @@ void Table::add_column(const std::string& name, std::vector<double> values) {
 }
 
 void write_table_csv(const std::string& path, const Table& t) {
-  const std::string tmp = temp_name(path);
-  {
-    std::ofstream out(tmp);
-    if (!out) throw TableError(path + ": cannot write (" + std::strerror(errno) + ")");
-    for (const auto& [k, v] : t.metadata) {
-      std::string one = v;
-      std::replace(one.begin(), one.end(), '\n', ' ');
-      out << "# " << k << ": " << one << '\n';
-    }
-    for (std::size_t c = 0; c < t.columns.size(); ++c) out << (c ? "," : "") << t.columns[c];
-    out << '\n';
-    char buf[64];
-    for (std::size_t r = 0; r < t.rows(); ++r) {
-      for (std::size_t c = 0; c < t.columns.size(); ++c) {
-        // Shortest form that reads back to the same double.
-        const auto res = std::to_chars(buf, buf + sizeof buf, t.data[c][r]);
-        out << (c ? "," : "") << std::string_view(buf, res.ptr - buf);
-      }
-      out << '\n';
-    }
-    out.flush();
-    if (!out) {
-      out.close();
-      std::filesystem::remove(tmp);
-      throw TableError(path + ": write failed (disk full?)");
-    }
+  std::ostringstream out;
+  for (const auto& [k, v] : t.metadata) {
+    std::string one = v;
+    std::replace(one.begin(), one.end(), '\n', ' ');
+    out << "# " << k << ": " << one << '\n';
   }
-  commit(tmp, path);
+  for (std::size_t c = 0; c < t.columns.size(); ++c) out << (c ? "," : "") << t.columns[c];
+  out << '\n';
+  char buf[64];
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    for (std::size_t c = 0; c < t.columns.size(); ++c) {
+      // Shortest form that reads back to the same double.
+      const auto res = std::to_chars(buf, buf + sizeof buf, t.data[c][r]);
+      out << (c ? "," : "") << std::string_view(buf, res.ptr - buf);
+    }
+    out << '\n';
+  }
+  write_file_atomically(path, out.str());
 }
 
 void write_table_h5(const std::string& path, const Table& t) {
-  const std::string tmp = temp_name(path);
-  {
-    std::lock_guard<std::mutex> lock(h5_mutex());
-    try {
-      H5::Exception::dontPrint();
-      H5::H5File file(tmp, H5F_ACC_TRUNC);
-      H5::Group g = file.createGroup("/table");
-      const H5::StrType str(H5::PredType::C_S1, H5T_VARIABLE);
-      const H5::DataSpace scalar(H5S_SCALAR);
-      for (const auto& [k, v] : t.metadata) g.createAttribute(k, str, scalar).write(str, v);
-      std::string cols;
-      for (const auto& c : t.columns) cols += (cols.empty() ? "" : ",") + c;
-      g.createAttribute("columns", str, scalar).write(str, cols);
-      const hsize_t n = t.rows();
-      const H5::DataSpace space(1, &n);
-      for (std::size_t c = 0; c < t.columns.size(); ++c)
-        g.createDataSet(t.columns[c], H5::PredType::NATIVE_DOUBLE, space)
-            .write(t.data[c].data(), H5::PredType::NATIVE_DOUBLE);
-    } catch (const H5::Exception& e) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw TableError(path + ": HDF5 write failed (" + e.getDetailMsg() + ")");
-    }
-  }
-  commit(tmp, path);
+  write_h5_atomically(path, [&](H5::H5File& file) {
+    H5::Group g = file.createGroup("/table");
+    const H5::StrType str(H5::PredType::C_S1, H5T_VARIABLE);
+    const H5::DataSpace scalar(H5S_SCALAR);
+    for (const auto& [k, v] : t.metadata) g.createAttribute(k, str, scalar).write(str, v);
+    std::string cols;
+    for (const auto& c : t.columns) cols += (cols.empty() ? "" : ",") + c;
+    g.createAttribute("columns", str, scalar).write(str, cols);
+    const hsize_t n = t.rows();
+    const H5::DataSpace space(1, &n);
+    for (std::size_t c = 0; c < t.columns.size(); ++c)
+      g.createDataSet(t.columns[c], H5::PredType::NATIVE_DOUBLE, space)
+          .write(t.data[c].data(), H5::PredType::NATIVE_DOUBLE);
+  });
 }
 
 Table read_table_csv(const std::string& path) {

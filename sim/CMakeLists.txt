@@ -9,4 +9,4 @@ add_library(jamscale_sim
   statistics.cc
 )
 target_include_directories(jamscale_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(jamscale_sim PUBLIC GSL::gsl tomlplusplus::tomlplusplus hdf5::hdf5_cpp hdf5::hdf5)
+target_link_libraries(jamscale_sim PUBLIC GSL::gsl tomlplusplus::tomlplusplus jamscale_table)

@@ -140,6 +140,8 @@ GridReport run_grid(const Scene& scene, const GridOptions& opt) {
   report.total = mine.size();
   GridProgress progress;
   progress.total = mine.size();
+  for (std::size_t k : mine) progress.steps_total += planned_steps(scene, k);
+  progress.steps_left = progress.steps_total;
   std::mutex mu;  // guards report, progress and the first error
   std::exception_ptr first_error;
   std::atomic<bool> stop{false};
@@ -178,6 +180,7 @@ GridReport run_grid(const Scene& scene, const GridOptions& opt) {
             std::lock_guard<std::mutex> lock(mu);
             ++report.skipped;
             ++progress.done;
+            progress.steps_left -= planned_steps(scene, *k);
             publish("");
             continue;
           } catch (const PointFileError& e) {
@@ -206,11 +209,10 @@ GridReport run_grid(const Scene& scene, const GridOptions& opt) {
           }
         }
         if (!run) run = PointRun::start(p);
-        const double planned = static_cast<double>(run->steps_planned());
+        const double planned = planned_steps(scene, *k);
         {
           std::lock_guard<std::mutex> lock(mu);
-          progress.steps_total += planned;
-          progress.steps_done += static_cast<double>(run->steps());
+          progress.steps_left -= static_cast<double>(run->steps());
         }
         // Slices of about 1e6 particle-steps keep checkpoint and progress
         // checks off the hot path.
@@ -221,7 +223,8 @@ GridReport run_grid(const Scene& scene, const GridOptions& opt) {
           if (stop) return;
           {
             std::lock_guard<std::mutex> lock(mu);
-            progress.steps_done += static_cast<double>(run->steps() - reported);
+            progress.steps_left -= static_cast<double>(run->steps() - reported);
+            progress.steps_run += static_cast<double>(run->steps() - reported);
             reported = run->steps();
             running[*k] = {run->strain(), p.strain};
             publish("");
@@ -243,7 +246,8 @@ GridReport run_grid(const Scene& scene, const GridOptions& opt) {
         running.erase(*k);
         ++report.computed;
         ++progress.done;
-        progress.steps_done += planned - static_cast<double>(reported);
+        progress.steps_left -= planned - static_cast<double>(reported);
+        progress.steps_run += static_cast<double>(run->steps() - reported);
         std::ostringstream os;
         os << "point " << *k << " done: phi " << p.phi << " gdot " << p.gdot << "  S " << r.S.value << " +- "
            << r.S.err << "  (" << std::lround(r.wall_seconds) << " s)";

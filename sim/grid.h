@@ -46,7 +46,9 @@ std::string checkpoint_path(const std::string& dir, std::size_t k);
 struct GridProgress {
   std::size_t total = 0;          // points in this process's share
   std::size_t done = 0;           // finished (skipped or computed)
-  double steps_total = 0, steps_done = 0;  // planned steps of points computed here
+  // Planned steps (strain / (gdot dt)) of the share; what is left of them;
+  // how many of them this process has run (for the ETA).
+  double steps_total = 0, steps_left = 0, steps_run = 0;
   std::string running;            // "point 3 at strain 1.2/10, ..."
   std::vector<std::string> log;   // lines to print (point finished, resumed, corrupt)
 };

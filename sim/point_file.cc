@@ -1,5 +1,7 @@
 #include "point_file.h"
 
+#include "atomic_file.h"
+
 #include <H5Cpp.h>
 #include <fcntl.h>
 #include <unistd.h>
@@ -15,11 +17,6 @@
 namespace jamscale {
 
 namespace {
-
-std::mutex& h5_mutex() {
-  static std::mutex m;
-  return m;
-}
 
 // FNV-1a over the bytes of every number written.
 struct Checksum {
@@ -91,48 +88,15 @@ struct Reader {
   }
 };
 
-std::string temp_name(const std::string& path) {
-  std::ostringstream os;
-  os << path << ".tmp." << getpid() << "." << std::hash<std::thread::id>{}(std::this_thread::get_id());
-  return os.str();
-}
-
-// Flush to disk, then rename: a reader sees the old file or the whole new one.
-void commit(const std::string& tmp, const std::string& path) {
-  const int fd = ::open(tmp.c_str(), O_RDONLY);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw WriteError(path + ": cannot move the finished file into place (" + ec.message() + ")");
-  }
-}
-
 template <class Body>
 void write_h5(const std::string& path, Body&& body) {
-  const std::string tmp = temp_name(path);
-  {
-    std::lock_guard<std::mutex> lock(h5_mutex());
-    try {
-      H5::Exception::dontPrint();
-      H5::H5File file(tmp, H5F_ACC_TRUNC);
-      Checksum sum;
-      body(file, sum);
-      const double h = static_cast<double>(sum.h >> 11);  // exact in a double
-      file.openGroup("/").createAttribute("checksum", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR))
-          .write(H5::PredType::NATIVE_DOUBLE, &h);
-      file.close();
-    } catch (const H5::Exception& e) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw WriteError(path + ": cannot write (" + e.getDetailMsg() + "; disk full or directory not writable?)");
-    }
-  }
-  commit(tmp, path);
+  write_h5_atomically(path, [&](H5::H5File& file) {
+    Checksum sum;
+    body(file, sum);
+    const double h = static_cast<double>(sum.h >> 11);  // exact in a double
+    file.openGroup("/").createAttribute("checksum", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR))
+        .write(H5::PredType::NATIVE_DOUBLE, &h);
+  });
 }
 
 template <class Body>

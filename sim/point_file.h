@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "atomic_file.h"
 #include "run.h"
 
 namespace jamscale {
@@ -17,9 +18,7 @@ struct PointFileError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 // A file that could not be written (disk full, unwritable directory).
-struct WriteError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using WriteError = FileWriteError;
 
 using Provenance = std::map<std::string, std::string>;
 

@@ -1,0 +1,361 @@
+// Grid generation: scenes, resume after kill -9, corrupt files, locks, full
+// disks, shards and MPI; the merged table is the same whatever happened.
+#include <gtest/gtest.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "grid.h"
+#include "scene.h"
+#include "table.h"
+
+extern char** environ;
+
+namespace jamscale {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string tmpdir(const std::string& name) {
+  const std::string d = ::testing::TempDir() + "/gen_" + std::to_string(getpid()) + "_" + name;
+  fs::remove_all(d);
+  return d;
+}
+
+struct Outcome {
+  int status;
+  std::string out;
+};
+
+Outcome sh(const std::string& cmd) {
+  static int calls = 0;
+  const std::string f = ::testing::TempDir() + "/gen_out_" + std::to_string(getpid()) + "_" + std::to_string(++calls);
+  const int rc = std::system(("(" + cmd + ") >" + f + " 2>&1").c_str());
+  std::ifstream in(f);
+  std::string s((std::istreambuf_iterator<char>(in)), {});
+  return {WEXITSTATUS(rc), s};
+}
+
+std::string write_scene(const std::string& dir, const std::string& text) {
+  fs::create_directories(dir);
+  const std::string path = dir + "/scene.toml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+const char* kSmall = R"([scene]
+name = "small"
+[system]
+n = 200
+[run]
+strain = 3.0
+discard_strain = 0.5
+[grid]
+phi = [0.80, 0.84, 0.88]
+gdot = [1e-2, 3e-3]
+)";
+
+// Points that take about a second each, checkpointed often.
+const char* kSlow = R"([scene]
+name = "slow"
+[system]
+n = 1000
+[run]
+strain = 2.0
+discard_strain = 0.5
+checkpoint_seconds = 0.1
+[grid]
+phi = [0.82, 0.86]
+gdot = [3e-4, 1e-3]
+)";
+
+std::string data_rows(const std::string& csv) {
+  std::ifstream in(csv);
+  std::string line, out;
+  while (std::getline(in, line))
+    if (!line.empty() && line[0] != '#') out += line + "\n";
+  return out;
+}
+
+std::string gen(const std::string& scene, const std::string& dir, const std::string& extra = "") {
+  return std::string(JAMSCALE_BINARY) + " generate " + scene + " --out " + dir + " " + extra;
+}
+
+// --- scenes ---------------------------------------------------------------
+
+std::string scene_error(const std::string& text) {
+  try {
+    parse_scene_text(text, "s.toml");
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scene, DefaultsAndRanges) {
+  const Scene s = parse_scene_text(R"([grid]
+phi_range = { from = 0.80, to = 0.88, count = 5 }
+gdot_log = { from = 1e-6, to = 1e-3, per_decade = 2 })",
+                                   "s.toml");
+  EXPECT_EQ(s.base.dim, 2);
+  EXPECT_EQ(s.base.n, 500);
+  EXPECT_EQ(s.base.dt, 0.2);
+  ASSERT_EQ(s.phi.size(), 5u);
+  EXPECT_DOUBLE_EQ(s.phi[2], 0.84);
+  ASSERT_EQ(s.gdot.size(), 7u);
+  EXPECT_EQ(s.gdot.front(), 1e-6);
+  EXPECT_EQ(s.gdot.back(), 1e-3);
+  EXPECT_NEAR(s.gdot[2], 1e-5, 1e-18);
+  EXPECT_EQ(s.points(), 35u);
+  EXPECT_EQ(s.point(8).phi, s.phi[1]);
+  EXPECT_EQ(s.point(8).gdot, s.gdot[1]);
+  EXPECT_EQ(s.point(8).seed, 1u + 8u);
+  const Scene lj = parse_scene_text("[contact]\nlaw = \"lj\"\n[grid]\nphi = [0.6]\ngdot = [1e-3]\n", "s.toml");
+  EXPECT_EQ(lj.base.dt, 0.01);  // the paper's LJ step
+}
+
+TEST(Scene, ErrorsNameTheKeyTheValueAndTheRange) {
+  EXPECT_NE(scene_error("[grid]\nphi = [0.8]\ngdot = [1e-3]\nphy = 2\n").find("unknown key 'grid.phy'"), std::string::npos);
+  EXPECT_NE(scene_error("[run]\nstrian = 3\n[grid]\nphi = [0.8]\ngdot = [1e-3]\n").find("run.strian"), std::string::npos);
+  const std::string range = scene_error("[grid]\nphi = [0.8, 1.2]\ngdot = [1e-3]\n");
+  EXPECT_NE(range.find("grid.phi[1] = 1.2"), std::string::npos) << range;
+  EXPECT_NE(range.find("0 < phi < 1"), std::string::npos) << range;
+  const std::string n = scene_error("[system]\nn = 501\n[grid]\nphi = [0.8]\ngdot = [1e-3]\n");
+  EXPECT_NE(n.find("system.n = 501"), std::string::npos) << n;
+  const std::string type = scene_error("[system]\nn = \"many\"\n[grid]\nphi = [0.8]\ngdot = [1e-3]\n");
+  EXPECT_NE(type.find("system.n"), std::string::npos) << type;
+  EXPECT_NE(type.find("integer"), std::string::npos) << type;
+  EXPECT_NE(scene_error("[grid]\nphi = [0.8]\ngdot = [-1e-3]\n").find("grid.gdot[0]"), std::string::npos);
+  EXPECT_NE(scene_error("[grid]\nphi = [0.8]\n").find("grid.gdot"), std::string::npos);
+  EXPECT_NE(scene_error("[grid\nphi = 1").find("s.toml:1"), std::string::npos);  // syntax, with the line
+  EXPECT_NE(scene_error("[contact]\ndelta = 0\n[grid]\nphi = [0.8]\ngdot = [1e-3]\n").find("contact.delta = 0"), std::string::npos);
+}
+
+TEST(Scene, ShippedScenesParse) {
+  for (const auto& e : fs::recursive_directory_iterator(JAMSCALE_SOURCE_DIR "/data/scenes"))
+    if (e.path().extension() == ".toml") EXPECT_NO_THROW(load_scene(e.path().string())) << e.path();
+}
+
+// --- tables ---------------------------------------------------------------
+
+TEST(Table, CsvAndHdf5RoundTripExactly) {
+  Table t;
+  t.add_column("phi", {0.8, 0.84285, 1.0 / 3.0});
+  t.add_column("S", {1e-7, 2.5e-4, 3.14159e-3});
+  t.metadata = {{"scene", "x"}, {"D", "2"}};
+  const std::string d = tmpdir("table");
+  fs::create_directories(d);
+  write_table_csv(d + "/t.csv", t);
+  write_table_h5(d + "/t.h5", t);
+  for (const auto& path : {d + "/t.csv", d + "/t.h5"}) {
+    const Table r = read_table(path);
+    EXPECT_EQ(r.columns, t.columns) << path;
+    EXPECT_EQ(r.data, t.data) << path;
+    EXPECT_EQ(r.metadata, t.metadata) << path;
+  }
+}
+
+// --- generate -------------------------------------------------------------
+
+TEST(Generate, WritesPointsAndTheDocumentedTable) {
+  const std::string d = tmpdir("basic");
+  const std::string scene = write_scene(d + "_scene", kSmall);
+  const Outcome o = sh(gen(scene, d, "--jobs 2"));
+  ASSERT_EQ(o.status, 0) << o.out;
+  for (int k = 0; k < 6; ++k) EXPECT_TRUE(fs::exists(point_path(d, k))) << k;
+  const Table t = read_table(d + "/table.csv");
+  for (const char* c : {"phi", "gdot", "T", "T_err", "S", "S_err", "P", "P_err", "omega", "omega_err", "Z", "Z_err",
+                        "N", "D", "strain"})
+    EXPECT_TRUE(t.has(c)) << c;
+  ASSERT_EQ(t.rows(), 6u);
+  EXPECT_EQ(t.column("phi")[0], 0.80);
+  EXPECT_EQ(t.column("gdot")[0], 3e-3);  // sorted by phi, then gdot
+  EXPECT_EQ(t.column("N")[0], 200);
+  for (double s : t.column("S_err")) EXPECT_GT(s, 0.0);
+  const Table h = read_table(d + "/table.h5");
+  EXPECT_EQ(h.data, t.data);
+  // Point files carry provenance.
+  const PointRecord r = read_point_file(point_path(d, 0));
+  EXPECT_EQ(r.provenance.count("git_commit"), 1u);
+  EXPECT_EQ(r.provenance.at("seed"), "1");
+  EXPECT_GT(r.result.series.size(), 10u);
+  // Running again skips everything and gives the same table.
+  const std::string before = data_rows(d + "/table.csv");
+  const Outcome again = sh(gen(scene, d));
+  ASSERT_EQ(again.status, 0) << again.out;
+  EXPECT_NE(again.out.find("6 already done"), std::string::npos) << again.out;
+  EXPECT_EQ(data_rows(d + "/table.csv"), before);
+}
+
+TEST(Generate, KillNineThenResumeLosesNothingAndGivesTheSameTable) {
+  const std::string ref = tmpdir("ref"), d = tmpdir("killed");
+  const std::string scene = write_scene(d + "_scene", kSlow);
+  ASSERT_EQ(sh(gen(scene, ref, "--jobs 2 --quiet")).status, 0);
+
+  const std::string cmd = gen(scene, d, "--jobs 2 --quiet");
+  pid_t pid = 0;
+  const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
+  ASSERT_EQ(posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ), 0);
+  // Wait until a checkpoint exists and, if possible, a point has finished.
+  const auto t0 = std::chrono::steady_clock::now();
+  bool have_ckpt = false;
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    have_ckpt = fs::exists(d + "/checkpoints") && !fs::is_empty(d + "/checkpoints");
+    if (have_ckpt && fs::exists(d + "/points") && !fs::is_empty(d + "/points")) break;
+  }
+  ASSERT_TRUE(have_ckpt) << "no checkpoint appeared";
+  ::kill(0 - 0 + pid, SIGKILL);  // the shell; its child generate too:
+  sh("pkill -9 -f -- '--out " + d + " ' || true");
+  waitpid(pid, nullptr, 0);
+  ASSERT_FALSE(fs::exists(d + "/table.csv"));
+
+  std::map<std::string, std::pair<ino_t, long>> finished;
+  for (const auto& e : fs::directory_iterator(d + "/points")) {
+    struct stat st {};
+    stat(e.path().c_str(), &st);
+    finished[e.path().filename()] = {st.st_ino, st.st_mtim.tv_nsec + 1000000000L * (st.st_mtim.tv_sec % 1000)};
+  }
+  const Outcome o = sh(gen(scene, d, "--jobs 2"));
+  ASSERT_EQ(o.status, 0) << o.out;
+  EXPECT_NE(o.out.find("resuming from its checkpoint at strain"), std::string::npos) << o.out;
+  for (const auto& [name, id] : finished) {  // not recomputed, not rewritten
+    struct stat st {};
+    stat((d + "/points/" + name).c_str(), &st);
+    EXPECT_EQ(st.st_ino, id.first) << name;
+    EXPECT_EQ(st.st_mtim.tv_nsec + 1000000000L * (st.st_mtim.tv_sec % 1000), id.second) << name;
+  }
+  EXPECT_NE(o.out.find(std::to_string(finished.size()) + " already done"), std::string::npos) << o.out;
+  EXPECT_EQ(data_rows(d + "/table.csv"), data_rows(ref + "/table.csv"));
+  EXPECT_TRUE(fs::is_empty(d + "/checkpoints"));
+}
+
+TEST(Generate, CorruptPointFileIsReportedByNameAndRecomputed) {
+  const std::string d = tmpdir("corrupt");
+  const std::string scene = write_scene(d + "_scene", kSmall);
+  ASSERT_EQ(sh(gen(scene, d, "--quiet")).status, 0);
+  const std::string before = data_rows(d + "/table.csv");
+  const std::string victim = point_path(d, 3);
+  fs::resize_file(victim, fs::file_size(victim) / 2);  // truncated
+  {  // and another with one flipped byte in its time series of S
+    const std::string other = point_path(d, 4);
+    const double s5 = read_point_file(other).result.series[5].S;
+    std::ifstream in(other, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    const auto at = bytes.find(std::string(reinterpret_cast<const char*>(&s5), sizeof s5));
+    ASSERT_NE(at, std::string::npos);
+    bytes[at + 3] ^= 0x10;
+    std::ofstream(other, std::ios::binary | std::ios::trunc) << bytes;
+  }
+  const Outcome o = sh(gen(scene, d));
+  ASSERT_EQ(o.status, 0) << o.out;
+  EXPECT_NE(o.out.find("point_0003.h5"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("recomputing point 3"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("point_0004.h5"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("recomputing point 4"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("4 already done"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("2 corrupt files recomputed"), std::string::npos) << o.out;
+  EXPECT_EQ(data_rows(d + "/table.csv"), before);
+}
+
+TEST(Generate, SecondProcessOnTheSameDirectoryRefuses) {
+  const std::string d = tmpdir("locked");
+  const std::string scene = write_scene(d + "_scene", kSmall);
+  fs::create_directories(d);
+  const int fd = ::open((d + "/.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const Outcome o = sh(gen(scene, d));
+  ::close(fd);
+  EXPECT_NE(o.status, 0);
+  EXPECT_NE(o.out.find("in use by another jamscale generate"), std::string::npos) << o.out;
+  EXPECT_FALSE(fs::exists(d + "/table.csv"));
+  // A different scene on a used directory is refused too: never a mixed table.
+  ASSERT_EQ(sh(gen(scene, d, "--quiet")).status, 0);
+  std::string other = kSmall;
+  other.replace(other.find("n = 200"), 7, "n = 300");
+  const Outcome o2 = sh(gen(write_scene(d + "_other", other), d));
+  EXPECT_NE(o2.status, 0);
+  EXPECT_NE(o2.out.find("holds another scene"), std::string::npos) << o2.out;
+}
+
+TEST(Generate, UnwritableOrFullDiskGivesAClearErrorAndKeepsFinishedPoints) {
+  const std::string base = tmpdir("unwritable");
+  const std::string scene = write_scene(base + "_scene", kSmall);
+  std::ofstream(base) << "a file, not a directory";
+  const Outcome o = sh(gen(scene, base + "/sub"));
+  EXPECT_NE(o.status, 0);
+  EXPECT_NE(o.out.find("cannot create the directory"), std::string::npos) << o.out;
+
+  // A file-size limit makes every write beyond it fail, as a full disk does.
+  const std::string d = tmpdir("full");
+  const Outcome full = sh("ulimit -f 24; " + gen(scene, d, "--jobs 1"));
+  EXPECT_NE(full.status, 0) << full.out;
+  EXPECT_NE(full.out.find("cannot write"), std::string::npos) << full.out;
+  EXPECT_NE(full.out.find("finished points are intact"), std::string::npos) << full.out;
+  std::size_t good = 0;
+  for (const auto& e : fs::directory_iterator(d + "/points")) {
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "left a temporary file: " << e.path();
+    EXPECT_NO_THROW(read_point_file(e.path().string())) << e.path();
+    ++good;
+  }
+  const Outcome resumed = sh(gen(scene, d));
+  ASSERT_EQ(resumed.status, 0) << resumed.out;
+  EXPECT_NE(resumed.out.find(std::to_string(good) + " already done"), std::string::npos) << resumed.out;
+}
+
+TEST(Generate, ShardsThenMergeEqualOneScan) {
+  const std::string whole = tmpdir("whole"), d = tmpdir("shards");
+  const std::string scene = write_scene(d + "_scene", kSmall);
+  ASSERT_EQ(sh(gen(scene, whole, "--quiet")).status, 0);
+  ASSERT_EQ(sh(gen(scene, d, "--shard 0/2 --quiet")).status, 0);
+  EXPECT_FALSE(fs::exists(point_path(d, 1)));
+  ASSERT_EQ(sh(gen(scene, d, "--shard 1/2 --quiet")).status, 0);
+  const Outcome m = sh(std::string(JAMSCALE_BINARY) + " merge " + d);
+  ASSERT_EQ(m.status, 0) << m.out;
+  EXPECT_EQ(data_rows(d + "/table.csv"), data_rows(whole + "/table.csv"));
+  const Outcome bad = sh(gen(scene, d, "--shard 2/2"));
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.out.find("--shard 2/2"), std::string::npos) << bad.out;
+}
+
+TEST(Generate, DryRunEstimatesCostAndRunsNothing) {
+  const std::string d = tmpdir("dry");
+  const std::string scene = write_scene(d + "_scene", kSmall);
+  const Outcome o = sh(gen(scene, d, "--dry-run"));
+  ASSERT_EQ(o.status, 0) << o.out;
+  EXPECT_NE(o.out.find("ns/particle-step"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("total"), std::string::npos) << o.out;
+  // Steps = strain / (gdot dt): 3 / (3e-3 * 0.2) = 5000 and 3 / (1e-2 * 0.2) = 1500.
+  EXPECT_NE(o.out.find(" 5000 "), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find(" 1500 "), std::string::npos) << o.out;
+  EXPECT_FALSE(fs::exists(d));
+}
+
+TEST(Generate, MpirunTwoRanksShareOneScanAndMergeOneTable) {
+  if (sh("command -v mpirun").status != 0) GTEST_SKIP() << "mpirun not installed";
+  const std::string serial = tmpdir("serial"), d = tmpdir("mpi");
+  const std::string scene = write_scene(d + "_scene", kSmall);
+  ASSERT_EQ(sh(gen(scene, serial, "--quiet")).status, 0);
+  const Outcome o = sh("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 timeout 120 mpirun -np 2 "
+                       "--oversubscribe " + gen(scene, d));
+  ASSERT_EQ(o.status, 0) << o.out;
+  EXPECT_NE(o.out.find("on each of 2 ranks"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("[rank 1] point"), std::string::npos) << "rank 1 ran no point: " << o.out;
+  EXPECT_EQ(data_rows(d + "/table.csv"), data_rows(serial + "/table.csv"));
+}
+
+}  // namespace
+}  // namespace jamscale
