@@ -66,7 +66,8 @@ void dry_run(const Scene& scene, const std::vector<std::size_t>& mine, int jobs)
   // The simulator's measured speed on this scene's system, at its middle point.
   const RunParams mid = scene.point(mine[mine.size() / 2]);
   const long timed = std::clamp<long>(3'000'000 / mid.n, 200, 20000);
-  const Throughput t = measure_throughput(mid, 0.0, timed);
+  // A few hundred steps first: the soft start's relaxation is not the steady state.
+  const Throughput t = measure_throughput(mid, 500 * mid.gdot * mid.dt, timed);
   std::printf("jamscale generate --dry-run: scene %s, %zu points, measured %.1f ns/particle-step (D=%d N=%d)\n",
               scene.name.c_str(), mine.size(), t.ns_per_particle_step, mid.dim, mid.n);
   std::printf("  %6s %10s %10s %14s %12s\n", "point", "phi", "gdot", "steps", "wall");
