@@ -1,0 +1,703 @@
+#include "collapse.h"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numeric>
+#include <random>
+#include <set>
+#include <thread>
+
+#include "master_curve.h"
+
+namespace jamscale {
+
+std::string to_string(FitMode m) {
+  switch (m) {
+    case FitMode::free: return "free";
+    case FitMode::mean_field: return "mean-field";
+    case FitMode::hatano: return "hatano";
+  }
+  return "?";
+}
+
+const FitParam* FitResult::find(const std::string& name) const {
+  if (name == "phi_J") return &phi_J;
+  for (const auto& f : fits)
+    for (const auto& p : f.params)
+      if (p.name == name) return &p;
+  return nullptr;
+}
+
+namespace {
+
+// The parameters of one observable's collapse.
+struct Block {
+  double a = 1, b = 0.5, lnA = 0, lnr = 0;
+  std::vector<double> s;  // free spline values (all knots but u = 0 and the jammed end)
+};
+
+struct State {
+  double phi_J = 0;
+  std::vector<Block> blocks;
+};
+
+struct Prepared {  // one observable's points in the window
+  Observable obs;
+  std::vector<double> phi, ln_gdot, ln_x, inv_sigma;
+  std::vector<std::size_t> index;
+  std::shared_ptr<ClampedSpline> spline;
+  int zero_knot = 0;
+};
+
+// Residual of one point: (ln X - ln model) / sigma_rel.
+struct Residual {
+  double phi, ln_gdot, ln_x, inv_sigma, c_jam, c_unj;
+  const ClampedSpline* spline;
+  int zero_knot;
+
+  template <class T>
+  bool operator()(T const* const* p, T* r) const {
+    const T& phi_J = p[0][0];
+    const T& a = p[1][0];
+    const T& b = p[2][0];
+    const T& lnA = p[3][0];
+    const T& lnr = p[4][0];
+    const int K = spline->size();
+    std::vector<T> y(K, T(0.0));
+    for (int k = 0, j = 0; k < K - 1; ++k)
+      if (k != zero_knot) y[k] = p[5][j++];
+    const T ln_rg = lnr + ln_gdot;
+    const T u = (phi - phi_J) * exp(-(b / a) * ln_rg);
+    const T j_plus = a * (1.0 - c_jam / b), j_minus = a * (1.0 - c_unj / b);
+    const T model = lnA + b * ln_rg + log_master_curve(u, j_plus, j_minus, *spline, y.data());
+    r[0] = (ln_x - model) * inv_sigma;
+    // Far from the data the scaled rate can overflow: reject that step.
+    return std::isfinite(value_of(r[0]));
+  }
+};
+
+double zeta_of(double phi, double ln_gdot, double phi_J, const Block& b) {
+  const double u = (phi - phi_J) * std::exp(-(b.b / b.a) * (b.lnr + ln_gdot));
+  return std::asinh(0.5 * u);
+}
+
+// Knots over the data's zeta range (plus a margin on the jammed side), one at 0.
+std::shared_ptr<ClampedSpline> make_spline(const Prepared& d, double phi_J, const Block& b, int K, int* zero) {
+  double lo = 0, hi = 0;
+  for (std::size_t i = 0; i < d.phi.size(); ++i) {
+    const double z = zeta_of(d.phi[i], d.ln_gdot[i], phi_J, b);
+    lo = std::min(lo, z);
+    hi = std::max(hi, z);
+  }
+  lo -= 0.3;
+  hi += 1.0;
+  std::vector<double> x(K);
+  for (int k = 0; k < K; ++k) x[k] = lo + (hi - lo) * k / (K - 1);
+  int iz = 0;
+  for (int k = 1; k < K - 1; ++k)
+    if (std::abs(x[k]) < std::abs(x[iz]) || iz == 0) iz = k;
+  x[iz] = 0.0;
+  std::sort(x.begin(), x.end());
+  for (int k = 0; k < K; ++k)
+    if (x[k] == 0.0) iz = k;
+  *zero = iz;
+  return std::make_shared<ClampedSpline>(x);
+}
+
+struct Fixed {
+  bool phi_J = false;
+  std::vector<std::array<bool, 4>> obs;  // a, b, lnA, lnr
+};
+
+struct Solved {
+  State st;
+  double cost = 0;
+  bool ok = false;
+};
+
+// Builds and solves the problem from a start; the knots are fixed.
+Solved solve(const std::vector<Prepared>& data, const State& start, const Fixed& fixed, double phi_lo,
+             double phi_hi, ceres::Problem** keep = nullptr, State* keep_state = nullptr) {
+  Solved out;
+  out.st = start;
+  auto problem = std::make_unique<ceres::Problem>();
+  State& st = keep_state ? *keep_state : out.st;
+  if (keep_state) st = start;
+  for (std::size_t o = 0; o < data.size(); ++o) {
+    const Prepared& d = data[o];
+    Block& b = st.blocks[o];
+    const Asymptotes as = asymptotes(d.obs);
+    for (std::size_t i = 0; i < d.phi.size(); ++i) {
+      auto* f = new ceres::DynamicAutoDiffCostFunction<Residual, 8>(
+          new Residual{d.phi[i], d.ln_gdot[i], d.ln_x[i], d.inv_sigma[i], as.c_jammed, as.c_unjammed, d.spline.get(),
+                       d.zero_knot});
+      for (int k = 0; k < 5; ++k) f->AddParameterBlock(1);
+      f->AddParameterBlock(static_cast<int>(b.s.size()));
+      f->SetNumResiduals(1);
+      problem->AddResidualBlock(f, nullptr, {&st.phi_J, &b.a, &b.b, &b.lnA, &b.lnr, b.s.data()});
+    }
+    problem->SetParameterLowerBound(&b.a, 0, 0.2);
+    problem->SetParameterUpperBound(&b.a, 0, 20.0);
+    problem->SetParameterLowerBound(&b.b, 0, 0.02);
+    problem->SetParameterUpperBound(&b.b, 0, 3.0);
+    double* p[4] = {&b.a, &b.b, &b.lnA, &b.lnr};
+    for (int k = 0; k < 4; ++k)
+      if (fixed.obs[o][k]) problem->SetParameterBlockConstant(p[k]);
+  }
+  if (fixed.phi_J) {
+    problem->SetParameterBlockConstant(&st.phi_J);
+  } else {
+    problem->SetParameterLowerBound(&st.phi_J, 0, phi_lo);
+    problem->SetParameterUpperBound(&st.phi_J, 0, phi_hi);
+  }
+  ceres::Solver::Options opt;
+  opt.linear_solver_type = ceres::DENSE_QR;
+  opt.max_num_iterations = 400;
+  opt.function_tolerance = 1e-15;
+  opt.gradient_tolerance = 1e-15;
+  opt.parameter_tolerance = 1e-13;
+  opt.num_threads = 1;
+  opt.logging_type = ceres::SILENT;
+  ceres::Solver::Summary sum;
+  ceres::Solve(opt, problem.get(), &sum);
+  out.cost = sum.final_cost;
+  out.ok = sum.IsSolutionUsable() && std::isfinite(sum.final_cost);
+  if (keep_state) out.st = st;
+  if (keep) *keep = problem.release();
+  return out;
+}
+
+// Data-derived starts: phi_J across the phi range, b from the log-slope in
+// gdot, a from a small grid, amplitudes from the extreme points.
+std::vector<State> starts(const std::vector<Prepared>& data, const std::vector<Block>& given, const Fixed& fixed,
+                          double phi_J_given, int knots) {
+  (void)knots;
+  std::vector<double> phis;
+  for (const auto& d : data) phis.insert(phis.end(), d.phi.begin(), d.phi.end());
+  std::sort(phis.begin(), phis.end());
+  phis.erase(std::unique(phis.begin(), phis.end()), phis.end());
+  std::vector<double> phi_starts;
+  if (fixed.phi_J) {
+    phi_starts = {phi_J_given};
+  } else {
+    const double lo = phis.front(), hi = phis.back();
+    for (int k = 1; k <= 5; ++k) phi_starts.push_back(lo + (hi - lo) * k / 6.0);
+  }
+  std::vector<State> out;
+  for (double pj : phi_starts) {
+    for (double a_scale : {0.5, 1.0, 2.0}) {
+      State s;
+      s.phi_J = pj;
+      for (std::size_t o = 0; o < data.size(); ++o) {
+        const Prepared& d = data[o];
+        Block b = given[o];
+        if (!fixed.obs[o][1]) {
+          // Median log-slope d ln X / d ln gdot at the phi nearest pj.
+          double best = 1e9, phi_near = pj;
+          for (double p : d.phi)
+            if (std::abs(p - pj) < best) best = std::abs(p - pj), phi_near = p;
+          std::vector<std::pair<double, double>> pts;
+          for (std::size_t i = 0; i < d.phi.size(); ++i)
+            if (d.phi[i] == phi_near) pts.push_back({d.ln_gdot[i], d.ln_x[i]});
+          std::sort(pts.begin(), pts.end());
+          double slope = 0.5;
+          if (pts.size() >= 2) slope = (pts.back().second - pts.front().second) / (pts.back().first - pts.front().first);
+          b.b = std::clamp(slope, 0.1, 1.9);
+        }
+        if (!fixed.obs[o][0]) b.a = std::clamp(a_scale * std::max(1.0, 2.0 * b.b), 0.25, 10.0);
+        // lnA from the densest point at the smallest rate; lnr from the point nearest pj.
+        if (!fixed.obs[o][2]) {
+          std::size_t imax = 0;
+          for (std::size_t i = 0; i < d.phi.size(); ++i)
+            if (d.phi[i] > d.phi[imax] || (d.phi[i] == d.phi[imax] && d.ln_gdot[i] < d.ln_gdot[imax])) imax = i;
+          const double dphi = d.phi[imax] - pj;
+          b.lnA = dphi > 0 ? d.ln_x[imax] - b.a * std::log(dphi) : d.ln_x[imax];
+        }
+        if (!fixed.obs[o][3]) {
+          std::size_t inear = 0;
+          for (std::size_t i = 0; i < d.phi.size(); ++i)
+            if (std::abs(d.phi[i] - pj) < std::abs(d.phi[inear] - pj)) inear = i;
+          b.lnr = std::clamp((d.ln_x[inear] - b.lnA) / b.b - d.ln_gdot[inear], -30.0, 30.0);
+        }
+        std::fill(b.s.begin(), b.s.end(), 0.0);
+        s.blocks.push_back(b);
+      }
+      out.push_back(s);
+    }
+  }
+  return out;
+}
+
+struct Core {
+  std::vector<Prepared> data;
+  Fixed fixed;
+  State best;
+  double cost = 0;
+  double phi_lo = 0, phi_hi = 1;
+  int knots = 10;
+};
+
+std::vector<Prepared> prepare(const std::vector<CollapseData>& in, const FitSpec& spec, double phi_J_for_window) {
+  std::vector<Prepared> out;
+  for (const auto& d : in) {
+    Prepared p;
+    p.obs = d.observable;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      if (d.gdot[i] < spec.gdot_min * (1 - 1e-12) || d.gdot[i] > spec.gdot_max * (1 + 1e-12)) continue;
+      if (std::isfinite(spec.dphi_max) && std::abs(d.phi[i] - phi_J_for_window) > spec.dphi_max) continue;
+      p.phi.push_back(d.phi[i]);
+      p.ln_gdot.push_back(std::log(d.gdot[i]));
+      p.ln_x.push_back(std::log(d.value[i]));
+      p.inv_sigma.push_back(d.value[i] / d.err[i]);
+      p.index.push_back(i);
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+// Multi-start fit of prepared data; knots placed from each start.
+bool fit_core(Core& c, const std::vector<Block>& given, double phi_J_given) {
+  const auto st = starts(c.data, given, c.fixed, phi_J_given, c.knots);
+  bool any = false;
+  for (State s : st) {
+    std::vector<Prepared> d = c.data;
+    for (std::size_t o = 0; o < d.size(); ++o) {
+      d[o].spline = make_spline(d[o], s.phi_J, s.blocks[o], c.knots, &d[o].zero_knot);
+      s.blocks[o].s.assign(c.knots - 2, 0.0);
+    }
+    Solved r = solve(d, s, c.fixed, c.phi_lo, c.phi_hi);
+    if (!r.ok) continue;
+    // Re-place the knots around the fitted collapse and polish.
+    for (std::size_t o = 0; o < d.size(); ++o) {
+      auto old = d[o].spline;
+      const int old_zero = d[o].zero_knot;
+      d[o].spline = make_spline(d[o], r.st.phi_J, r.st.blocks[o], c.knots, &d[o].zero_knot);
+      // Carry the curve over by evaluating the old spline at the new knots.
+      std::vector<double> y(old->size(), 0.0);
+      for (int k = 0, j = 0; k < old->size() - 1; ++k)
+        if (k != old_zero) y[k] = r.st.blocks[o].s[j++];
+      std::vector<double> s_new;
+      for (int k = 0; k < d[o].spline->size() - 1; ++k)
+        if (k != d[o].zero_knot) s_new.push_back((*old)(d[o].spline->knots()[k], y.data()));
+      r.st.blocks[o].s = s_new;
+    }
+    Solved r2 = solve(d, r.st, c.fixed, c.phi_lo, c.phi_hi);
+    if (!r2.ok) continue;
+    if (!any || r2.cost < c.cost) {
+      c.cost = r2.cost;
+      c.best = r2.st;
+      for (std::size_t o = 0; o < d.size(); ++o) {
+        c.data[o].spline = d[o].spline;
+        c.data[o].zero_knot = d[o].zero_knot;
+      }
+      any = true;
+    }
+  }
+  return any;
+}
+
+// Refit from the best state with the same knots (bootstrap, windows).
+bool refit(const std::vector<Prepared>& data, const Core& c, State& out, double* cost = nullptr) {
+  Solved r = solve(data, c.best, c.fixed, c.phi_lo, c.phi_hi);
+  out = r.st;
+  if (cost) *cost = r.cost;
+  return r.ok;
+}
+
+// Flattened free parameters: phi_J, then per observable a, b, lnA, lnr.
+std::vector<double> headline(const State& s) {
+  std::vector<double> v{s.phi_J};
+  for (const auto& b : s.blocks) v.insert(v.end(), {b.a, b.b, b.lnA, b.lnr});
+  return v;
+}
+
+double sd(const std::vector<double>& v) {
+  if (v.size() < 2) return 0;
+  const double m = std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / (v.size() - 1));
+}
+
+}  // namespace
+
+FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec) {
+  if (in.empty()) throw FitError("nothing to fit");
+  if (spec.knots < 4 || spec.knots > 40) throw FitError("knots: accepted range 4 to 40");
+  FitResult res;
+  res.mode = spec.mode;
+
+  // What is fixed, and to what.
+  Core c;
+  c.knots = spec.knots;
+  std::vector<Block> given(in.size());
+  std::set<std::string> used_names;
+  const bool joint = in.size() > 1;
+  c.fixed.obs.assign(in.size(), {false, false, false, false});
+  for (std::size_t o = 0; o < in.size(); ++o) {
+    const Observable ob = in[o].observable;
+    const ExponentNames nm = exponent_names(ob);
+    std::optional<ExponentPair> values;
+    if (spec.mode == FitMode::mean_field) values = mean_field(ob, spec.delta);
+    if (spec.mode == FitMode::hatano) {
+      values = hatano(ob, spec.delta);
+      if (!values)
+        throw FitError("--mode hatano: Hatano's exponents exist for T, S and P with Delta = 1 or 3/2 only (observable " +
+                       to_string(ob) + ", Delta " + std::to_string(spec.delta) + ")");
+    }
+    if (values) {
+      given[o].a = values->a;
+      given[o].b = values->b;
+      c.fixed.obs[o][0] = c.fixed.obs[o][1] = true;
+    }
+    auto take = [&](const std::string& name, double* dst, int slot, bool log_scale) {
+      const auto it = spec.fixed.find(name);
+      if (it == spec.fixed.end()) return;
+      if (log_scale && !(it->second > 0)) throw FitError("--fix " + name + ": must be > 0");
+      *dst = log_scale ? std::log(it->second) : it->second;
+      c.fixed.obs[o][slot] = true;
+      used_names.insert(name);
+    };
+    take(nm.phi, &given[o].a, 0, false);
+    take(nm.gamma, &given[o].b, 1, false);
+    if (!joint) {
+      take("A", &given[o].lnA, 2, true);
+      take("rate_scale", &given[o].lnr, 3, true);
+    }
+  }
+  double phi_J_given = 0;
+  if (auto it = spec.fixed.find("phi_J"); it != spec.fixed.end()) {
+    c.fixed.phi_J = true;
+    phi_J_given = it->second;
+    used_names.insert("phi_J");
+  }
+  for (const auto& [k, v] : spec.fixed)
+    if (!used_names.count(k)) throw FitError("--fix " + k + ": not a parameter of this fit");
+
+  // Window in |phi - phi_J|: needs phi_J; a first fit without it gives it.
+  double phi_J_window = phi_J_given;
+  if (std::isfinite(spec.dphi_max) && !c.fixed.phi_J) {
+    FitSpec first = spec;
+    first.dphi_max = std::numeric_limits<double>::infinity();
+    first.bootstrap = 0;
+    first.windows = false;
+    phi_J_window = fit_collapse(in, first).phi_J.value;
+  }
+  c.data = prepare(in, spec, phi_J_window);
+  std::size_t n = 0;
+  double phi_min = 1e9, phi_max = -1e9;
+  for (const auto& d : c.data) {
+    n += d.phi.size();
+    for (double p : d.phi) phi_min = std::min(phi_min, p), phi_max = std::max(phi_max, p);
+  }
+  std::size_t n_free = c.fixed.phi_J ? 0 : 1;
+  for (std::size_t o = 0; o < in.size(); ++o) {
+    for (bool f : c.fixed.obs[o]) n_free += !f;
+    n_free += c.knots - 2;
+  }
+  for (const auto& d : c.data)
+    if (d.phi.empty()) throw FitError("no points of " + to_string(d.obs) + " in the window");
+  if (n <= n_free)
+    throw FitError("too few points: " + std::to_string(n) + " in the window for " + std::to_string(n_free) +
+                   " parameters (" + std::to_string(c.knots - 2) + " per master curve); widen the window or use --knots");
+  const double span = phi_max - phi_min;
+  c.phi_lo = phi_min - 0.25 * span - 1e-6;
+  c.phi_hi = phi_max + 0.25 * span + 1e-6;
+  if (c.fixed.phi_J) c.phi_lo = c.phi_hi = phi_J_given;
+
+  if (!fit_core(c, given, phi_J_given)) throw FitError("the fit did not converge from any start");
+  res.n_points = n;
+  res.n_params = n_free;
+  res.chi2 = 2.0 * c.cost;
+  const double dof = static_cast<double>(n - n_free);
+  res.chi2_per_dof = res.chi2 / dof;
+  res.aic = res.chi2 + 2.0 * n_free;
+
+  // --- covariance at the optimum (DENSE_SVD), rank deficiency detected ----
+  State st = c.best;
+  ceres::Problem* raw = nullptr;
+  solve(c.data, c.best, c.fixed, c.phi_lo, c.phi_hi, &raw, &st);
+  std::unique_ptr<ceres::Problem> problem(raw);
+  std::vector<const double*> blocks{&st.phi_J};
+  for (auto& b : st.blocks) blocks.insert(blocks.end(), {&b.a, &b.b, &b.lnA, &b.lnr});
+  const std::size_t nh = blocks.size();
+  std::vector<double> var(nh, NAN);
+  std::vector<bool> ident(nh, true);
+  {
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::DENSE_SVD;
+    co.null_space_rank = 0;
+    ceres::Covariance cov(co);
+    std::vector<std::pair<const double*, const double*>> pairs;
+    for (auto* b : blocks) pairs.push_back({b, b});
+    bool ok = cov.Compute(pairs, problem.get());
+    if (!ok) {
+      // Which parameters lie in the null space: from the Jacobian's SVD.
+      res.notes.push_back("the Jacobian is rank deficient: some parameters are not determined by the data");
+      ceres::CRSMatrix jac;
+      ceres::Problem::EvaluateOptions eo;
+      std::vector<double*> all;
+      problem->GetParameterBlocks(&all);
+      eo.parameter_blocks = all;
+      problem->Evaluate(eo, nullptr, nullptr, nullptr, &jac);
+      Eigen::MatrixXd J = Eigen::MatrixXd::Zero(jac.num_rows, jac.num_cols);
+      for (int r = 0; r < jac.num_rows; ++r)
+        for (int k = jac.rows[r]; k < jac.rows[r + 1]; ++k) J(r, jac.cols[k]) = jac.values[k];
+      // Column scaling so that units do not matter.
+      Eigen::VectorXd scale = J.colwise().norm();
+      for (int k = 0; k < scale.size(); ++k)
+        if (scale[k] > 0) J.col(k) /= scale[k];
+      Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
+      const auto& s = svd.singularValues();
+      // Column offset of each headline block in the evaluated Jacobian.
+      std::vector<int> offset(all.size());
+      for (std::size_t k = 0, off = 0; k < all.size(); ++k) {
+        offset[k] = static_cast<int>(off);
+        off += problem->IsParameterBlockConstant(all[k]) ? 0 : problem->ParameterBlockTangentSize(all[k]);
+      }
+      for (int k = 0; k < s.size(); ++k) {
+        if (s[k] > 1e-7 * s[0]) continue;
+        const Eigen::VectorXd v = svd.matrixV().col(k);
+        for (std::size_t h = 0; h < nh; ++h) {
+          const auto it = std::find(all.begin(), all.end(), blocks[h]);
+          if (it == all.end() || problem->IsParameterBlockConstant(*it)) continue;
+          if (std::abs(v[offset[it - all.begin()]]) > 0.05) ident[h] = false;
+        }
+      }
+      co.null_space_rank = -1;
+      co.min_reciprocal_condition_number = 1e-12;
+      ceres::Covariance pinv(co);
+      ok = pinv.Compute(pairs, problem.get());
+      if (ok)
+        for (std::size_t h = 0; h < nh; ++h) pinv.GetCovarianceBlock(blocks[h], blocks[h], &var[h]);
+    } else {
+      for (std::size_t h = 0; h < nh; ++h) cov.GetCovarianceBlock(blocks[h], blocks[h], &var[h]);
+    }
+  }
+  const double inflate = std::max(1.0, res.chi2_per_dof);
+  std::vector<double> err_cov(nh);
+  for (std::size_t h = 0; h < nh; ++h) err_cov[h] = std::sqrt(std::max(0.0, var[h]) * inflate);
+
+  // phi_J needs points on both sides of it.
+  if (!c.fixed.phi_J) {
+    const bool below = phi_min < c.best.phi_J, above = phi_max > c.best.phi_J;
+    if (!below || !above) {
+      ident[0] = false;
+      res.notes.push_back("all points lie on one side of phi_J: phi_J is not identifiable");
+    }
+    if (c.best.phi_J <= c.phi_lo + 1e-9 || c.best.phi_J >= c.phi_hi - 1e-9) {
+      ident[0] = false;
+      res.notes.push_back("phi_J ran to the edge of the allowed range: not identifiable from these data");
+    }
+  }
+
+  // --- parametric bootstrap --------------------------------------------------
+  const std::vector<double> best_h = headline(c.best);
+  std::vector<std::vector<double>> boot(nh);
+  if (spec.bootstrap > 0) {
+    std::vector<std::vector<double>> reps(spec.bootstrap);
+    auto worker = [&](int t) {
+      for (int r = t; r < spec.bootstrap; r += std::max(1, spec.threads)) {
+        std::mt19937_64 rng(spec.seed * 1000003ull + r);
+        std::normal_distribution<double> g(0.0, 1.0);
+        std::vector<Prepared> d = c.data;
+        for (auto& p : d)
+          for (std::size_t i = 0; i < p.ln_x.size(); ++i) p.ln_x[i] += g(rng) / p.inv_sigma[i];
+        State s;
+        if (refit(d, c, s)) reps[r] = headline(s);
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < std::max(1, spec.threads); ++t) pool.emplace_back(worker, t);
+    worker(0);
+    for (auto& th : pool) th.join();
+    for (const auto& r : reps)
+      if (!r.empty())
+        for (std::size_t h = 0; h < nh; ++h) boot[h].push_back(r[h]);
+  }
+
+  // --- systematic spread over windows --------------------------------------
+  // Nested windows: drop the largest rate, the smallest rate, the farthest
+  // quarter in |phi - phi_J|. For a nested subset the statistical variance of
+  // the difference is var_w - var_full; only the excess counts as systematic.
+  std::vector<double> sys2(nh, 0.0);
+  std::vector<std::string> window_names;
+  if (spec.windows) {
+    std::set<double> rates;
+    for (const auto& d : c.data)
+      for (double lg : d.ln_gdot) rates.insert(lg);
+    double dmax = 0;
+    for (const auto& d : c.data)
+      for (double p : d.phi) dmax = std::max(dmax, std::abs(p - c.best.phi_J));
+    std::vector<std::vector<Prepared>> windows;
+    auto subset = [&](auto keep) {
+      std::vector<Prepared> out = c.data;
+      for (auto& p : out) {
+        Prepared q = p;
+        q.phi.clear(), q.ln_gdot.clear(), q.ln_x.clear(), q.inv_sigma.clear(), q.index.clear();
+        for (std::size_t i = 0; i < p.phi.size(); ++i)
+          if (keep(p.phi[i], p.ln_gdot[i])) {
+            q.phi.push_back(p.phi[i]);
+            q.ln_gdot.push_back(p.ln_gdot[i]);
+            q.ln_x.push_back(p.ln_x[i]);
+            q.inv_sigma.push_back(p.inv_sigma[i]);
+            q.index.push_back(p.index[i]);
+          }
+        p = q;
+      }
+      return out;
+    };
+    if (rates.size() >= 4) {
+      const double top = *rates.rbegin(), bottom = *rates.begin();
+      windows.push_back(subset([&](double, double lg) { return lg < top; }));
+      windows.push_back(subset([&](double, double lg) { return lg > bottom; }));
+    }
+    windows.push_back(subset([&](double p, double) { return std::abs(p - c.best.phi_J) <= 0.75 * dmax; }));
+    int used = 0;
+    for (const auto& w : windows) {
+      std::size_t nw = 0;
+      for (const auto& p : w) nw += p.phi.size();
+      if (nw <= n_free + 2) continue;
+      State s;
+      if (!refit(w, c, s)) continue;
+      // The window's own statistical variance, approximated by the full
+      // fit's scaled by the fraction of points removed.
+      const double frac = static_cast<double>(n) / static_cast<double>(nw);
+      const auto h = headline(s);
+      for (std::size_t k = 0; k < nh; ++k) {
+        const double diff2 = (h[k] - best_h[k]) * (h[k] - best_h[k]);
+        sys2[k] += std::max(0.0, diff2 - err_cov[k] * err_cov[k] * (frac - 1.0));
+      }
+      ++used;
+    }
+    if (used > 0)
+      for (auto& x : sys2) x /= used;
+  }
+
+  // --- assemble ------------------------------------------------------------
+  auto make = [&](std::size_t h, const std::string& name, double value, double jac, bool fixed_flag) {
+    FitParam p;
+    p.name = name;
+    p.value = value;
+    p.fixed = fixed_flag;
+    p.identifiable = fixed_flag || ident[h];
+    if (!fixed_flag) {
+      p.err_cov = std::abs(jac) * err_cov[h];
+      p.err_boot = std::abs(jac) * sd(boot[h]);
+      p.err_sys = std::abs(jac) * std::sqrt(sys2[h]);
+      const double stat = std::max(p.err_cov, p.err_boot);
+      p.err = std::sqrt(stat * stat + p.err_sys * p.err_sys);
+      if (!std::isfinite(p.err)) p.identifiable = false;
+    }
+    return p;
+  };
+  res.phi_J = make(0, "phi_J", c.best.phi_J, 1.0, c.fixed.phi_J);
+  res.identifiable = res.phi_J.identifiable;
+  for (std::size_t o = 0; o < c.data.size(); ++o) {
+    const Block& b = c.best.blocks[o];
+    const ExponentNames nm = exponent_names(c.data[o].obs);
+    ObservableFit f;
+    f.observable = c.data[o].obs;
+    const std::size_t h = 1 + 4 * o;
+    f.params.push_back(make(h + 0, nm.phi, b.a, 1.0, c.fixed.obs[o][0]));
+    f.params.push_back(make(h + 1, nm.gamma, b.b, 1.0, c.fixed.obs[o][1]));
+    f.params.push_back(make(h + 2, "A", std::exp(b.lnA), std::exp(b.lnA), c.fixed.obs[o][2]));
+    f.params.push_back(make(h + 3, "rate_scale", std::exp(b.lnr), std::exp(b.lnr), c.fixed.obs[o][3]));
+    for (const auto& p : f.params) res.identifiable = res.identifiable && p.identifiable;
+    f.knots = c.data[o].spline->knots();
+    f.spline.assign(f.knots.size(), 0.0);
+    for (int k = 0, j = 0; k < static_cast<int>(f.knots.size()) - 1; ++k)
+      if (k != c.data[o].zero_knot) f.spline[k] = b.s[j++];
+    f.n_points = c.data[o].phi.size();
+    f.used = c.data[o].index;
+    const Asymptotes as = asymptotes(f.observable);
+    for (std::size_t i = 0; i < c.data[o].phi.size(); ++i) {
+      const Residual r{c.data[o].phi[i], c.data[o].ln_gdot[i], c.data[o].ln_x[i], c.data[o].inv_sigma[i],
+                       as.c_jammed, as.c_unjammed, c.data[o].spline.get(), c.data[o].zero_knot};
+      double pj = c.best.phi_J, a = b.a, bb = b.b, la = b.lnA, lr = b.lnr;
+      const double* params[6] = {&pj, &a, &bb, &la, &lr, b.s.data()};
+      double out = 0;
+      r(params, &out);
+      f.residuals.push_back(out);
+      f.chi2 += out * out;
+    }
+    res.fits.push_back(std::move(f));
+  }
+  if (res.chi2_per_dof > 1) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "covariance errors scaled by sqrt(chi2/dof) = %.3g", std::sqrt(res.chi2_per_dof));
+    res.notes.push_back(buf);
+  }
+  return res;
+}
+
+double model_log_value(const FitResult& r, std::size_t k, double phi, double gdot) {
+  const ObservableFit& f = r.fits.at(k);
+  const double a = f.params[0].value, b = f.params[1].value;
+  const double lnA = std::log(f.params[2].value), lnr = std::log(f.params[3].value);
+  const ClampedSpline s(f.knots);
+  const Asymptotes as = asymptotes(f.observable);
+  const double ln_rg = lnr + std::log(gdot);
+  const double u = (phi - r.phi_J.value) * std::exp(-(b / a) * ln_rg);
+  return lnA + b * ln_rg + log_master_curve(u, a * (1 - as.c_jammed / b), a * (1 - as.c_unjammed / b), s, f.spline.data());
+}
+
+LocalExponent local_exponent(const CollapseData& d, double phi_J) {
+  LocalExponent le;
+  if (d.size() == 0) return le;
+  le.phi = d.phi[0];
+  for (double p : d.phi)
+    if (std::abs(p - phi_J) < std::abs(le.phi - phi_J)) le.phi = p;
+  std::map<double, double> x;  // gdot -> ln X at phi
+  for (std::size_t i = 0; i < d.size(); ++i)
+    if (d.phi[i] == le.phi) x[d.gdot[i]] = std::log(d.value[i]);
+  auto at = [&](double g) -> std::optional<double> {
+    for (const auto& [gd, v] : x)
+      if (std::abs(gd / g - 1) < 0.02) return v;
+    return std::nullopt;
+  };
+  const std::pair<double, double> paper[] = {{5e-7, 1.5e-6}, {1.5e-6, 5e-6}, {5e-6, 1.5e-5},
+                                             {1.5e-5, 5e-5}, {5e-7, 5e-6},   {5e-6, 5e-5}};
+  for (const auto& [g1, g2] : paper) {
+    const auto v1 = at(g1), v2 = at(g2);
+    if (v1 && v2) {
+      le.pairs.push_back({g1, g2});
+      le.values.push_back((*v1 - *v2) / (std::log(g1) - std::log(g2)));
+    }
+  }
+  if (le.values.empty()) {  // not the paper's rates: neighbouring pairs of the table's
+    for (auto it = x.begin(); it != x.end() && std::next(it) != x.end(); ++it) {
+      const auto nx = std::next(it);
+      le.pairs.push_back({it->first, nx->first});
+      le.values.push_back((it->second - nx->second) / (std::log(it->first) - std::log(nx->first)));
+    }
+  }
+  if (!le.values.empty()) {
+    le.mean = std::accumulate(le.values.begin(), le.values.end(), 0.0) / le.values.size();
+    le.two_sd = 2.0 * sd(le.values);
+  }
+  return le;
+}
+
+std::vector<WindowPoint> window_scan(const CollapseData& d, const FitSpec& spec) {
+  std::set<double> rates(d.gdot.begin(), d.gdot.end());
+  std::vector<WindowPoint> out;
+  std::vector<double> r(rates.begin(), rates.end());
+  for (std::size_t k = 2; k < r.size(); ++k) {
+    FitSpec s = spec;
+    s.gdot_max = r[k];
+    s.bootstrap = 0;
+    s.windows = false;
+    try {
+      out.push_back({r[k], fit_collapse({d}, s)});
+    } catch (const FitError&) {
+    }
+  }
+  return out;
+}
+
+}  // namespace jamscale

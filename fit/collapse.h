@@ -1,0 +1,105 @@
+// Data collapse by Ceres: phi_J, exponents, amplitudes and master curves
+// fitted jointly (Eqs. (T:scale)-(w:scale)), with error bars from the
+// covariance, a parametric bootstrap and the spread over fitting windows.
+#pragma once
+
+#include <limits>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "exponents.h"
+
+namespace jamscale {
+
+struct FitError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// One observable on the (phi, gdot) grid; err is one standard error.
+struct CollapseData {
+  Observable observable = Observable::S;
+  std::vector<double> phi, gdot, value, err;
+  std::size_t size() const { return phi.size(); }
+};
+
+enum class FitMode { free, mean_field, hatano };
+std::string to_string(FitMode m);
+
+struct FitSpec {
+  FitMode mode = FitMode::free;
+  double delta = 1.0;  // Delta of the contact law (mean-field and Hatano values)
+  // Fixed values by name: "phi_J", the exponents' names ("y_phi", ...),
+  // "A", "rate_scale" (in joint fits an exponent name names its observable).
+  std::map<std::string, double> fixed;
+  double gdot_min = 0.0, gdot_max = std::numeric_limits<double>::infinity();
+  double dphi_max = std::numeric_limits<double>::infinity();  // |phi - phi_J| window
+  int knots = 12;        // spline knots per master curve
+  int bootstrap = 200;   // parametric bootstrap replicas (0: none)
+  bool windows = true;   // systematic spread over fitting windows
+  int threads = 1;
+  unsigned seed = 1;
+};
+
+struct FitParam {
+  std::string name;
+  double value = 0, err = 0, err_cov = 0, err_boot = 0, err_sys = 0;
+  bool fixed = false;
+  bool identifiable = true;
+};
+
+struct CurveSample {  // the fitted master curve, for plots
+  double u, log_H;
+};
+
+struct ObservableFit {
+  Observable observable;
+  std::vector<FitParam> params;  // a, b (paper names), A, rate_scale
+  std::vector<double> knots, spline;  // master-curve spline
+  double chi2 = 0;
+  std::size_t n_points = 0;
+  std::vector<double> residuals;  // normalised, per used point
+  std::vector<std::size_t> used;   // indices into the data
+};
+
+struct FitResult {
+  FitMode mode;
+  FitParam phi_J;
+  std::vector<ObservableFit> fits;
+  double chi2 = 0, chi2_per_dof = 0, aic = 0;
+  std::size_t n_points = 0, n_params = 0;
+  bool identifiable = true;
+  bool converged = true;
+  std::vector<std::string> notes;
+  const FitParam* find(const std::string& name) const;  // "phi_J", "y_gamma", ...
+};
+
+// Fits one observable, or several jointly sharing phi_J. Throws FitError
+// for data that cannot be fitted at all (too few points, no points in the
+// window); reports parameters the data do not determine as not identifiable.
+FitResult fit_collapse(const std::vector<CollapseData>& data, const FitSpec& spec);
+
+// ln X of the fitted model at (phi, gdot) for observable fit k.
+double model_log_value(const FitResult& r, std::size_t k, double phi, double gdot);
+
+// Two-point local exponents, Eqs. (eq20)-(eq21): at the table's phi nearest
+// phi_J, d ln X / d ln gdot over the paper's six gdot pairs (those present);
+// mean and twice the standard deviation, as the paper plots them.
+struct LocalExponent {
+  double phi = 0;
+  std::vector<std::pair<double, double>> pairs;  // (gdot1, gdot2)
+  std::vector<double> values;
+  double mean = 0, two_sd = 0;
+};
+LocalExponent local_exponent(const CollapseData& d, double phi_J);
+
+// Free exponents as a function of the upper gdot limit (Sec. V (i)).
+struct WindowPoint {
+  double gdot_max;
+  FitResult fit;
+};
+std::vector<WindowPoint> window_scan(const CollapseData& d, const FitSpec& spec);
+
+}  // namespace jamscale

@@ -1,0 +1,112 @@
+// The master curve of a collapse, as a templated function so that Ceres'
+// automatic differentiation reaches its coefficients (ceres::CubicInterpolator
+// cannot differentiate with respect to its grid values; STYLE.md, 5).
+//
+// In the single-variable form X = A (r gdot)^b H(u), u = Phi / (r gdot)^(b/a)
+// (smooth through phi_J), with Phi = phi - phi_J, the curve is
+//   ln H(u) = j+ L+(u) + j- L-(u) + s(zeta(u)),
+// where L+ -> ln u (u -> +inf), L- -> ln|u| (u -> -inf), both vanish at u = 0
+// and on the other side; zeta = asinh(u/2). The exponents of the asymptotes
+// follow from the scaling theory (Eqs. (jammed:scaling), (unjammed:scaling)):
+//   j+ = a (1 - c_jam / b),  j- = a (1 - c_unj / b).
+// s is a clamped cubic spline with s(0) = 0 (then X = A (r gdot)^b at phi_J,
+// Eq. (critical:scaling), which defines r) and s = 0 at its jammed end (then
+// X -> A |Phi|^a, or A r gdot |Phi|^(a - a/b) for T, Eq. (jammed:scaling),
+// which defines A): the amplitudes are built into the representation and the
+// spline cannot trade against them. Its unjammed end is free (the Bagnold
+// coefficient).
+#pragma once
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <vector>
+
+namespace jamscale {
+
+inline double value_of(double x) { return x; }
+template <class J>
+auto value_of(const J& x) -> decltype(x.a) {
+  return x.a;
+}
+
+// Clamped cubic spline (zero slope at both ends, flat outside) through
+// (x_k, y_k): second derivatives M = C y, C fixed by the knots.
+class ClampedSpline {
+ public:
+  explicit ClampedSpline(std::vector<double> knots) : x_(std::move(knots)) {
+    const int n = static_cast<int>(x_.size());
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n), B = Eigen::MatrixXd::Zero(n, n);
+    for (int k = 0; k < n; ++k) {
+      if (k == 0) {
+        const double h = x_[1] - x_[0];
+        A(0, 0) = 2 * h;
+        A(0, 1) = h;
+        B(0, 0) = -6 / h;
+        B(0, 1) = 6 / h;
+      } else if (k == n - 1) {
+        const double h = x_[n - 1] - x_[n - 2];
+        A(k, k - 1) = h;
+        A(k, k) = 2 * h;
+        B(k, k - 1) = 6 / h;
+        B(k, k) = -6 / h;
+      } else {
+        const double h0 = x_[k] - x_[k - 1], h1 = x_[k + 1] - x_[k];
+        A(k, k - 1) = h0;
+        A(k, k) = 2 * (h0 + h1);
+        A(k, k + 1) = h1;
+        B(k, k - 1) = 6 / h0;
+        B(k, k) = -6 / h0 - 6 / h1;
+        B(k, k + 1) = 6 / h1;
+      }
+    }
+    C_ = A.partialPivLu().solve(B);
+  }
+
+  const std::vector<double>& knots() const { return x_; }
+  int size() const { return static_cast<int>(x_.size()); }
+
+  template <class T>
+  T operator()(const T& zeta, const T* y) const {
+    const int n = size();
+    const double z = value_of(zeta);
+    if (z <= x_.front()) return y[0];
+    if (z >= x_.back()) return y[n - 1];
+    int k = static_cast<int>(std::upper_bound(x_.begin(), x_.end(), z) - x_.begin()) - 1;
+    k = std::min(std::max(k, 0), n - 2);
+    T Mk = T(0.0), Mk1 = T(0.0);
+    for (int j = 0; j < n; ++j) {
+      Mk += C_(k, j) * y[j];
+      Mk1 += C_(k + 1, j) * y[j];
+    }
+    const double h = x_[k + 1] - x_[k];
+    const T t = (zeta - x_[k]) / h;
+    const T u = 1.0 - t;
+    return u * y[k] + t * y[k + 1] + (h * h / 6.0) * ((u * u * u - u) * Mk + (t * t * t - t) * Mk1);
+  }
+
+ private:
+  std::vector<double> x_;
+  Eigen::MatrixXd C_;
+};
+
+// asinh without cancellation for negative arguments; differentiable.
+template <class T>
+T asinh_t(const T& y) {
+  using std::log;
+  using std::sqrt;
+  if (value_of(y) < 0) return -log(-y + sqrt(y * y + 1.0));
+  return log(y + sqrt(y * y + 1.0));
+}
+
+// ln H(u) of the header, given the spline values y (size = knots).
+template <class T>
+T log_master_curve(const T& u, const T& j_plus, const T& j_minus, const ClampedSpline& s, const T* y) {
+  using std::log;
+  const T p = 0.5 * log(1.0 + u * u);
+  const T q = asinh_t(0.5 * u);
+  const T L_plus = 0.5 * (p + q), L_minus = 0.5 * (p - q);
+  return j_plus * L_plus + j_minus * L_minus + s(q, y);
+}
+
+}  // namespace jamscale
