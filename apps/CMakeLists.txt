@@ -4,12 +4,13 @@ add_executable(jamscale
   cmd_simulate.cc
   cmd_collide.cc
   cmd_bench.cc
+  cmd_fit.cc
   cmd_generate.cc
   merge.cc
   mpi_farm.cc
 )
 target_include_directories(jamscale PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(jamscale PRIVATE jamscale_sim jamscale_table nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(jamscale PRIVATE jamscale_sim jamscale_table jamscale_fit nlohmann_json::nlohmann_json CLI11::CLI11)
 if(MPI_CXX_FOUND AND JAMSCALE_MPI)
   target_link_libraries(jamscale PRIVATE MPI::MPI_CXX)
   target_compile_definitions(jamscale PRIVATE JAMSCALE_HAVE_MPI)

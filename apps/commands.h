@@ -9,6 +9,7 @@ void add_simulate(CLI::App& root);
 void add_collide(CLI::App& root);
 void add_bench(CLI::App& root);
 void add_generate(CLI::App& root);  // generate and merge
+void add_fit(CLI::App& root);       // fit and compare
 
 class MpiFarm;
 void set_farm(MpiFarm* farm);

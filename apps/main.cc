@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   cli::add_collide(app);
   cli::add_bench(app);
   cli::add_generate(app);
+  cli::add_fit(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

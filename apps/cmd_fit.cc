@@ -1,0 +1,391 @@
+// jamscale fit TABLE: phi_J, exponents and amplitudes by data collapse.
+// jamscale compare TABLE: free vs mean-field vs Hatano, per gdot window.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "cli_common.h"
+#include "collapse.h"
+#include "commands.h"
+#include "table.h"
+
+namespace jamscale::cli {
+
+namespace {
+
+struct FitOptions {
+  std::string table;
+  std::string observable = "S";
+  std::string mode = "free";
+  double delta = NAN;
+  std::vector<std::string> fix;
+  double gdot_min = 0, gdot_max = INFINITY, dphi_max = INFINITY;
+  int bootstrap = 200;
+  int knots = 12;
+  bool scan = false;
+  double relative_error = 0;
+  std::string json;
+  int threads = 0;
+};
+
+// Columns of one observable, checked row by row.
+CollapseData load_observable(const Table& t, const std::string& path, Observable obs, double relative_error) {
+  const std::string name = to_string(obs);
+  for (const char* c : {"phi", "gdot"})
+    if (!t.has(c)) throw InvalidValue(path + ": no column '" + c + "' (the header must name phi, gdot and the observable)");
+  if (!t.has(name)) throw InvalidValue(path + ": no column '" + name + "' for --observable " + name);
+  const bool has_err = t.has(name + "_err");
+  if (!has_err && !(relative_error > 0))
+    throw InvalidValue(path + ": no column '" + name + "_err'; give error bars or --relative-error X");
+  CollapseData d;
+  d.observable = obs;
+  const auto& phi = t.column("phi");
+  const auto& gdot = t.column("gdot");
+  const auto& x = t.column(name);
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    const std::string row = "row " + std::to_string(r + 1);
+    auto check = [&](double v, const std::string& col, bool positive) {
+      if (!std::isfinite(v)) throw InvalidValue(path + ": " + row + ": " + col + " is not finite (" + str(v) + ")");
+      if (positive && !(v > 0)) throw InvalidValue(path + ": " + row + ": " + col + " = " + str(v) + " must be > 0");
+    };
+    check(phi[r], "phi", true);
+    check(gdot[r], "gdot", true);
+    check(x[r], name, true);
+    const double e = has_err ? t.column(name + "_err")[r] : relative_error * x[r];
+    check(e, name + "_err", true);
+    if (!(phi[r] < 1)) throw InvalidValue(path + ": " + row + ": phi = " + str(phi[r]) + " must be < 1");
+    d.phi.push_back(phi[r]);
+    d.gdot.push_back(gdot[r]);
+    d.value.push_back(x[r]);
+    d.err.push_back(e);
+  }
+  if (d.size() == 0) throw InvalidValue(path + ": the table has no rows");
+  return d;
+}
+
+double table_delta(const Table& t, double given) {
+  if (std::isfinite(given)) return given;
+  for (const auto& [k, v] : t.metadata)
+    if (k == "delta") return std::stod(v);
+  return 1.0;
+}
+
+FitSpec make_spec(const FitOptions& o, double delta) {
+  FitSpec s;
+  if (o.mode == "free")
+    s.mode = FitMode::free;
+  else if (o.mode == "mean-field")
+    s.mode = FitMode::mean_field;
+  else if (o.mode == "hatano")
+    s.mode = FitMode::hatano;
+  else
+    reject("--mode", o.mode, "free, mean-field or hatano");
+  if (!(delta > 0)) reject("--delta", str(delta), "Delta > 0");
+  s.delta = delta;
+  for (const auto& f : o.fix) {
+    const auto eq = f.find('=');
+    if (eq == std::string::npos) reject("--fix", f, "NAME=VALUE, e.g. phi_J=0.84285 or y_gamma=0.4");
+    try {
+      s.fixed[f.substr(0, eq)] = std::stod(f.substr(eq + 1));
+    } catch (...) {
+      reject("--fix", f, "NAME=VALUE with a number VALUE");
+    }
+  }
+  if (!(o.gdot_min >= 0)) reject("--gdot-min", str(o.gdot_min), ">= 0");
+  if (!(o.gdot_max > o.gdot_min)) reject("--gdot-max", str(o.gdot_max), "> --gdot-min");
+  if (!(o.dphi_max > 0)) reject("--dphi-max", str(o.dphi_max), "> 0");
+  if (o.bootstrap < 0 || o.bootstrap > 100000) reject("--bootstrap", std::to_string(o.bootstrap), "0 to 100000");
+  if (o.knots < 4 || o.knots > 40) reject("--knots", std::to_string(o.knots), "4 to 40");
+  s.gdot_min = o.gdot_min;
+  s.gdot_max = o.gdot_max;
+  s.dphi_max = o.dphi_max;
+  s.bootstrap = o.bootstrap;
+  s.knots = o.knots;
+  s.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return s;
+}
+
+nlohmann::json param_json(const FitParam& p) {
+  if (!p.identifiable) return {{"value", nullptr}, {"err", nullptr}, {"identifiable", false}};
+  nlohmann::json j{{"value", p.value}, {"err", p.err}, {"err_cov", p.err_cov}, {"err_boot", p.err_boot},
+                   {"err_sys", p.err_sys}};
+  if (p.fixed) j["fixed"] = true;
+  return j;
+}
+
+std::string pm(const FitParam& p) {
+  std::ostringstream os;
+  if (!p.identifiable) return "not identifiable from these data";
+  os.precision(6);
+  os << p.value;
+  if (p.fixed) return os.str() + " (fixed)";
+  os.precision(2);
+  os << " +- " << p.err << "  (cov " << p.err_cov << ", boot " << p.err_boot << ", sys " << p.err_sys << ")";
+  return os.str();
+}
+
+nlohmann::json predictions(const FitResult& r, double delta) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& f : r.fits) {
+    const ExponentNames nm = exponent_names(f.observable);
+    const ExponentPair mf = mean_field(f.observable, delta);
+    const auto ht = hatano(f.observable, delta);
+    for (int k = 0; k < 2; ++k) {
+      const FitParam& p = f.params[k];
+      const double m = k == 0 ? mf.a : mf.b;
+      nlohmann::json e{{"mean_field", m}};
+      if (ht) e["hatano"] = k == 0 ? ht->a : ht->b;
+      if (p.identifiable && !p.fixed && p.err > 0) {
+        e["z_mean_field"] = (p.value - m) / p.err;
+        if (ht) e["z_hatano"] = (p.value - (k == 0 ? ht->a : ht->b)) / p.err;
+      }
+      j[k == 0 ? nm.phi : nm.gamma] = e;
+    }
+  }
+  return j;
+}
+
+nlohmann::json result_json(const FitResult& r, double delta) {
+  nlohmann::json j;
+  j["mode"] = to_string(r.mode);
+  j["phi_J"] = param_json(r.phi_J);
+  for (const auto& f : r.fits) {
+    const bool joint = r.fits.size() > 1;
+    for (const auto& p : f.params) {
+      const std::string key = (joint && (p.name == "A" || p.name == "rate_scale")) ? p.name + "_" + to_string(f.observable) : p.name;
+      j[key] = param_json(p);
+    }
+    nlohmann::json curve;
+    curve["knots_zeta"] = f.knots;
+    curve["spline"] = f.spline;
+    j["master_curve"][to_string(f.observable)] = curve;
+  }
+  j["chi2"] = r.chi2;
+  j["chi2_per_dof"] = r.chi2_per_dof;
+  j["n_points"] = r.n_points;
+  j["n_params"] = r.n_params;
+  j["aic"] = r.aic;
+  j["identifiable"] = r.identifiable;
+  j["notes"] = r.notes;
+  j["predictions"] = predictions(r, delta);
+  return j;
+}
+
+void print_result(const FitResult& r, double delta) {
+  std::printf("  mode %s: chi2/dof = %.3g (%zu points, %zu parameters), AIC %.4g\n", to_string(r.mode).c_str(),
+              r.chi2_per_dof, r.n_points, r.n_params, r.aic);
+  std::printf("    %-10s = %s\n", "phi_J", pm(r.phi_J).c_str());
+  for (const auto& f : r.fits) {
+    const ExponentPair mf = mean_field(f.observable, delta);
+    const auto ht = hatano(f.observable, delta);
+    for (int k = 0; k < 4; ++k) {
+      const FitParam& p = f.params[k];
+      std::string extra;
+      if (k < 2) {
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "   [mean-field %.4g", k == 0 ? mf.a : mf.b);
+        extra = buf;
+        if (ht) {
+          std::snprintf(buf, sizeof buf, ", Hatano %.3g", k == 0 ? ht->a : ht->b);
+          extra += buf;
+        }
+        extra += "]";
+      }
+      const std::string name = r.fits.size() > 1 && k >= 2 ? p.name + "(" + to_string(f.observable) + ")" : p.name;
+      std::printf("    %-10s = %s%s\n", name.c_str(), pm(p).c_str(), extra.c_str());
+    }
+  }
+  for (const auto& n : r.notes) std::printf("    note: %s\n", n.c_str());
+}
+
+std::vector<Observable> observables_of(const std::string& s) {
+  if (s == "all") return {Observable::T, Observable::S, Observable::P, Observable::omega};
+  const auto o = parse_observable(s);
+  if (!o) reject("--observable", s, "T, S, P, omega or all");
+  return {*o};
+}
+
+void run_fit(const FitOptions& o) {
+  Table t;
+  try {
+    t = read_table(o.table);
+  } catch (const TableError& e) {
+    throw InvalidValue(e.what());
+  }
+  const double delta = table_delta(t, o.delta);
+  const FitSpec spec = make_spec(o, delta);
+  std::vector<CollapseData> data;
+  for (Observable ob : observables_of(o.observable)) data.push_back(load_observable(t, o.table, ob, o.relative_error));
+  FitResult r;
+  try {
+    r = fit_collapse(data, spec);
+  } catch (const FitError& e) {
+    throw InvalidValue(o.table + ": " + e.what());
+  }
+  nlohmann::json j = result_json(r, delta);
+  j["command"] = "fit";
+  j["provenance"] = provenance();
+  j["table"] = o.table;
+  j["observable"] = o.observable;
+  j["delta"] = delta;
+  j["window"] = {{"gdot_min", o.gdot_min}, {"gdot_max", std::isfinite(o.gdot_max) ? nlohmann::json(o.gdot_max) : nlohmann::json(nullptr)},
+                 {"dphi_max", std::isfinite(o.dphi_max) ? nlohmann::json(o.dphi_max) : nlohmann::json(nullptr)}};
+  j["bootstrap_replicas"] = spec.bootstrap;
+  std::printf("jamscale fit: %s, observable %s, Delta = %g\n", o.table.c_str(), o.observable.c_str(), delta);
+  print_result(r, delta);
+  // Two-point local exponents at phi_J, Eqs. (eq20)-(eq21).
+  for (const auto& d : data) {
+    const LocalExponent le = local_exponent(d, r.phi_J.value);
+    if (le.values.empty()) continue;
+    const std::string name = exponent_names(d.observable).gamma;
+    std::printf("    local %s at phi = %g (Eqs. (eq20)-(eq21), %zu gdot pairs): %.4g +- %.2g (2 sd)\n", name.c_str(),
+                le.phi, le.values.size(), le.mean, le.two_sd);
+    j["local_exponents"][name] = {{"phi", le.phi}, {"mean", le.mean}, {"two_sd", le.two_sd}, {"values", le.values},
+                                  {"pairs", le.pairs}};
+  }
+  if (o.scan && data.size() == 1) {
+    std::printf("  window scan (free exponents against the upper gdot limit):\n");
+    const auto scan = window_scan(data[0], spec);
+    const ExponentNames nm = exponent_names(data[0].observable);
+    for (const auto& w : scan) {
+      const FitParam* a = w.fit.find(nm.phi);
+      const FitParam* b = w.fit.find(nm.gamma);
+      std::printf("    gdot <= %-9.3g phi_J %s\n      %s %s\n      %s %s\n", w.gdot_max, pm(w.fit.phi_J).c_str(), nm.phi,
+                  pm(*a).c_str(), nm.gamma, pm(*b).c_str());
+      j["scan"].push_back({{"gdot_max", w.gdot_max}, {"phi_J", param_json(w.fit.phi_J)}, {nm.phi, param_json(*a)},
+                           {nm.gamma, param_json(*b)}, {"chi2_per_dof", w.fit.chi2_per_dof}});
+    }
+  }
+  if (!o.json.empty()) {
+    write_json_atomic(o.json, j);
+    std::printf("  written: %s\n", o.json.c_str());
+  }
+}
+
+void run_compare(const FitOptions& o) {
+  Table t;
+  try {
+    t = read_table(o.table);
+  } catch (const TableError& e) {
+    throw InvalidValue(e.what());
+  }
+  const double delta = table_delta(t, o.delta);
+  const auto obs = observables_of(o.observable);
+  if (obs.size() != 1) reject("--observable", o.observable, "T, S, P or omega (one observable)");
+  const CollapseData d = load_observable(t, o.table, obs[0], o.relative_error);
+  std::set<double> rates(d.gdot.begin(), d.gdot.end());
+  const std::vector<double> r(rates.begin(), rates.end());
+  // Windows: all rates, the smaller half, the larger half (Sec. V (i)).
+  struct Win {
+    std::string name;
+    double lo, hi;
+  };
+  std::vector<Win> wins{{"all rates", 0, INFINITY}};
+  if (r.size() >= 4) {
+    const double mid = r[r.size() / 2];
+    wins.push_back({"gdot <= " + str(r[r.size() / 2 - 1]), 0, r[r.size() / 2 - 1]});
+    wins.push_back({"gdot >= " + str(mid), mid, INFINITY});
+  }
+  nlohmann::json j;
+  j["command"] = "compare";
+  j["provenance"] = provenance();
+  j["table"] = o.table;
+  j["observable"] = to_string(obs[0]);
+  j["delta"] = delta;
+  std::printf("jamscale compare: %s, observable %s, Delta = %g\n", o.table.c_str(), to_string(obs[0]).c_str(), delta);
+  const ExponentNames nm = exponent_names(obs[0]);
+  for (const auto& w : wins) {
+    std::printf("\n  window %s\n  %-11s %10s %10s %10s %14s %14s\n", w.name.c_str(), "mode", "chi2/dof", "AIC",
+                "phi_J", (std::string("z_mf ") + nm.gamma).c_str(), (std::string("z_hat ") + nm.gamma).c_str());
+    nlohmann::json jw{{"window", w.name}};
+    double aic_mf = INFINITY, aic_h = INFINITY;
+    double chi_mf = INFINITY, chi_h = INFINITY;
+    for (const char* mode : {"free", "mean-field", "hatano"}) {
+      FitOptions oo = o;
+      oo.mode = mode;
+      oo.gdot_min = std::max(o.gdot_min, w.lo);
+      oo.gdot_max = std::min(o.gdot_max, w.hi);
+      FitSpec spec = make_spec(oo, delta);
+      try {
+        const FitResult fr = fit_collapse({d}, spec);
+        const auto pred = predictions(fr, delta);
+        std::string zmf = "-", zh = "-";
+        if (pred[nm.gamma].contains("z_mean_field")) zmf = str(std::round(100 * pred[nm.gamma]["z_mean_field"].get<double>()) / 100);
+        if (pred[nm.gamma].contains("z_hatano")) zh = str(std::round(100 * pred[nm.gamma]["z_hatano"].get<double>()) / 100);
+        std::printf("  %-11s %10.3g %10.4g %10.6g %14s %14s\n", mode, fr.chi2_per_dof, fr.aic, fr.phi_J.value, zmf.c_str(),
+                    zh.c_str());
+        jw[mode] = result_json(fr, delta);
+        if (std::string(mode) == "mean-field") aic_mf = fr.aic, chi_mf = fr.chi2_per_dof;
+        if (std::string(mode) == "hatano") aic_h = fr.aic, chi_h = fr.chi2_per_dof;
+      } catch (const FitError& e) {
+        std::printf("  %-11s %s\n", mode, e.what());
+        jw[mode] = {{"error", e.what()}};
+      }
+    }
+    std::string verdict;
+    if (!std::isfinite(aic_mf) && !std::isfinite(aic_h))
+      verdict = "no verdict (neither fixed-exponent fit succeeded)";
+    else if (aic_mf + 10 < aic_h)
+      verdict = "mean-field exponents describe the data better than Hatano's (AIC lower by " + str(std::round(aic_h - aic_mf)) + ")";
+    else if (aic_h + 10 < aic_mf)
+      verdict = "Hatano's exponents describe the data better than mean-field (AIC lower by " + str(std::round(aic_mf - aic_h)) + ")";
+    else
+      verdict = "undecided: the two sets of exponents fit about equally well (AIC within 10)";
+    if (std::isfinite(chi_mf) && std::isfinite(chi_h) && std::min(chi_mf, chi_h) > 3)
+      verdict += "; neither fits well (chi2/dof > 3)";
+    std::printf("  verdict: %s\n", verdict.c_str());
+    jw["verdict"] = verdict;
+    j["windows"].push_back(jw);
+  }
+  if (!o.json.empty()) write_json_atomic(o.json, j);
+}
+
+void add_fit_options(CLI::App* sub, FitOptions& o, bool with_mode) {
+  sub->add_option("table", o.table, "Table: HDF5 from jamscale generate, or CSV with a header naming phi, gdot, the "
+                                    "observable and <obs>_err ('#' lines are comments)")
+      ->required();
+  sub->add_option("--observable", o.observable, with_mode ? "T, S, P, omega, or all (joint fit sharing phi_J)" : "T, S, P or omega")
+      ->capture_default_str();
+  if (with_mode)
+    sub->add_option("--mode", o.mode, "free: all exponents fitted; mean-field: Eq. (exponents) for --delta; hatano: "
+                                      "Eqs. (exponents_Hatano_L/H)")
+        ->capture_default_str();
+  sub->add_option("--delta", o.delta, "Delta of the contact law (default: the table's metadata, else 1)");
+  if (with_mode)
+    sub->add_option("--fix", o.fix, "Fix a parameter: NAME=VALUE (phi_J, y_phi, y_gamma, x_phi, ..., A, rate_scale); repeatable");
+  sub->add_option("--gdot-min", o.gdot_min, "Use only points with gdot >= this");
+  sub->add_option("--gdot-max", o.gdot_max, "Use only points with gdot <= this");
+  sub->add_option("--dphi-max", o.dphi_max, "Use only points with |phi - phi_J| <= this");
+  sub->add_option("--bootstrap", o.bootstrap, "Parametric bootstrap replicas for the error bars (0: none)")->capture_default_str();
+  sub->add_option("--knots", o.knots, "Spline knots per master curve")->capture_default_str();
+  sub->add_option("--relative-error", o.relative_error, "Error bars as this fraction of the value when the table has none");
+  sub->add_option("--threads", o.threads, "Threads for the bootstrap (default: all cores)");
+  sub->add_option("--json", o.json, "Write the results here");
+}
+
+}  // namespace
+
+void add_fit(CLI::App& root) {
+  auto o = std::make_shared<FitOptions>();
+  CLI::App* sub = root.add_subcommand(
+      "fit",
+      "Fit phi_J, the critical exponents and the amplitudes A, rate_scale of Eqs. (T:scale)-(w:scale) by data\n"
+      "collapse onto spline master curves (Ceres); error bars from the covariance, a parametric bootstrap and\n"
+      "the spread over fitting windows. Exponent names as in the paper: S: y_phi, y_gamma; P: yp_phi, yp_gamma;\n"
+      "T: x_phi, x_gamma; omega: z_phi, z_gamma.");
+  add_fit_options(sub, *o, true);
+  sub->add_flag("--scan", o->scan, "Also fit the free exponents for every upper gdot limit (window scan)");
+  sub->callback([o] { run_fit(*o); });
+
+  auto c = std::make_shared<FitOptions>();
+  c->bootstrap = 50;
+  CLI::App* cmp = root.add_subcommand(
+      "compare", "Fit free, mean-field and Hatano exponents on the same points, per gdot window, and say which describes the data.");
+  add_fit_options(cmp, *c, false);
+  cmp->callback([c] { run_compare(*c); });
+}
+
+}  // namespace jamscale::cli
