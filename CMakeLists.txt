@@ -10,11 +10,11 @@ endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 # The simulator's inner loop is the product's heart: let the compiler use the
-# machine's instruction set (rounding, FMA). Off for portable binaries.
-option(JAMSCALE_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
-if(JAMSCALE_NATIVE)
-  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-march=native>)
-endif()
+# machine's instruction set (rounding, FMA) there. Only there: code that
+# shares Eigen types with the Ceres library must be compiled with the flags
+# Ceres was built with (Eigen's alignment depends on them). Off for portable
+# binaries.
+option(JAMSCALE_NATIVE "Compile the simulator for the build machine's CPU (-march=native)" ON)
 add_compile_options(-Wall -Wextra)
 
 find_package(GSL REQUIRED)

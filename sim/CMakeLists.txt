@@ -10,3 +10,6 @@ add_library(jamscale_sim
 )
 target_include_directories(jamscale_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jamscale_sim PUBLIC GSL::gsl tomlplusplus::tomlplusplus jamscale_table)
+if(JAMSCALE_NATIVE)
+  target_compile_options(jamscale_sim PRIVATE -march=native)
+endif()

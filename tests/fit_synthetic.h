@@ -6,7 +6,6 @@
 #include <random>
 
 #include "collapse.h"
-#include "master_curve.h"
 
 namespace jamscale::testing {
 

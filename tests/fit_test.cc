@@ -1,0 +1,229 @@
+// Collapse fitting against synthetic tables with a known truth.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "collapse.h"
+#include "fit_synthetic.h"
+
+namespace jamscale {
+namespace {
+
+using testing::Truth;
+using testing::synthetic;
+
+FitSpec quick() {
+  FitSpec s;
+  s.bootstrap = 0;
+  s.windows = false;
+  return s;
+}
+
+TEST(Collapse, NoiseFreeTableGivesTheTruth) {
+  const Truth t;  // S, mean-field Delta = 1: y_phi = 1, y_gamma = 2/5
+  FitSpec s = quick();
+  s.knots = 14;
+  const FitResult r = fit_collapse({synthetic(t, 0.0, 0.02, 1)}, s);
+  EXPECT_NEAR(r.phi_J.value, t.phi_J, 1e-5);
+  EXPECT_NEAR(r.find("y_phi")->value, t.a, 1e-4);
+  EXPECT_NEAR(r.find("y_gamma")->value, t.b, 1e-4);
+  EXPECT_TRUE(r.identifiable);
+  EXPECT_LT(r.chi2_per_dof, 0.1);
+}
+
+TEST(Collapse, NoiseFreeTemperatureAndOmega) {
+  for (Observable o : {Observable::T, Observable::omega, Observable::P}) {
+    Truth t;
+    t.obs = o;
+    const ExponentPair mf = mean_field(o, 1.5);
+    t.a = mf.a;
+    t.b = mf.b;
+    t.bagnold = 0.0;
+    const FitResult r = fit_collapse({synthetic(t, 0.0, 0.02, 1)}, quick());
+    EXPECT_NEAR(r.phi_J.value, t.phi_J, 1e-5) << to_string(o);
+    EXPECT_NEAR(r.fits[0].params[0].value, t.a, 1e-4) << to_string(o);
+    EXPECT_NEAR(r.fits[0].params[1].value, t.b, 1e-4) << to_string(o);
+    EXPECT_NEAR(r.fits[0].params[2].value, t.A, 1e-4 * t.A) << "A of " << to_string(o);
+    EXPECT_NEAR(r.fits[0].params[3].value, t.r, 1e-4 * t.r) << "rate_scale of " << to_string(o);
+  }
+}
+
+TEST(Collapse, NoisyTablesAreWithinTwoSigmaNinetyPercentOfTheTime) {
+  const Truth t;
+  FitSpec s = quick();
+  s.windows = true;
+  int ok_phi = 0, ok_a = 0, ok_b = 0;
+  const int tables = 50;
+  for (int k = 0; k < tables; ++k) {
+    const FitResult r = fit_collapse({synthetic(t, 0.02, 0.02, 100 + k)}, s);
+    ok_phi += std::abs(r.phi_J.value - t.phi_J) <= 2 * r.phi_J.err;
+    ok_a += std::abs(r.find("y_phi")->value - t.a) <= 2 * r.find("y_phi")->err;
+    ok_b += std::abs(r.find("y_gamma")->value - t.b) <= 2 * r.find("y_gamma")->err;
+  }
+  EXPECT_GE(ok_phi, 45);
+  EXPECT_GE(ok_a, 45);
+  EXPECT_GE(ok_b, 45);
+}
+
+TEST(Collapse, OneSigmaCoversTheTruthAboutTwoThirdsOfTheTime) {
+  // The suite's smaller version of the calibration benchmark
+  // (bench/fit_calibration: >= 100 tables, 60-76 % required there).
+  const Truth t;
+  FitSpec s = quick();
+  s.bootstrap = 40;
+  s.windows = true;
+  s.threads = 2;
+  int covered = 0;
+  const int tables = 40;
+  for (int k = 0; k < tables; ++k) {
+    const FitResult r = fit_collapse({synthetic(t, 0.02, 0.02, 500 + k)}, s);
+    covered += std::abs(r.phi_J.value - t.phi_J) <= r.phi_J.err;
+  }
+  const double frac = double(covered) / tables;
+  EXPECT_GT(frac, 0.50);  // binomial 2.3 sigma around 0.68 for 40 tables
+  EXPECT_LT(frac, 0.86);
+}
+
+TEST(Collapse, ConvergesWhenPhiJIsFarFromTheMiddleOfTheData) {
+  Truth t;
+  t.phi_J = 0.82285;  // 0.02 below the middle of the phi range
+  const FitResult r = fit_collapse({synthetic(t, 0.0, 0.02, 1)}, quick());
+  EXPECT_NEAR(r.phi_J.value, t.phi_J, 1e-4);
+  EXPECT_NEAR(r.find("y_gamma")->value, t.b, 1e-3);
+}
+
+TEST(Collapse, MeanFieldDataPreferMeanFieldModeAndHatanoDataHatanoMode) {
+  Truth mf;  // mean-field S exponents for Delta = 1
+  const auto data_mf = synthetic(mf, 0.02, 0.02, 11);
+  FitSpec s = quick();
+  s.mode = FitMode::mean_field;
+  const FitResult a = fit_collapse({data_mf}, s);
+  s.mode = FitMode::hatano;
+  const FitResult b = fit_collapse({data_mf}, s);
+  EXPECT_GT(a.chi2_per_dof, 0.6);
+  EXPECT_LT(a.chi2_per_dof, 1.5);
+  EXPECT_GT(b.chi2_per_dof, 5.0);
+
+  Truth ht;  // Hatano's S exponents for Delta = 1: y_phi = 1.2, y_gamma = 0.63
+  ht.a = 1.2;
+  ht.b = 0.63;
+  const auto data_h = synthetic(ht, 0.02, 0.02, 12);
+  const FitResult c = fit_collapse({data_h}, s);
+  s.mode = FitMode::mean_field;
+  const FitResult d = fit_collapse({data_h}, s);
+  EXPECT_GT(c.chi2_per_dof, 0.6);
+  EXPECT_LT(c.chi2_per_dof, 1.5);
+  EXPECT_GT(d.chi2_per_dof, 5.0);
+}
+
+TEST(Collapse, OneSidedDataLeavePhiJNotIdentifiable) {
+  const Truth t;
+  const FitResult r = fit_collapse({synthetic(t, 0.01, 0.01, 3, 0.85, 0.88)}, quick());
+  EXPECT_FALSE(r.phi_J.identifiable);
+  EXPECT_FALSE(r.identifiable);
+}
+
+TEST(Collapse, TooFewPointsIsAClearError) {
+  const Truth t;
+  CollapseData d = synthetic(t, 0.0, 0.02, 1);
+  d.phi.resize(8), d.gdot.resize(8), d.value.resize(8), d.err.resize(8);
+  try {
+    fit_collapse({d}, quick());
+    FAIL() << "no error";
+  } catch (const FitError& e) {
+    EXPECT_NE(std::string(e.what()).find("too few points"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Collapse, FixedParametersStayFixedAndJointFitSharesPhiJ) {
+  const Truth t;
+  FitSpec s = quick();
+  s.fixed["phi_J"] = 0.84285;
+  const FitResult r = fit_collapse({synthetic(t, 0.01, 0.01, 4)}, s);
+  EXPECT_EQ(r.phi_J.value, 0.84285);
+  EXPECT_TRUE(r.phi_J.fixed);
+  Truth p = t;
+  p.obs = Observable::P;
+  p.A = 0.3;
+  const FitResult j = fit_collapse({synthetic(t, 0.01, 0.01, 5), synthetic(p, 0.01, 0.01, 6)}, quick());
+  ASSERT_EQ(j.fits.size(), 2u);
+  EXPECT_NEAR(j.phi_J.value, t.phi_J, 3 * j.phi_J.err);
+  EXPECT_LT(j.phi_J.err, fit_collapse({synthetic(t, 0.01, 0.01, 5)}, quick()).phi_J.err);
+}
+
+TEST(LocalExponents, PaperPairsOnAPowerLaw) {
+  // At phi_J, S = c gdot^0.4 exactly: every pair gives 0.4, spread 0.
+  CollapseData d;
+  for (double g : {5e-7, 1.5e-6, 5e-6, 1.5e-5, 5e-5})
+    for (double phi : {0.84, 0.845}) {
+      d.phi.push_back(phi), d.gdot.push_back(g), d.value.push_back(2.0 * std::pow(g, 0.4)), d.err.push_back(0.01);
+    }
+  const LocalExponent le = local_exponent(d, 0.8429);
+  EXPECT_EQ(le.phi, 0.845);
+  EXPECT_EQ(le.values.size(), 6u);
+  EXPECT_NEAR(le.mean, 0.4, 1e-12);
+  EXPECT_NEAR(le.two_sd, 0.0, 1e-12);
+}
+
+// --- the command line on bad tables -----------------------------------------
+
+std::string run_fit(const std::string& csv_text, const std::string& extra = "") {
+  const std::string dir = ::testing::TempDir() + "/fit_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  static int n = 0;
+  const std::string path = dir + "/t" + std::to_string(++n) + ".csv", out = path + ".out";
+  std::ofstream(path) << csv_text;
+  const int rc = std::system((std::string(JAMSCALE_BINARY) + " fit " + path + " " + extra + " >" + out + " 2>&1").c_str());
+  std::ifstream in(out);
+  std::string s((std::istreambuf_iterator<char>(in)), {});
+  return std::to_string(WEXITSTATUS(rc)) + ":" + s;
+}
+
+TEST(FitCli, BadTablesGetOneLineNamingTheProblemAndTheRow) {
+  auto one_line = [](const std::string& s) { return std::count(s.begin(), s.end(), '\n') == 1; };
+  std::string r = run_fit("phi,gdot,S\n0.8,1e-3,1e-4\n");
+  EXPECT_EQ(r.substr(0, 2), "2:") << r;
+  EXPECT_NE(r.find("S_err"), std::string::npos) << r;
+  EXPECT_TRUE(one_line(r)) << r;
+  r = run_fit("phi,gdot,S,S_err\n0.8,1e-3,1e-4,1e-6\n0.81,1e-3,nan,1e-6\n");
+  EXPECT_NE(r.find("row 2"), std::string::npos) << r;
+  EXPECT_NE(r.find("not finite"), std::string::npos) << r;
+  r = run_fit("phi,gdot,S,S_err\n0.8,1e-3,1e-4,1e-6\n0.81,1e-3,-2e-4,1e-6\n");
+  EXPECT_NE(r.find("row 2"), std::string::npos) << r;
+  EXPECT_NE(r.find("must be > 0"), std::string::npos) << r;
+  r = run_fit("");
+  EXPECT_NE(r.find("empty table"), std::string::npos) << r;
+  r = run_fit("phi,S,S_err\n0.8,1e-4,1e-6\n");
+  EXPECT_NE(r.find("no column 'gdot'"), std::string::npos) << r;
+  r = run_fit("phi,gdot,S,S_err\n0.8,1e-3,abc,1e-6\n");
+  EXPECT_NE(r.find("line 2"), std::string::npos) << r;
+  EXPECT_TRUE(one_line(r)) << r;
+}
+
+TEST(FitCli, FitsASyntheticCsvAndWritesTheDocumentedJson) {
+  const Truth t;
+  const CollapseData d = synthetic(t, 0.01, 0.01, 9);
+  std::string csv = "# synthetic\nphi,gdot,S,S_err,extra\n";
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    char line[200];
+    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,7\n", d.phi[i], d.gdot[i], d.value[i], d.err[i]);
+    csv += line;
+  }
+  const std::string json = ::testing::TempDir() + "/fit_" + std::to_string(getpid()) + ".json";
+  const std::string r = run_fit(csv, "--bootstrap 20 --threads 2 --json " + json);
+  ASSERT_EQ(r.substr(0, 2), "0:") << r;
+  std::ifstream in(json);
+  const std::string j((std::istreambuf_iterator<char>(in)), {});
+  for (const char* k : {"\"phi_J\"", "\"y_phi\"", "\"y_gamma\"", "\"A\"", "\"rate_scale\"", "\"err_cov\"", "\"err_boot\"",
+                        "\"err_sys\"", "\"chi2_per_dof\"", "\"aic\"", "\"identifiable\"", "\"predictions\"", "\"z_mean_field\"",
+                        "\"z_hatano\"", "\"n_points\"", "\"n_params\"", "\"notes\""})
+    EXPECT_NE(j.find(k), std::string::npos) << k;
+  EXPECT_NE(r.find("phi_J      = 0.842"), std::string::npos) << r;
+}
+
+}  // namespace
+}  // namespace jamscale
