@@ -495,11 +495,72 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
     }
   }
 
-  // --- parametric bootstrap --------------------------------------------------
   const std::vector<double> best_h = headline(c.best);
+
+  // --- nested windows for the systematic spread ------------------------------
+  // Drop the largest rate, the smallest rate, the farthest quarter in
+  // |phi - phi_J|. Only the excess of (p_w - p_full)^2 over its expectation
+  // under the statistical errors alone counts as systematic.
+  std::vector<std::vector<bool>> windows;  // per prepared point (flattened), kept or not
+  if (spec.windows) {
+    std::set<double> rates;
+    double dmax = 0;
+    for (const auto& d : c.data) {
+      for (double lg : d.ln_gdot) rates.insert(lg);
+      for (double p : d.phi) dmax = std::max(dmax, std::abs(p - c.best.phi_J));
+    }
+    auto mask = [&](auto keep) {
+      std::vector<bool> m;
+      for (const auto& d : c.data)
+        for (std::size_t i = 0; i < d.phi.size(); ++i) m.push_back(keep(d.phi[i], d.ln_gdot[i]));
+      return m;
+    };
+    if (rates.size() >= 4) {
+      const double top = *rates.rbegin(), bottom = *rates.begin();
+      windows.push_back(mask([&](double, double lg) { return lg < top; }));
+      windows.push_back(mask([&](double, double lg) { return lg > bottom; }));
+    }
+    windows.push_back(mask([&](double p, double) { return std::abs(p - c.best.phi_J) <= 0.75 * dmax; }));
+    windows.erase(std::remove_if(windows.begin(), windows.end(),
+                                 [&](const std::vector<bool>& m) {
+                                   return static_cast<std::size_t>(std::count(m.begin(), m.end(), true)) <= n_free + 2;
+                                 }),
+                  windows.end());
+  }
+  auto apply = [](const std::vector<Prepared>& data, const std::vector<bool>& m) {
+    std::vector<Prepared> out = data;
+    std::size_t flat = 0;
+    for (std::size_t o = 0; o < data.size(); ++o) {
+      Prepared q = data[o];
+      q.phi.clear(), q.ln_gdot.clear(), q.ln_x.clear(), q.inv_sigma.clear(), q.index.clear();
+      for (std::size_t i = 0; i < data[o].phi.size(); ++i, ++flat)
+        if (m[flat]) {
+          q.phi.push_back(data[o].phi[i]);
+          q.ln_gdot.push_back(data[o].ln_gdot[i]);
+          q.ln_x.push_back(data[o].ln_x[i]);
+          q.inv_sigma.push_back(data[o].inv_sigma[i]);
+          q.index.push_back(data[o].index[i]);
+        }
+      out[o] = q;
+    }
+    return out;
+  };
+  // The windows on the real data.
+  std::vector<std::vector<double>> window_h;
+  for (const auto& m : windows) {
+    State s;
+    window_h.push_back(refit(apply(c.data, m), c, s) ? headline(s) : std::vector<double>{});
+  }
+
+  // --- parametric bootstrap (the windows refitted on every replica too) ------
   std::vector<std::vector<double>> boot(nh);
+  std::vector<std::vector<std::vector<double>>> boot_diff(windows.size(), std::vector<std::vector<double>>(nh));
   if (spec.bootstrap > 0) {
-    std::vector<std::vector<double>> reps(spec.bootstrap);
+    struct Rep {
+      std::vector<double> h;
+      std::vector<std::vector<double>> w;
+    };
+    std::vector<Rep> reps(spec.bootstrap);
     auto worker = [&](int t) {
       for (int r = t; r < spec.bootstrap; r += std::max(1, spec.threads)) {
         std::mt19937_64 rng(spec.seed * 1000003ull + r);
@@ -508,69 +569,39 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
         for (auto& p : d)
           for (std::size_t i = 0; i < p.ln_x.size(); ++i) p.ln_x[i] += g(rng) / p.inv_sigma[i];
         State s;
-        if (refit(d, c, s)) reps[r] = headline(s);
+        if (!refit(d, c, s)) continue;
+        reps[r].h = headline(s);
+        for (const auto& m : windows) {
+          State sw;
+          reps[r].w.push_back(refit(apply(d, m), c, sw) ? headline(sw) : std::vector<double>{});
+        }
       }
     };
     std::vector<std::thread> pool;
     for (int t = 1; t < std::max(1, spec.threads); ++t) pool.emplace_back(worker, t);
     worker(0);
     for (auto& th : pool) th.join();
-    for (const auto& r : reps)
-      if (!r.empty())
-        for (std::size_t h = 0; h < nh; ++h) boot[h].push_back(r[h]);
-  }
-
-  // --- systematic spread over windows --------------------------------------
-  // Nested windows: drop the largest rate, the smallest rate, the farthest
-  // quarter in |phi - phi_J|. For a nested subset the statistical variance of
-  // the difference is var_w - var_full; only the excess counts as systematic.
-  std::vector<double> sys2(nh, 0.0);
-  std::vector<std::string> window_names;
-  if (spec.windows) {
-    std::set<double> rates;
-    for (const auto& d : c.data)
-      for (double lg : d.ln_gdot) rates.insert(lg);
-    double dmax = 0;
-    for (const auto& d : c.data)
-      for (double p : d.phi) dmax = std::max(dmax, std::abs(p - c.best.phi_J));
-    std::vector<std::vector<Prepared>> windows;
-    auto subset = [&](auto keep) {
-      std::vector<Prepared> out = c.data;
-      for (auto& p : out) {
-        Prepared q = p;
-        q.phi.clear(), q.ln_gdot.clear(), q.ln_x.clear(), q.inv_sigma.clear(), q.index.clear();
-        for (std::size_t i = 0; i < p.phi.size(); ++i)
-          if (keep(p.phi[i], p.ln_gdot[i])) {
-            q.phi.push_back(p.phi[i]);
-            q.ln_gdot.push_back(p.ln_gdot[i]);
-            q.ln_x.push_back(p.ln_x[i]);
-            q.inv_sigma.push_back(p.inv_sigma[i]);
-            q.index.push_back(p.index[i]);
-          }
-        p = q;
-      }
-      return out;
-    };
-    if (rates.size() >= 4) {
-      const double top = *rates.rbegin(), bottom = *rates.begin();
-      windows.push_back(subset([&](double, double lg) { return lg < top; }));
-      windows.push_back(subset([&](double, double lg) { return lg > bottom; }));
+    for (const auto& r : reps) {
+      if (r.h.empty()) continue;
+      for (std::size_t h = 0; h < nh; ++h) boot[h].push_back(r.h[h]);
+      for (std::size_t w = 0; w < windows.size(); ++w)
+        if (!r.w[w].empty())
+          for (std::size_t h = 0; h < nh; ++h) boot_diff[w][h].push_back(r.w[w][h] - r.h[h]);
     }
-    windows.push_back(subset([&](double p, double) { return std::abs(p - c.best.phi_J) <= 0.75 * dmax; }));
+  }
+  std::vector<double> sys2(nh, 0.0);
+  {
     int used = 0;
-    for (const auto& w : windows) {
-      std::size_t nw = 0;
-      for (const auto& p : w) nw += p.phi.size();
-      if (nw <= n_free + 2) continue;
-      State s;
-      if (!refit(w, c, s)) continue;
-      // The window's own statistical variance, approximated by the full
-      // fit's scaled by the fraction of points removed.
-      const double frac = static_cast<double>(n) / static_cast<double>(nw);
-      const auto h = headline(s);
+    for (std::size_t w = 0; w < windows.size(); ++w) {
+      if (window_h[w].empty()) continue;
+      const double frac = static_cast<double>(n) / static_cast<double>(std::count(windows[w].begin(), windows[w].end(), true));
       for (std::size_t k = 0; k < nh; ++k) {
-        const double diff2 = (h[k] - best_h[k]) * (h[k] - best_h[k]);
-        sys2[k] += std::max(0.0, diff2 - err_cov[k] * err_cov[k] * (frac - 1.0));
+        const double diff2 = (window_h[w][k] - best_h[k]) * (window_h[w][k] - best_h[k]);
+        // Expected statistical part: from the bootstrap when there is one,
+        // else the full fit's variance scaled by the fraction of points removed.
+        const double expect = boot_diff[w][k].size() >= 10 ? std::pow(sd(boot_diff[w][k]), 2)
+                                                           : err_cov[k] * err_cov[k] * (frac - 1.0);
+        sys2[k] += std::max(0.0, diff2 - expect);
       }
       ++used;
     }
@@ -589,7 +620,8 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
       p.err_cov = std::abs(jac) * err_cov[h];
       p.err_boot = std::abs(jac) * sd(boot[h]);
       p.err_sys = std::abs(jac) * std::sqrt(sys2[h]);
-      const double stat = std::max(p.err_cov, p.err_boot);
+      // Two estimates of the same statistical variance: their mean.
+      const double stat = p.err_boot > 0 ? std::sqrt(0.5 * (p.err_cov * p.err_cov + p.err_boot * p.err_boot)) : p.err_cov;
       p.err = std::sqrt(stat * stat + p.err_sys * p.err_sys);
       if (!std::isfinite(p.err)) p.identifiable = false;
     }
