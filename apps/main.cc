@@ -1,6 +1,7 @@
 // jamscale: simulate sheared frictionless soft spheres near jamming and fit
 // critical scaling to the results.
 #include <CLI/CLI.hpp>
+#include <glog/logging.h>
 
 #include <csignal>
 #include <cstdio>
@@ -16,6 +17,11 @@
 int main(int argc, char** argv) {
   using namespace jamscale;
   cli::set_command_line(argc, argv);
+  // Ceres logs through glog; jamscale reports what matters (rank deficiency,
+  // failed fits) itself, in one line.
+  FLAGS_minloglevel = 3;
+  FLAGS_logtostderr = true;
+  google::InitGoogleLogging(argv[0]);
   cli::MpiFarm farm(&argc, &argv);  // MPI_Init only when started by mpirun
   cli::set_farm(&farm);
   std::signal(SIGXFSZ, SIG_IGN);    // a file-size limit makes writes fail, not the process die

@@ -437,7 +437,7 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
     bool ok = cov.Compute(pairs, problem.get());
     if (!ok) {
       // Which parameters lie in the null space: from the Jacobian's SVD.
-      res.notes.push_back("the Jacobian is rank deficient: some parameters are not determined by the data");
+      const std::size_t notes_before = res.notes.size();
       ceres::CRSMatrix jac;
       ceres::Problem::EvaluateOptions eo;
       std::vector<double*> all;
@@ -468,6 +468,12 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
           if (std::abs(v[offset[it - all.begin()]]) > 0.05) ident[h] = false;
         }
       }
+      const bool headline_lost = std::find(ident.begin(), ident.end(), false) != ident.end();
+      res.notes.insert(res.notes.begin() + static_cast<long>(notes_before),
+                       headline_lost ? std::string("the Jacobian is rank deficient: parameters marked not identifiable are not "
+                                                   "determined by the data")
+                                     : std::string("the Jacobian is rank deficient only in master-curve spline values (knots "
+                                                   "the data do not reach); phi_J, exponents and amplitudes are determined"));
       co.null_space_rank = -1;
       co.min_reciprocal_condition_number = 1e-12;
       ceres::Covariance pinv(co);
