@@ -27,21 +27,13 @@ option(JAMSCALE_MPI "Build the MPI farm for generate (on where MPI is found)" ON
 find_package(GTest REQUIRED)
 find_package(benchmark QUIET)
 
-# Provenance: version and git commit baked into the binary.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE JAMSCALE_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-execute_process(COMMAND git status --porcelain --untracked-files=no
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE JAMSCALE_GIT_DIRTY OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT JAMSCALE_GIT_COMMIT)
-  set(JAMSCALE_GIT_COMMIT "unknown")
-elseif(JAMSCALE_GIT_DIRTY)
-  set(JAMSCALE_GIT_COMMIT "${JAMSCALE_GIT_COMMIT}-dirty")
-endif()
-configure_file(apps/version.h.in ${CMAKE_BINARY_DIR}/generated/version.h @ONLY)
+# Provenance: version and git commit baked into the binary, refreshed at
+# every build (cmake/version.cmake).
+add_custom_target(jamscale_version ALL
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DDST=${CMAKE_BINARY_DIR}/generated/version.h
+          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/version.h
+  COMMENT "Recording the git commit")
 
 add_subdirectory(sim)
 add_subdirectory(fit)
