@@ -6,6 +6,8 @@ add_executable(jamscale
   cmd_bench.cc
   cmd_fit.cc
   cmd_generate.cc
+  cmd_pipeline.cc
+  report.cc
   merge.cc
   mpi_farm.cc
 )

@@ -10,6 +10,7 @@
 #include "cli_common.h"
 #include "collapse.h"
 #include "commands.h"
+#include "fit_tools.h"
 #include "table.h"
 
 namespace jamscale::cli {
@@ -30,6 +31,8 @@ struct FitOptions {
   std::string json;
   int threads = 0;
 };
+
+}  // namespace
 
 // Columns of one observable, checked row by row.
 CollapseData load_observable(const Table& t, const std::string& path, Observable obs, double relative_error) {
@@ -66,12 +69,22 @@ CollapseData load_observable(const Table& t, const std::string& path, Observable
   return d;
 }
 
+Table load_table(const std::string& path) {
+  try {
+    return read_table(path);
+  } catch (const TableError& e) {
+    throw InvalidValue(e.what());
+  }
+}
+
 double table_delta(const Table& t, double given) {
   if (std::isfinite(given)) return given;
   for (const auto& [k, v] : t.metadata)
     if (k == "delta") return std::stod(v);
   return 1.0;
 }
+
+namespace {
 
 FitSpec make_spec(const FitOptions& o, double delta) {
   FitSpec s;
@@ -108,6 +121,26 @@ FitSpec make_spec(const FitOptions& o, double delta) {
   return s;
 }
 
+}  // namespace
+
+std::string compare_verdict(double aic_mf, double aic_h, double chi_mf, double chi_h) {
+  std::string verdict;
+  if (!std::isfinite(aic_mf) && !std::isfinite(aic_h))
+    verdict = "no verdict (neither fixed-exponent fit succeeded)";
+  else if (!std::isfinite(aic_h))
+    verdict = "no Hatano exponents to compare with; mean-field chi2/dof = " + str(std::round(100 * chi_mf) / 100);
+  else if (!std::isfinite(aic_mf))
+    verdict = "the mean-field fit failed; Hatano chi2/dof = " + str(std::round(100 * chi_h) / 100);
+  else if (aic_mf + 10 < aic_h)
+    verdict = "mean-field exponents describe the data better than Hatano's (AIC lower by " + str(std::round(aic_h - aic_mf)) + ")";
+  else if (aic_h + 10 < aic_mf)
+    verdict = "Hatano's exponents describe the data better than mean-field (AIC lower by " + str(std::round(aic_mf - aic_h)) + ")";
+  else
+    verdict = "undecided: the two sets of exponents fit about equally well (AIC within 10)";
+  if (std::isfinite(chi_mf) && std::isfinite(chi_h) && std::min(chi_mf, chi_h) > 3) verdict += "; neither fits well (chi2/dof > 3)";
+  return verdict;
+}
+
 nlohmann::json param_json(const FitParam& p) {
   if (!p.identifiable) return {{"value", nullptr}, {"err", nullptr}, {"identifiable", false}};
   nlohmann::json j{{"value", p.value}, {"err", p.err}, {"err_cov", p.err_cov}, {"err_boot", p.err_boot},
@@ -115,6 +148,8 @@ nlohmann::json param_json(const FitParam& p) {
   if (p.fixed) j["fixed"] = true;
   return j;
 }
+
+namespace {
 
 std::string pm(const FitParam& p) {
   std::ostringstream os;
@@ -126,6 +161,8 @@ std::string pm(const FitParam& p) {
   os << " +- " << p.err << "  (cov " << p.err_cov << ", boot " << p.err_boot << ", sys " << p.err_sys << ")";
   return os.str();
 }
+
+}  // namespace
 
 nlohmann::json predictions(const FitResult& r, double delta) {
   nlohmann::json j = nlohmann::json::object();
@@ -174,6 +211,8 @@ nlohmann::json result_json(const FitResult& r, double delta) {
   return j;
 }
 
+namespace {
+
 void print_result(const FitResult& r, double delta) {
   std::printf("  mode %s: chi2/dof = %.3g (%zu points, %zu parameters), AIC %.4g\n", to_string(r.mode).c_str(),
               r.chi2_per_dof, r.n_points, r.n_params, r.aic);
@@ -209,12 +248,7 @@ std::vector<Observable> observables_of(const std::string& s) {
 }
 
 void run_fit(const FitOptions& o) {
-  Table t;
-  try {
-    t = read_table(o.table);
-  } catch (const TableError& e) {
-    throw InvalidValue(e.what());
-  }
+  const Table t = load_table(o.table);
   const double delta = table_delta(t, o.delta);
   const FitSpec spec = make_spec(o, delta);
   std::vector<CollapseData> data;
@@ -266,12 +300,7 @@ void run_fit(const FitOptions& o) {
 }
 
 void run_compare(const FitOptions& o) {
-  Table t;
-  try {
-    t = read_table(o.table);
-  } catch (const TableError& e) {
-    throw InvalidValue(e.what());
-  }
+  const Table t = load_table(o.table);
   const double delta = table_delta(t, o.delta);
   const auto obs = observables_of(o.observable);
   if (obs.size() != 1) reject("--observable", o.observable, "T, S, P or omega (one observable)");
@@ -325,17 +354,7 @@ void run_compare(const FitOptions& o) {
         jw[mode] = {{"error", e.what()}};
       }
     }
-    std::string verdict;
-    if (!std::isfinite(aic_mf) && !std::isfinite(aic_h))
-      verdict = "no verdict (neither fixed-exponent fit succeeded)";
-    else if (aic_mf + 10 < aic_h)
-      verdict = "mean-field exponents describe the data better than Hatano's (AIC lower by " + str(std::round(aic_h - aic_mf)) + ")";
-    else if (aic_h + 10 < aic_mf)
-      verdict = "Hatano's exponents describe the data better than mean-field (AIC lower by " + str(std::round(aic_mf - aic_h)) + ")";
-    else
-      verdict = "undecided: the two sets of exponents fit about equally well (AIC within 10)";
-    if (std::isfinite(chi_mf) && std::isfinite(chi_h) && std::min(chi_mf, chi_h) > 3)
-      verdict += "; neither fits well (chi2/dof > 3)";
+    const std::string verdict = compare_verdict(aic_mf, aic_h, chi_mf, chi_h);
     std::printf("  verdict: %s\n", verdict.c_str());
     jw["verdict"] = verdict;
     j["windows"].push_back(jw);

@@ -238,6 +238,16 @@ void merge(const std::string& dir) {
 }  // namespace
 
 void set_farm(MpiFarm* farm) { g_farm = farm; }
+int farm_rank() { return g_farm->rank(); }
+
+void generate_scan(const std::string& scene, const std::string& out, int jobs, bool quiet) {
+  GenerateOptions o;
+  o.scene = scene;
+  o.out = out;
+  o.jobs = jobs;
+  o.quiet = quiet;
+  generate(o);
+}
 
 void add_generate(CLI::App& root) {
   auto o = std::make_shared<GenerateOptions>();

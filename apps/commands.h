@@ -3,6 +3,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <string>
+
 namespace jamscale::cli {
 
 void add_simulate(CLI::App& root);
@@ -10,6 +12,11 @@ void add_collide(CLI::App& root);
 void add_bench(CLI::App& root);
 void add_generate(CLI::App& root);  // generate and merge
 void add_fit(CLI::App& root);       // fit and compare
+void add_pipeline(CLI::App& root);  // pipeline and report
+
+// generate SCENE --out DIR, for the pipeline; farm_rank() is 0 off MPI.
+void generate_scan(const std::string& scene, const std::string& out, int jobs, bool quiet);
+int farm_rank();
 
 class MpiFarm;
 void set_farm(MpiFarm* farm);

@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   cli::add_bench(app);
   cli::add_generate(app);
   cli::add_fit(app);
+  cli::add_pipeline(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,166 @@
+// jamscale pipeline SCENE --out DIR: generate -> fit every observable (free,
+// mean-field, Hatano, joint) -> window scan and local exponents -> report.
+// jamscale report DIR: the report alone, from DIR/analysis.json.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <thread>
+
+#include "atomic_file.h"
+#include "cli_common.h"
+#include "commands.h"
+#include "fit_tools.h"
+#include "grid.h"
+#include "report.h"
+#include "scene.h"
+
+namespace jamscale::cli {
+
+namespace {
+
+struct PipelineOptions {
+  std::string scene, out;
+  int jobs = 0;
+  int bootstrap = 200;
+  bool quiet = false;
+};
+
+nlohmann::json fit_or_error(const std::vector<CollapseData>& d, FitSpec spec, double delta, FitResult* keep = nullptr) {
+  try {
+    FitResult r = fit_collapse(d, spec);
+    if (keep) *keep = r;
+    return result_json(r, delta);
+  } catch (const FitError& e) {
+    return {{"error", e.what()}};
+  }
+}
+
+nlohmann::json analyse(const std::string& dir, const Scene& scene, int bootstrap, int threads) {
+  const std::string table_path = dir + "/table.h5";
+  const Table table = load_table(table_path);
+  const double delta = table_delta(table, NAN);
+  nlohmann::json an;
+  an["table"] = table_path;
+  an["delta"] = delta;
+  an["scene"] = scene.name;
+  an["scene_hash"] = scene_hash(scene.text);
+  an["provenance"] = provenance();
+  double cpu = 0;
+  for (std::size_t k = 0; k < scene.points(); ++k) try {
+      cpu += read_point_file(point_path(dir, k)).result.wall_seconds;
+    } catch (const std::exception&) {
+    }
+  an["simulation_cpu_seconds"] = cpu;
+  FitSpec base;
+  base.delta = delta;
+  base.threads = threads;
+  base.bootstrap = bootstrap;
+  std::vector<CollapseData> all;
+  for (const auto& name : scene.observables) {
+    const auto obs = parse_observable(name);
+    if (!obs) continue;  // Z is recorded, not fitted
+    const CollapseData d = load_observable(table, table_path, *obs, 0);
+    all.push_back(d);
+    nlohmann::json oa;
+    FitResult free;
+    bool have_free = false;
+    oa["free"] = fit_or_error({d}, base, delta, &free);
+    have_free = !oa["free"].contains("error");
+    FitSpec fixed = base;
+    fixed.bootstrap = std::min(bootstrap, 50);
+    fixed.mode = FitMode::mean_field;
+    oa["mean-field"] = fit_or_error({d}, fixed, delta);
+    if (hatano(*obs, delta)) {
+      fixed.mode = FitMode::hatano;
+      oa["hatano"] = fit_or_error({d}, fixed, delta);
+    }
+    if (have_free) {
+      // Residuals for the report's figure: (phi, gdot, normalised residual).
+      const auto& f = free.fits[0];
+      for (std::size_t i = 0; i < f.used.size(); ++i)
+        oa["residuals"].push_back({d.phi[f.used[i]], d.gdot[f.used[i]], f.residuals[i]});
+      const LocalExponent le = local_exponent(d, free.phi_J.value);
+      oa["local"] = {{"phi", le.phi}, {"mean", le.mean}, {"two_sd", le.two_sd}, {"values", le.values}, {"pairs", le.pairs}};
+      const ExponentNames nm = exponent_names(*obs);
+      for (const auto& w : window_scan(d, base))
+        oa["scan"].push_back({{"gdot_max", w.gdot_max}, {"phi_J", param_json(w.fit.phi_J)},
+                              {nm.phi, param_json(*w.fit.find(nm.phi))}, {nm.gamma, param_json(*w.fit.find(nm.gamma))},
+                              {"chi2_per_dof", w.fit.chi2_per_dof}});
+    }
+    auto stat = [&](const char* mode, const char* key) {
+      return oa.contains(mode) && oa[mode].contains(key) ? oa[mode][key].get<double>() : INFINITY;
+    };
+    oa["verdict"] = compare_verdict(stat("mean-field", "aic"), stat("hatano", "aic"), stat("mean-field", "chi2_per_dof"),
+                                    stat("hatano", "chi2_per_dof"));
+    an["observables"][name] = oa;
+  }
+  if (all.size() > 1) {
+    FitSpec joint = base;
+    joint.bootstrap = std::min(bootstrap, 50);
+    an["joint"] = fit_or_error(all, joint, delta);
+  }
+  return an;
+}
+
+std::string pm(const nlohmann::json& p) {
+  if (!p.is_object() || !p["value"].is_number()) return "not identifiable";
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.6g +- %.2g", p["value"].get<double>(), p["err"].get<double>());
+  return buf;
+}
+
+void pipeline(const PipelineOptions& o) {
+  generate_scan(o.scene, o.out, o.jobs, o.quiet);
+  if (farm_rank() != 0) return;
+  const Scene scene = load_scene(o.out + "/scene.toml");
+  const int threads = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (!o.quiet) std::printf("jamscale pipeline: fitting (free, mean-field, Hatano, joint; %d bootstrap replicas)\n", o.bootstrap);
+  const nlohmann::json an = analyse(o.out, scene, o.bootstrap, threads);
+  write_file_atomically(o.out + "/analysis.json", an.dump(2) + "\n");
+  const std::string html = write_report(o.out);
+
+  std::printf("\njamscale pipeline: %s\n", scene.name.c_str());
+  for (const auto& [name, oa] : an["observables"].items()) {
+    const auto& f = oa["free"];
+    if (f.contains("error")) {
+      std::printf("  %-5s free fit failed: %s\n", name.c_str(), f["error"].get<std::string>().c_str());
+      continue;
+    }
+    const ExponentNames nm = exponent_names(*parse_observable(name));
+    std::printf("  %-5s phi_J = %s   %s = %s   %s = %s\n", name.c_str(), pm(f["phi_J"]).c_str(), nm.phi, pm(f[nm.phi]).c_str(),
+                nm.gamma, pm(f[nm.gamma]).c_str());
+    std::printf("        verdict: %s\n", oa["verdict"].get<std::string>().c_str());
+  }
+  if (an.contains("joint") && !an["joint"].contains("error"))
+    std::printf("  joint phi_J = %s (all observables, one phi_J)\n", pm(an["joint"]["phi_J"]).c_str());
+  std::printf("  report: %s (and %s/report.md)\n", html.c_str(), o.out.c_str());
+}
+
+}  // namespace
+
+void add_pipeline(CLI::App& root) {
+  auto o = std::make_shared<PipelineOptions>();
+  CLI::App* sub = root.add_subcommand(
+      "pipeline",
+      "Generate a scene's scan (resumable, all cores, MPI-aware), fit every recorded observable in free,\n"
+      "mean-field and Hatano modes and jointly, scan the gdot window, compute local exponents, and write\n"
+      "DIR/report.html and DIR/report.md. Rerunning continues where it stopped.");
+  sub->add_option("scene", o->scene, "Scene file (TOML)")->required();
+  sub->add_option("--out", o->out, "Output directory")->required();
+  sub->add_option("--jobs", o->jobs, "Points run at once and fit threads (default: all cores)");
+  sub->add_option("--bootstrap", o->bootstrap, "Bootstrap replicas of the free fits (fixed-exponent fits use at most 50)")
+      ->capture_default_str();
+  sub->add_flag("--quiet", o->quiet, "No progress or log lines");
+  sub->callback([o] {
+    if (o->bootstrap < 0 || o->bootstrap > 100000) reject("--bootstrap", std::to_string(o->bootstrap), "0 to 100000");
+    pipeline(*o);
+  });
+
+  auto dir = std::make_shared<std::string>();
+  CLI::App* rep = root.add_subcommand("report", "Write DIR/report.html and DIR/report.md (gnuplot figures) from DIR/analysis.json.");
+  rep->add_option("dir", *dir, "Directory written by jamscale pipeline")->required();
+  rep->callback([dir] { std::printf("jamscale report: %s\n", write_report(*dir).c_str()); });
+}
+
+}  // namespace jamscale::cli

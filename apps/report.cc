@@ -1,0 +1,333 @@
+#include "report.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "atomic_file.h"
+#include "cli_common.h"
+#include "exponents.h"
+#include "fit_tools.h"
+#include "grid.h"
+
+namespace jamscale::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+std::string base64(const std::string& in) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {
+    const unsigned v = (unsigned char)in[i] << 16 | (unsigned char)in[i + 1] << 8 | (unsigned char)in[i + 2];
+    out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], t[v & 63]};
+  }
+  if (i + 1 == in.size()) {
+    const unsigned v = (unsigned char)in[i] << 16;
+    out += {t[v >> 18], t[(v >> 12) & 63], '=', '='};
+  } else if (i + 2 == in.size()) {
+    const unsigned v = (unsigned char)in[i] << 16 | (unsigned char)in[i + 1] << 8;
+    out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], '='};
+  }
+  return out;
+}
+
+std::string num(double x, int digits = 4) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+  return buf;
+}
+std::string exact(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+// gnuplot's enhanced text reads '_' as a subscript: escape it in names.
+std::string esc(std::string s) {
+  for (std::size_t i = 0; (i = s.find('_', i)) != std::string::npos; i += 2) s.insert(i, "\\");
+  return s;
+}
+
+struct Figure {
+  std::string name, caption;
+};
+
+// Runs gnuplot on dir/name.gp (which writes name.png); true on success.
+bool gnuplot(const std::string& dir, const std::string& name) {
+  const std::string cmd = "cd '" + dir + "' && gnuplot " + name + ".gp > " + name + ".log 2>&1";
+  const std::string png = dir + "/" + name + ".png";
+  return std::system(cmd.c_str()) == 0 && fs::exists(png) && fs::file_size(png) > 0;
+}
+
+std::string header(const std::string& name, const std::string& xlabel, const std::string& ylabel, bool logx, bool logy) {
+  std::ostringstream gp;
+  gp << "# " << name << ": restyle and rerun with gnuplot " << name << ".gp\n"
+     << "set terminal pngcairo size 900,620 enhanced font 'DejaVu Sans,12'\nset output '" << name << ".png'\n"
+     << "set xlabel '" << esc(xlabel) << "'\nset ylabel '" << esc(ylabel) << "'\nset key outside right\nset grid\n";
+  if (logx) gp << "set logscale x\nset format x '10^{%L}'\n";
+  if (logy) gp << "set logscale y\nset format y '10^{%L}'\n";
+  return gp.str();
+}
+
+}  // namespace
+
+std::string write_report(const std::string& dir) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
+    throw InvalidValue("report: gnuplot not found (Debian: apt-get install gnuplot-nox)");
+  const std::string apath = dir + "/analysis.json";
+  if (!fs::exists(apath)) throw InvalidValue("report: " + apath + " missing; run jamscale pipeline first");
+  const nlohmann::json an = nlohmann::json::parse(slurp(apath));
+  const std::string table_path = an.at("table").get<std::string>();
+  const Table table = load_table(table_path);
+  const double delta = an.at("delta").get<double>();
+  const std::string fig_dir = dir + "/report";
+  fs::create_directories(fig_dir);
+  std::vector<Figure> figures;
+
+  for (const auto& [obs_name, oa] : an.at("observables").items()) {
+    const Observable obs = *parse_observable(obs_name);
+    const ExponentNames nm = exponent_names(obs);
+    const CollapseData d = load_observable(table, table_path, obs, 0);
+    const nlohmann::json& free = oa.at("free");
+    if (free.contains("error")) continue;
+    const double phi_J = free["phi_J"]["value"].is_number() ? free["phi_J"]["value"].get<double>() : NAN;
+    const double a = free[nm.phi]["value"].is_number() ? free[nm.phi]["value"].get<double>() : NAN;
+    const double b = free[nm.gamma]["value"].is_number() ? free[nm.gamma]["value"].get<double>() : NAN;
+    const ExponentPair mf = mean_field(obs, delta);
+    const auto ht = hatano(obs, delta);
+
+    // 1. Raw data: X against gdot, one curve per phi.
+    {
+      const std::string name = "raw_" + obs_name;
+      std::ofstream dat(fig_dir + "/" + name + ".dat");
+      std::map<double, std::vector<std::size_t>> by_phi;
+      for (std::size_t i = 0; i < d.size(); ++i) by_phi[d.phi[i]].push_back(i);
+      dat << "# gdot " << obs_name << " " << obs_name << "_err, one block per phi\n";
+      std::ostringstream plot;
+      int block = 0;
+      for (const auto& [phi, idx] : by_phi) {
+        dat << "# phi = " << exact(phi) << "\n";
+        for (std::size_t i : idx) dat << exact(d.gdot[i]) << " " << exact(d.value[i]) << " " << exact(d.err[i]) << "\n";
+        dat << "\n\n";
+        plot << (block ? ", \\\n     " : "plot ") << "'" << name << ".dat' index " << block
+             << " using 1:2:3 with yerrorlines title 'phi = " << num(phi) << "'";
+        ++block;
+      }
+      dat.close();
+      std::ofstream gp(fig_dir + "/" + name + ".gp");
+      gp << header(name, "shear rate gdot", obs_name, true, true) << plot.str() << "\n";
+      gp.close();
+      if (gnuplot(fig_dir, name))
+        figures.push_back({name, obs_name + " against gdot for each phi (raw data, one standard error)"});
+    }
+    // 2. Collapse in the paper's two-branch form.
+    if (std::isfinite(phi_J) && std::isfinite(a) && std::isfinite(b)) {
+      const std::string name = "collapse_" + obs_name;
+      std::ofstream dat(fig_dir + "/" + name + ".dat");
+      dat << "# gdot/|Phi|^(a/b)  X/|Phi|^a  err; block 0 jammed (Phi > 0), block 1 unjammed (Phi < 0)\n";
+      for (int branch : {1, -1}) {
+        for (std::size_t i = 0; i < d.size(); ++i) {
+          const double Phi = d.phi[i] - phi_J;
+          if (Phi * branch <= 0) continue;
+          const double s = std::pow(std::abs(Phi), a);
+          dat << exact(d.gdot[i] / std::pow(std::abs(Phi), a / b)) << " " << exact(d.value[i] / s) << " "
+              << exact(d.err[i] / s) << "\n";
+        }
+        dat << "\n\n";
+      }
+      dat.close();
+      // Guides for the zero-shear limits pass through the branch's point of
+      // smallest scaled rate.
+      double ux = INFINITY, uy = 0, jx = INFINITY, jy = 0;
+      for (std::size_t i = 0; i < d.size(); ++i) {
+        const double Phi = d.phi[i] - phi_J;
+        const double x = d.gdot[i] / std::pow(std::abs(Phi), a / b), y = d.value[i] / std::pow(std::abs(Phi), a);
+        if (Phi < 0 && x < ux) ux = x, uy = y;
+        if (Phi > 0 && x < jx) jx = x, jy = y;
+      }
+      const double A = free["A"]["value"].is_number() ? free["A"]["value"].get<double>() : 1.0;
+      const double r = free["rate_scale"]["value"].is_number() ? free["rate_scale"]["value"].get<double>() : 1.0;
+      const Asymptotes as = asymptotes(obs);
+      std::ofstream gp(fig_dir + "/" + name + ".gp");
+      gp << header(name, "gdot / |Phi|^{" + num(a / b) + "}", obs_name + " / |Phi|^{" + num(a) + "}", true, true)
+         << "set title 'phi\\_J = " << num(phi_J, 6) << ", " << esc(nm.phi) << " = " << num(a) << ", " << esc(nm.gamma)
+         << " = " << num(b) << " (free fit)'\n"
+         << "crit(x) = " << exact(A * std::pow(r, b)) << " * x**" << exact(b) << "\n"
+         << "plot '" << name << ".dat' index 0 using 1:2:3 with yerrorbars pt 7 title 'jammed (phi > phi_J)', \\\n"
+         << "     '" << name << ".dat' index 1 using 1:2:3 with yerrorbars pt 6 title 'unjammed (phi < phi_J)', \\\n"
+         << "     crit(x) with lines lw 2 title 'gdot^{" << num(b) << "} (critical)', \\\n"
+         << "     crit(x) with lines lw 2 lc 'black' notitle";
+      if (std::isfinite(ux))
+        gp << ", \\\n     " << exact(uy) << " * (x / " << exact(ux) << ")**" << exact(as.c_unjammed)
+           << " with lines dt 3 lw 2 title 'gdot^{" << num(as.c_unjammed) << "} (unjammed)'";
+      if (as.c_jammed > 0 && std::isfinite(jx))
+        gp << ", \\\n     " << exact(jy) << " * (x / " << exact(jx) << ")**" << exact(as.c_jammed)
+           << " with lines dt 2 lw 2 title 'gdot (jammed)'";
+      gp << "\n";
+      gp.close();
+      if (gnuplot(fig_dir, name))
+        figures.push_back({name, "collapse of " + obs_name + ", Eq. (" + obs_name + ":scale) in the paper's two-branch form, "
+                                 "with guide lines proportional to gdot^" + nm.gamma + " and the unjammed and jammed limits"});
+    }
+    // 3. Residuals of the free fit.
+    if (oa.contains("residuals")) {
+      const std::string name = "residuals_" + obs_name;
+      std::ofstream dat(fig_dir + "/" + name + ".dat");
+      dat << "# gdot phi residual (ln X - ln model) / sigma_rel\n";
+      for (const auto& row : oa["residuals"]) dat << exact(row[1]) << " " << exact(row[0]) << " " << exact(row[2]) << "\n";
+      dat.close();
+      std::ofstream gp(fig_dir + "/" + name + ".gp");
+      gp << header(name, "shear rate gdot", "normalised residual", true, false)
+         << "plot '" << name << ".dat' using 1:3:2 with points pt 7 palette title 'colour: phi', 0 with lines lc 'black' notitle, "
+         << "1 with lines dt 2 lc 'gray' notitle, -1 with lines dt 2 lc 'gray' notitle\n";
+      gp.close();
+      if (gnuplot(fig_dir, name)) figures.push_back({name, "normalised residuals of the free fit of " + obs_name});
+    }
+    // 4. Window scan.
+    if (oa.contains("scan") && !oa["scan"].empty()) {
+      const std::string name = "scan_" + obs_name;
+      std::ofstream dat(fig_dir + "/" + name + ".dat");
+      dat << "# gdot_max " << nm.gamma << " err " << nm.phi << " err\n";
+      for (const auto& w : oa["scan"]) {
+        if (!w[nm.gamma]["value"].is_number() || !w[nm.phi]["value"].is_number()) continue;
+        dat << exact(w["gdot_max"]) << " " << exact(w[nm.gamma]["value"]) << " " << exact(w[nm.gamma]["err"]) << " "
+            << exact(w[nm.phi]["value"]) << " " << exact(w[nm.phi]["err"]) << "\n";
+      }
+      dat.close();
+      std::ofstream gp(fig_dir + "/" + name + ".gp");
+      gp << header(name, "upper limit of gdot", "fitted exponent", true, false) << "plot '" << name
+         << ".dat' using 1:2:3 with yerrorlines pt 7 title '" << esc(nm.gamma) << "', '" << name
+         << ".dat' using 1:4:5 with yerrorlines pt 5 title '" << esc(nm.phi) << "', " << mf.b << " with lines dt 2 title '"
+         << esc(nm.gamma) << " mean-field', " << mf.a << " with lines dt 2 title '" << esc(nm.phi) << " mean-field'";
+      if (ht)
+        gp << ", " << ht->b << " with lines dt 3 title '" << esc(nm.gamma) << " Hatano', " << ht->a << " with lines dt 3 title '"
+           << esc(nm.phi) << " Hatano'";
+      gp << "\n";
+      gp.close();
+      if (gnuplot(fig_dir, name))
+        figures.push_back({name, "free exponents of " + obs_name + " against the upper gdot limit of the fit (Sec. V (i))"});
+    }
+    // 5. Local exponents, Eqs. (eq20)-(eq21).
+    if (oa.contains("local") && oa["local"].contains("values") && !oa["local"]["values"].empty()) {
+      const std::string name = "local_" + obs_name;
+      std::ofstream dat(fig_dir + "/" + name + ".dat");
+      dat << "# sqrt(gdot1 gdot2) local exponent\n";
+      const auto& L = oa["local"];
+      for (std::size_t k = 0; k < L["values"].size(); ++k)
+        dat << exact(std::sqrt(L["pairs"][k][0].get<double>() * L["pairs"][k][1].get<double>())) << " "
+            << exact(L["values"][k]) << "\n";
+      dat.close();
+      std::ofstream gp(fig_dir + "/" + name + ".gp");
+      gp << header(name, "sqrt(gdot_1 gdot_2)", "local " + std::string(nm.gamma), true, false)
+         << "set title 'phi = " << num(L["phi"].get<double>()) << ": mean " << num(L["mean"].get<double>()) << " +- "
+         << num(L["two_sd"].get<double>(), 2) << " (2 sd)'\n"
+         << "plot '" << name << ".dat' using 1:2 with points pt 7 ps 1.5 title 'two-point " << esc(nm.gamma) << "', "
+         << mf.b << " with lines dt 2 title 'mean-field'";
+      if (ht) gp << ", " << ht->b << " with lines dt 3 title 'Hatano'";
+      gp << "\n";
+      gp.close();
+      if (gnuplot(fig_dir, name))
+        figures.push_back({name, "two-point local exponent " + std::string(nm.gamma) + " at phi nearest phi_J, Eqs. (eq20)-(eq21)"});
+    }
+  }
+
+  // --- the parameter table and the text --------------------------------------
+  std::ostringstream md, rows;
+  md << "# jamscale report: " << an.value("scene", std::string("scan")) << "\n\n";
+  rows << "<table><tr><th>observable</th><th>mode</th><th>parameter</th><th>value</th><th>error</th><th>mean-field</th>"
+          "<th>Hatano</th><th>z (mean-field)</th><th>z (Hatano)</th><th>chi2/dof</th></tr>\n";
+  md << "| observable | mode | parameter | value | error | mean-field | Hatano | z (MF) | z (Hatano) | chi2/dof |\n"
+     << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  auto add_rows = [&](const std::string& obs_name, const std::string& mode, const nlohmann::json& fit) {
+    if (fit.contains("error")) {
+      md << "| " << obs_name << " | " << mode << " | (fit failed: " << fit["error"].get<std::string>() << ") | | | | | | | |\n";
+      return;
+    }
+    const Observable obs = *parse_observable(obs_name == "joint" ? "S" : obs_name);
+    std::vector<std::string> names{"phi_J"};
+    if (obs_name != "joint") {
+      const ExponentNames nm = exponent_names(obs);
+      names.insert(names.end(), {nm.phi, nm.gamma, "A", "rate_scale"});
+    } else {
+      for (const auto& [k, v] : fit.items())
+        if (v.is_object() && v.contains("value") && k != "phi_J") names.push_back(k);
+    }
+    for (const auto& p : names) {
+      if (!fit.contains(p)) continue;
+      const auto& v = fit[p];
+      const auto& pred = fit["predictions"].contains(p) ? fit["predictions"][p] : nlohmann::json::object();
+      const std::string key = obs_name + "." + mode + "." + p;
+      const bool id = v["value"].is_number();
+      const std::string value = id ? num(v["value"].get<double>(), 6) : "not identifiable";
+      const std::string err = id ? (v.contains("fixed") ? "fixed" : num(v["err"].get<double>(), 2)) : "";
+      auto cell = [&](const char* k) { return pred.contains(k) ? num(pred[k].get<double>(), 3) : std::string(); };
+      md << "| " << obs_name << " | " << mode << " | " << p << " | " << value << " | " << err << " | " << cell("mean_field")
+         << " | " << cell("hatano") << " | " << cell("z_mean_field") << " | " << cell("z_hatano") << " | "
+         << num(fit["chi2_per_dof"].get<double>(), 3) << " |\n";
+      rows << "<tr><td>" << obs_name << "</td><td>" << mode << "</td><td>" << p << "</td><td class='num' data-key='" << key
+           << ".value' data-value='" << (id ? exact(v["value"].get<double>()) : "null") << "'>" << value
+           << "</td><td class='num' data-key='" << key << ".err' data-value='"
+           << (id && !v.contains("fixed") ? exact(v["err"].get<double>()) : "null") << "'>" << err << "</td><td>"
+           << cell("mean_field") << "</td><td>" << cell("hatano") << "</td><td>" << cell("z_mean_field") << "</td><td>"
+           << cell("z_hatano") << "</td><td>" << num(fit["chi2_per_dof"].get<double>(), 3) << "</td></tr>\n";
+    }
+  };
+  std::ostringstream verdicts_md, verdicts_html;
+  for (const auto& [obs_name, oa] : an.at("observables").items()) {
+    for (const char* mode : {"free", "mean-field", "hatano"})
+      if (oa.contains(mode)) add_rows(obs_name, mode, oa[mode]);
+    if (oa.contains("verdict")) {
+      verdicts_md << "- **" << obs_name << "**: " << oa["verdict"].get<std::string>() << "\n";
+      verdicts_html << "<li><b>" << obs_name << "</b>: " << oa["verdict"].get<std::string>() << "</li>\n";
+    }
+  }
+  if (an.contains("joint")) add_rows("joint", "free", an["joint"]);
+  rows << "</table>\n";
+
+  md << "\n## Verdict (mean-field against Hatano, all rates)\n\n" << verdicts_md.str() << "\n## Figures\n\n";
+  for (const auto& f : figures) md << "![" << f.caption << "](report/" << f.name << ".png)\n\n*" << f.caption << "*\n\n";
+  const auto& prov = an["provenance"];
+  std::ostringstream provenance_md;
+  provenance_md << "- scene: " << an.value("scene", std::string("?")) << " (hash " << an.value("scene_hash", std::string("?"))
+                << ")\n- table: " << table_path << " (" << table.rows() << " points)\n- simulation cost: "
+                << num(an.value("simulation_cpu_seconds", 0.0), 3) << " CPU seconds\n- jamscale " << prov.value("version", "")
+                << ", commit " << prov.value("git_commit", "") << ", host " << prov.value("host", "") << ", " << prov.value("date", "")
+                << "\n- command: `" << prov.value("command_line", "") << "`\n";
+  md << "## Provenance\n\n" << provenance_md.str()
+     << "\nEach figure's gnuplot script (`.gp`) and data (`.dat`) are beside its image in report/.\n";
+  write_file_atomically(dir + "/report.md", md.str());
+
+  std::ostringstream html;
+  html << "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>jamscale report: " << an.value("scene", std::string("scan"))
+       << "</title>\n<style>body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse}"
+          "td,th{border:1px solid #ccc;padding:3px 6px}td.num{text-align:right;font-family:monospace}img{max-width:100%}"
+          "</style></head><body>\n<h1>jamscale report: " << an.value("scene", std::string("scan")) << "</h1>\n"
+       << "<p id='figure-check'>figures not checked (JavaScript off)</p>\n<h2>Fitted parameters</h2>\n" << rows.str()
+       << "<h2>Verdict (mean-field against Hatano, all rates)</h2><ul>" << verdicts_html.str() << "</ul>\n<h2>Figures</h2>\n";
+  for (const auto& f : figures)
+    html << "<figure><img alt='" << f.name << "' src='data:image/png;base64," << base64(slurp(fig_dir + "/" + f.name + ".png"))
+         << "'><figcaption>" << f.caption << "</figcaption></figure>\n";
+  std::string prov_html = provenance_md.str();
+  html << "<h2>Provenance</h2><pre>" << prov_html << "</pre>\n"
+       << "<script>window.addEventListener('load',function(){var im=document.images,ok=0;for(var i=0;i<im.length;i++)"
+          "if(im[i].complete&&im[i].naturalWidth>0)ok++;document.getElementById('figure-check').textContent="
+          "'figures loaded: '+ok+' of '+im.length;});</script>\n</body></html>\n";
+  write_file_atomically(dir + "/report.html", html.str());
+  return dir + "/report.html";
+}
+
+}  // namespace jamscale::cli
