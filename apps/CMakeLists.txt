@@ -19,3 +19,9 @@ if(MPI_CXX_FOUND AND JAMSCALE_MPI)
 endif()
 set_target_properties(jamscale PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 add_dependencies(jamscale jamscale_version)
+
+# The default scene, embedded so that `jamscale pipeline --out DIR` runs
+# without any file (scripts/demo).
+file(READ ${CMAKE_SOURCE_DIR}/data/scenes/demo.toml JAMSCALE_DEMO_SCENE)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/demo_scene.h.in ${CMAKE_BINARY_DIR}/generated/demo_scene.h @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/scenes/demo.toml)

@@ -9,6 +9,7 @@
 
 #include "atomic_file.h"
 #include "cli_common.h"
+#include "demo_scene.h"
 #include "commands.h"
 #include "fit_tools.h"
 #include "grid.h"
@@ -110,7 +111,13 @@ std::string pm(const nlohmann::json& p) {
   return buf;
 }
 
-void pipeline(const PipelineOptions& o) {
+void pipeline(PipelineOptions o) {
+  if (o.scene.empty()) {  // the embedded default scene, written beside the output
+    std::filesystem::create_directories(o.out);
+    o.scene = o.out + "/demo.toml";
+    if (!std::filesystem::exists(o.scene)) write_file_atomically(o.scene, kDemoScene);
+    if (!o.quiet) std::printf("jamscale pipeline: the embedded default scene (data/scenes/demo.toml) -> %s\n", o.scene.c_str());
+  }
   generate_scan(o.scene, o.out, o.jobs, o.quiet);
   if (farm_rank() != 0) return;
   const Scene scene = load_scene(o.out + "/scene.toml");
@@ -146,7 +153,7 @@ void add_pipeline(CLI::App& root) {
       "Generate a scene's scan (resumable, all cores, MPI-aware), fit every recorded observable in free,\n"
       "mean-field and Hatano modes and jointly, scan the gdot window, compute local exponents, and write\n"
       "DIR/report.html and DIR/report.md. Rerunning continues where it stopped.");
-  sub->add_option("scene", o->scene, "Scene file (TOML)")->required();
+  sub->add_option("scene", o->scene, "Scene file (TOML); default: the embedded demo scene (data/scenes/demo.toml)");
   sub->add_option("--out", o->out, "Output directory")->required();
   sub->add_option("--jobs", o->jobs, "Points run at once and fit threads (default: all cores)");
   sub->add_option("--bootstrap", o->bootstrap, "Bootstrap replicas of the free fits (fixed-exponent fits use at most 50)")
