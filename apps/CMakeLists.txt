@@ -19,6 +19,7 @@ if(MPI_CXX_FOUND AND JAMSCALE_MPI)
 endif()
 set_target_properties(jamscale PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 add_dependencies(jamscale jamscale_version)
+target_compile_definitions(jamscale PRIVATE JAMSCALE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 
 # The default scene, embedded so that `jamscale pipeline --out DIR` runs
 # without any file (scripts/demo).

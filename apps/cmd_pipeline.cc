@@ -1,9 +1,11 @@
 // jamscale pipeline SCENE --out DIR: generate -> fit every observable (free,
 // mean-field, Hatano, joint) -> window scan and local exponents -> report.
 // jamscale report DIR: the report alone, from DIR/analysis.json.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <thread>
 
@@ -162,6 +164,32 @@ void add_pipeline(CLI::App& root) {
   sub->callback([o] {
     if (o->bootstrap < 0 || o->bootstrap > 100000) reject("--bootstrap", std::to_string(o->bootstrap), "0 to 100000");
     pipeline(*o);
+  });
+
+  auto scenes_dir = std::make_shared<std::string>(JAMSCALE_DATA_DIR "/scenes");
+  CLI::App* sc = root.add_subcommand("scenes", "List the shipped scenes (data/scenes/) with what they reproduce and their estimated cost.");
+  sc->add_option("--dir", *scenes_dir, "Folder of scenes")->capture_default_str();
+  sc->callback([scenes_dir] {
+    namespace fs = std::filesystem;
+    if (!fs::is_directory(*scenes_dir)) reject("--dir", *scenes_dir, "a folder of scene files (TOML)");
+    std::vector<std::string> files;
+    for (const auto& e : fs::recursive_directory_iterator(*scenes_dir))
+      if (e.path().extension() == ".toml") files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());
+    for (const auto& f : files) {
+      std::string cost = "cost not estimated";
+      std::ifstream in(f);
+      std::string line;
+      while (std::getline(in, line) && (line.empty() || line[0] == '#'))
+        if (const auto at = line.find("Estimated cost"); at != std::string::npos) cost = line.substr(line.find(':', at) + 2);
+      try {
+        const Scene s = load_scene(f);
+        std::printf("%s\n    %s; %zu points\n    %s\n", fs::relative(f, *scenes_dir).c_str(), s.description.c_str(),
+                    s.points(), cost.c_str());
+      } catch (const SceneError& e) {
+        std::printf("%s\n    (does not parse: %s)\n", f.c_str(), e.what());
+      }
+    }
   });
 
   auto dir = std::make_shared<std::string>();
