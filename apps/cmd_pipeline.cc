@@ -16,6 +16,8 @@
 #include "fit_tools.h"
 #include "grid.h"
 #include "report.h"
+#include "params_check.h"
+#include "run.h"
 #include "scene.h"
 
 namespace jamscale::cli {
@@ -23,7 +25,7 @@ namespace jamscale::cli {
 namespace {
 
 struct PipelineOptions {
-  std::string scene, out;
+  std::string scene, out, budget;
   int jobs = 0;
   int bootstrap = 200;
   bool quiet = false;
@@ -113,12 +115,96 @@ std::string pm(const nlohmann::json& p) {
   return buf;
 }
 
+double parse_duration(const std::string& s) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(s, &used);
+  } catch (...) {
+    used = 0;
+  }
+  const std::string unit = s.substr(used);
+  const double scale = unit == "s" ? 1 : unit == "m" ? 60 : unit == "h" ? 3600 : unit == "d" ? 86400 : -1;
+  if (used == 0 || scale < 0 || !(v > 0)) reject("--budget", s, "a duration such as 90s, 10m, 2h or 1d");
+  return v * scale;
+}
+
+// Scales a scene down until its estimated wall time fits the budget: shorter
+// runs first, then a higher gdot floor, then smaller N, then fewer phi.
+// Returns the changes made, one per line.
+std::string fit_budget(Scene& s, double budget, int jobs) {
+  const RunParams mid = s.point(s.points() / 2);
+  const Throughput t = measure_throughput(mid, 500 * mid.gdot * mid.dt, std::clamp<long>(3'000'000 / mid.n, 200, 20000));
+  const double ns0 = t.ns_per_particle_step;
+  auto cost = [&] {
+    double c = 0, longest = 0;
+    for (std::size_t k = 0; k < s.points(); ++k) {
+      const double w = planned_steps(s, k) * s.base.n * ns0 * 1e-9;
+      c += w;
+      longest = std::max(longest, w);
+    }
+    return std::max(longest, c / std::max(1, jobs));
+  };
+  std::ostringstream changes;
+  const double start = cost();
+  for (int round = 0; round < 64 && cost() > budget; ++round) {
+    RunParams& p = s.base;
+    const double min_strain = std::max(3.0 * p.discard_strain, 1.5);
+    if (p.strain > min_strain * 1.0001) {
+      const double old = p.strain;
+      p.strain = std::max(min_strain, 0.5 * p.strain);
+      changes << "run.strain " << old << " -> " << p.strain << "\n";
+    } else if (s.gdot.size() > 4) {  // keep enough rates for a collapse
+      const auto it = std::min_element(s.gdot.begin(), s.gdot.end());
+      changes << "grid.gdot: dropped " << *it << " (the smallest; floor now ";
+      s.gdot.erase(it);
+      changes << *std::min_element(s.gdot.begin(), s.gdot.end()) << ")\n";
+    } else if (RunParams q = p; (q.n = p.n / 2 - (p.n / 2) % static_cast<int>(species_diameters(p.dispersion).size())), check_box(q).empty() && q.n >= 250) {
+      changes << "system.n " << p.n << " -> " << q.n << "\n";
+      p.n = q.n;
+    } else if (s.phi.size() >= 12) {  // keep at least 6 values
+      std::vector<double> kept;
+      for (std::size_t i = 0; i < s.phi.size(); i += 2) kept.push_back(s.phi[i]);
+      changes << "grid.phi: " << s.phi.size() << " -> " << kept.size() << " values (every other one)\n";
+      s.phi = kept;
+    } else {
+      changes << "nothing more to reduce: the scan still needs about " << format_number(std::round(cost())) << " s\n";
+      break;
+    }
+  }
+  if (changes.tellp() == 0) return "";
+  std::ostringstream head;
+  head << "--budget " << format_number(budget) << " s: estimated " << format_number(std::round(start)) << " s -> "
+       << format_number(std::round(cost())) << " s at " << format_number(std::round(ns0 * 10) / 10) << " ns/particle-step\n";
+  return head.str() + changes.str();
+}
+
 void pipeline(PipelineOptions o) {
   if (o.scene.empty()) {  // the embedded default scene, written beside the output
     std::filesystem::create_directories(o.out);
     o.scene = o.out + "/demo.toml";
     if (!std::filesystem::exists(o.scene)) write_file_atomically(o.scene, kDemoScene);
     if (!o.quiet) std::printf("jamscale pipeline: the embedded default scene (data/scenes/demo.toml) -> %s\n", o.scene.c_str());
+  }
+  if (!o.budget.empty()) {
+    const double budget = parse_duration(o.budget);
+    Scene sc = load_scene(o.scene);
+    const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const std::string changes = fit_budget(sc, budget, jobs);
+    if (!changes.empty()) {
+      std::printf("jamscale pipeline: %s", changes.c_str());
+      std::filesystem::create_directories(o.out);
+      const std::string scaled = o.out + "/budget-scene.toml";
+      write_file_atomically(scaled, scene_to_toml(sc, "Scaled down from " + o.scene + " by jamscale pipeline\n" + changes));
+      try {
+        load_scene(scaled);  // what was written must be a valid scene
+      } catch (const SceneError& e) {
+        throw InvalidValue(std::string("--budget: the scaled scene is invalid: ") + e.what());
+      }
+      o.scene = scaled;
+    } else if (!o.quiet) {
+      std::printf("jamscale pipeline: the scene fits --budget %s as it is\n", o.budget.c_str());
+    }
   }
   generate_scan(o.scene, o.out, o.jobs, o.quiet);
   if (farm_rank() != 0) return;
@@ -160,6 +246,9 @@ void add_pipeline(CLI::App& root) {
   sub->add_option("--jobs", o->jobs, "Points run at once and fit threads (default: all cores)");
   sub->add_option("--bootstrap", o->bootstrap, "Bootstrap replicas of the free fits (fixed-exponent fits use at most 50)")
       ->capture_default_str();
+  sub->add_option("--budget", o->budget,
+                  "Wall-time budget (90s, 10m, 2h, 1d): scale the scene down (shorter runs, higher gdot floor, smaller N, "
+                  "fewer phi) until its estimated cost fits, and print what changed");
   sub->add_flag("--quiet", o->quiet, "No progress or log lines");
   sub->callback([o] {
     if (o->bootstrap < 0 || o->bootstrap > 100000) reject("--bootstrap", std::to_string(o->bootstrap), "0 to 100000");

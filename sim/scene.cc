@@ -247,6 +247,30 @@ Scene parse_scene_text(const std::string& text, const std::string& path) {
   return s;
 }
 
+std::string scene_to_toml(const Scene& s, const std::string& comment) {
+  const RunParams& p = s.base;
+  toml::array phi, gdot, obs;
+  for (double x : s.phi) phi.push_back(x);
+  for (double x : s.gdot) gdot.push_back(x);
+  for (const auto& o : s.observables) obs.push_back(o);
+  toml::table t{
+      {"scene", toml::table{{"name", s.name}, {"description", s.description}}},
+      {"system", toml::table{{"dim", p.dim}, {"dispersion", to_string(p.dispersion)}, {"n", p.n}}},
+      {"contact", toml::table{{"law", to_string(p.law.law)}, {"delta", p.law.delta}, {"damping", to_string(p.law.damping)},
+                              {"k", p.law.k}, {"eta", p.law.eta}, {"epsilon", p.law.epsilon}}},
+      {"run", toml::table{{"dt", p.dt}, {"strain", p.strain}, {"discard_strain", p.discard_strain},
+                          {"target_error", p.target_error}, {"target_observable", p.target_observable},
+                          {"seed", static_cast<std::int64_t>(p.seed)}, {"sample_every", p.sample_every}, {"skin", p.skin},
+                          {"checkpoint_seconds", s.checkpoint_seconds}}},
+      {"grid", toml::table{{"phi", phi}, {"gdot", gdot}, {"observables", obs}}}};
+  std::ostringstream os;
+  std::istringstream lines(comment);
+  std::string line;
+  while (std::getline(lines, line)) os << "# " << line << "\n";
+  os << t << "\n";
+  return os.str();
+}
+
 Scene load_scene(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw SceneError("scene " + path + ": cannot read the file");

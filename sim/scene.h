@@ -37,6 +37,10 @@ struct Scene {
 Scene parse_scene_text(const std::string& text, const std::string& path);
 Scene load_scene(const std::string& path);
 
+// The scene as TOML (toml++'s writer), with a header comment: what a scaled
+// scene (pipeline --budget) is stored as.
+std::string scene_to_toml(const Scene& s, const std::string& comment);
+
 // FNV-1a hash of the scene text, hex: identifies a scene across runs.
 std::string scene_hash(const std::string& text);
 

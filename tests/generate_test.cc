@@ -344,6 +344,35 @@ TEST(Generate, DryRunEstimatesCostAndRunsNothing) {
   EXPECT_FALSE(fs::exists(d));
 }
 
+TEST(Pipeline, BudgetScalesTheSceneDownAndSaysWhatChanged) {
+  const std::string d = tmpdir("budget");
+  std::string text = kSmall;
+  text.replace(text.find("strain = 3.0"), 12, "strain = 40.0");
+  text.replace(text.find("gdot = [1e-2, 3e-3]"), 19, "gdot = [3e-2, 2e-2, 1e-2, 5e-3, 3e-3, 1e-3]");
+  const std::string scene = write_scene(d + "_scene", text);
+  const Outcome o = sh(std::string(JAMSCALE_BINARY) + " pipeline " + scene + " --out " + d + " --budget 2s --bootstrap 0 --jobs 2");
+  ASSERT_EQ(o.status, 0) << o.out;
+  EXPECT_NE(o.out.find("--budget 2 s: estimated"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("run.strain 40 -> 20"), std::string::npos) << o.out;
+  const Scene scaled = load_scene(d + "/budget-scene.toml");
+  EXPECT_LT(scaled.base.strain, 40.0);
+  EXPECT_GE(scaled.gdot.size(), 4u);
+  EXPECT_TRUE(fs::exists(d + "/table.csv"));
+  const Outcome bad = sh(std::string(JAMSCALE_BINARY) + " pipeline " + scene + " --out " + d + "_x --budget soon");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.out.find("--budget soon"), std::string::npos) << bad.out;
+}
+
+TEST(Scenes, EveryShippedSceneIsListedWithItsCost) {
+  const Outcome o = sh(std::string(JAMSCALE_BINARY) + " scenes");
+  ASSERT_EQ(o.status, 0) << o.out;
+  for (const char* s : {"demo.toml", "paper/H_2d.toml", "paper/S_LJ.toml", "paper/yg_delta2p5.toml", "paper/S_small.toml",
+                        "paper/eta_L.toml", "paper/omega.toml", "systems/mono3d_elastic.toml"})
+    EXPECT_NE(o.out.find(s), std::string::npos) << s;
+  EXPECT_EQ(o.out.find("cost not estimated"), std::string::npos) << o.out;
+  EXPECT_EQ(o.out.find("does not parse"), std::string::npos) << o.out;
+}
+
 TEST(Generate, MpirunTwoRanksShareOneScanAndMergeOneTable) {
   if (sh("command -v mpirun").status != 0) GTEST_SKIP() << "mpirun not installed";
   const std::string serial = tmpdir("serial"), d = tmpdir("mpi");
