@@ -27,6 +27,7 @@ struct FitOptions {
   int bootstrap = 200;
   int knots = 12;
   bool scan = false;
+  bool shared_alpha = false;
   double relative_error = 0;
   std::string json;
   int threads = 0;
@@ -117,6 +118,7 @@ FitSpec make_spec(const FitOptions& o, double delta) {
   s.dphi_max = o.dphi_max;
   s.bootstrap = o.bootstrap;
   s.knots = o.knots;
+  s.shared_alpha = o.shared_alpha;
   s.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   return s;
 }
@@ -189,6 +191,7 @@ nlohmann::json result_json(const FitResult& r, double delta) {
   nlohmann::json j;
   j["mode"] = to_string(r.mode);
   j["phi_J"] = param_json(r.phi_J);
+  if (r.alpha) j["alpha"] = param_json(*r.alpha);
   for (const auto& f : r.fits) {
     const bool joint = r.fits.size() > 1;
     for (const auto& p : f.params) {
@@ -217,6 +220,7 @@ void print_result(const FitResult& r, double delta) {
   std::printf("  mode %s: chi2/dof = %.3g (%zu points, %zu parameters), AIC %.4g\n", to_string(r.mode).c_str(),
               r.chi2_per_dof, r.n_points, r.n_params, r.aic);
   std::printf("    %-10s = %s\n", "phi_J", pm(r.phi_J).c_str());
+  if (r.alpha) std::printf("    %-10s = %s   [mean-field (Delta + 4)/2 = %.4g]\n", "alpha", pm(*r.alpha).c_str(), (delta + 4) / 2);
   for (const auto& f : r.fits) {
     const ExponentPair mf = mean_field(f.observable, delta);
     const auto ht = hatano(f.observable, delta);
@@ -397,6 +401,8 @@ void add_fit(CLI::App& root) {
       "T: x_phi, x_gamma; omega: z_phi, z_gamma.");
   add_fit_options(sub, *o, true);
   sub->add_flag("--scan", o->scan, "Also fit the free exponents for every upper gdot limit (window scan)");
+  sub->add_flag("--shared-alpha", o->shared_alpha,
+                "With --observable all: one ratio alpha = x_phi/x_gamma = y_phi/y_gamma = ... for all, Eq. (alpha)");
   sub->callback([o] { run_fit(*o); });
 
   auto c = std::make_shared<FitOptions>();

@@ -25,6 +25,7 @@ std::string to_string(FitMode m) {
 
 const FitParam* FitResult::find(const std::string& name) const {
   if (name == "phi_J") return &phi_J;
+  if (name == "alpha") return alpha ? &*alpha : nullptr;
   for (const auto& f : fits)
     for (const auto& p : f.params)
       if (p.name == name) return &p;
@@ -42,6 +43,7 @@ struct Block {
 struct State {
   double phi_J = 0;
   std::vector<Block> blocks;
+  double ratio = 0.5;  // 1/alpha of Eq. (alpha) when the ratio a/b is shared
 };
 
 struct Prepared {  // one observable's points in the window
@@ -57,12 +59,13 @@ struct Residual {
   double phi, ln_gdot, ln_x, inv_sigma, c_jam, c_unj;
   const ClampedSpline* spline;
   int zero_knot;
+  bool shared_ratio = false;  // p[2] is 1/alpha, shared: b = a / alpha, Eq. (alpha)
 
   template <class T>
   bool operator()(T const* const* p, T* r) const {
     const T& phi_J = p[0][0];
     const T& a = p[1][0];
-    const T& b = p[2][0];
+    const T b = shared_ratio ? a * p[2][0] : p[2][0];
     const T& lnA = p[3][0];
     const T& lnr = p[4][0];
     const int K = spline->size();
@@ -109,6 +112,7 @@ std::shared_ptr<ClampedSpline> make_spline(const Prepared& d, double phi_J, cons
 
 struct Fixed {
   bool phi_J = false;
+  bool shared_ratio = false;
   std::vector<std::array<bool, 4>> obs;  // a, b, lnA, lnr
 };
 
@@ -133,19 +137,25 @@ Solved solve(const std::vector<Prepared>& data, const State& start, const Fixed&
     for (std::size_t i = 0; i < d.phi.size(); ++i) {
       auto* f = new ceres::DynamicAutoDiffCostFunction<Residual, 8>(
           new Residual{d.phi[i], d.ln_gdot[i], d.ln_x[i], d.inv_sigma[i], as.c_jammed, as.c_unjammed, d.spline.get(),
-                       d.zero_knot});
+                       d.zero_knot, fixed.shared_ratio});
       for (int k = 0; k < 5; ++k) f->AddParameterBlock(1);
       f->AddParameterBlock(static_cast<int>(b.s.size()));
       f->SetNumResiduals(1);
-      problem->AddResidualBlock(f, nullptr, {&st.phi_J, &b.a, &b.b, &b.lnA, &b.lnr, b.s.data()});
+      double* b_or_ratio = fixed.shared_ratio ? &st.ratio : &b.b;
+      problem->AddResidualBlock(f, nullptr, {&st.phi_J, &b.a, b_or_ratio, &b.lnA, &b.lnr, b.s.data()});
     }
     problem->SetParameterLowerBound(&b.a, 0, 0.2);
     problem->SetParameterUpperBound(&b.a, 0, 20.0);
-    problem->SetParameterLowerBound(&b.b, 0, 0.02);
-    problem->SetParameterUpperBound(&b.b, 0, 3.0);
+    if (fixed.shared_ratio) {
+      problem->SetParameterLowerBound(&st.ratio, 0, 0.01);
+      problem->SetParameterUpperBound(&st.ratio, 0, 5.0);
+    } else {
+      problem->SetParameterLowerBound(&b.b, 0, 0.02);
+      problem->SetParameterUpperBound(&b.b, 0, 3.0);
+    }
     double* p[4] = {&b.a, &b.b, &b.lnA, &b.lnr};
     for (int k = 0; k < 4; ++k)
-      if (fixed.obs[o][k]) problem->SetParameterBlockConstant(p[k]);
+      if (fixed.obs[o][k] && !(k == 1 && fixed.shared_ratio)) problem->SetParameterBlockConstant(p[k]);
   }
   if (fixed.phi_J) {
     problem->SetParameterBlockConstant(&st.phi_J);
@@ -165,6 +175,8 @@ Solved solve(const std::vector<Prepared>& data, const State& start, const Fixed&
   ceres::Solve(opt, problem.get(), &sum);
   out.cost = sum.final_cost;
   out.ok = sum.IsSolutionUsable() && std::isfinite(sum.final_cost);
+  if (fixed.shared_ratio)
+    for (auto& b : st.blocks) b.b = b.a * st.ratio;
   if (keep_state) out.st = st;
   if (keep) *keep = problem.release();
   return out;
@@ -224,6 +236,12 @@ std::vector<State> starts(const std::vector<Prepared>& data, const std::vector<B
         }
         std::fill(b.s.begin(), b.s.end(), 0.0);
         s.blocks.push_back(b);
+      }
+      if (fixed.shared_ratio) {
+        double sum = 0;
+        for (const auto& b : s.blocks) sum += b.b / b.a;
+        s.ratio = std::clamp(sum / s.blocks.size(), 0.02, 4.0);
+        for (auto& b : s.blocks) b.b = b.a * s.ratio;
       }
       out.push_back(s);
     }
@@ -369,6 +387,12 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
       take("rate_scale", &given[o].lnr, 3, true);
     }
   }
+  if (spec.shared_alpha) {
+    if (in.size() < 2) throw FitError("--shared-alpha: needs a joint fit of several observables");
+    for (const auto& f : c.fixed.obs)
+      if (f[0] || f[1]) throw FitError("--shared-alpha: the exponents must be free (mode free, no --fix of exponents)");
+    c.fixed.shared_ratio = true;
+  }
   double phi_J_given = 0;
   if (auto it = spec.fixed.find("phi_J"); it != spec.fixed.end()) {
     c.fixed.phi_J = true;
@@ -399,6 +423,7 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
     for (bool f : c.fixed.obs[o]) n_free += !f;
     n_free += c.knots - 2;
   }
+  if (c.fixed.shared_ratio) n_free -= in.size() - 1;  // one ratio instead of one b each
   for (const auto& d : c.data)
     if (d.phi.empty()) throw FitError("no points of " + to_string(d.obs) + " in the window");
   if (n <= n_free)
@@ -423,8 +448,10 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
   solve(c.data, c.best, c.fixed, c.phi_lo, c.phi_hi, &raw, &st);
   std::unique_ptr<ceres::Problem> problem(raw);
   std::vector<const double*> blocks{&st.phi_J};
-  for (auto& b : st.blocks) blocks.insert(blocks.end(), {&b.a, &b.b, &b.lnA, &b.lnr});
+  for (auto& b : st.blocks) blocks.insert(blocks.end(), {&b.a, c.fixed.shared_ratio ? &st.ratio : &b.b, &b.lnA, &b.lnr});
   const std::size_t nh = blocks.size();
+  double cov_ratio = NAN;                         // var of 1/alpha
+  std::vector<double> cov_a_ratio(st.blocks.size(), 0.0);
   std::vector<double> var(nh, NAN);
   std::vector<bool> ident(nh, true);
   {
@@ -433,7 +460,10 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
     co.null_space_rank = 0;
     ceres::Covariance cov(co);
     std::vector<std::pair<const double*, const double*>> pairs;
-    for (auto* b : blocks) pairs.push_back({b, b});
+    for (auto* b : blocks)
+      if (std::find(pairs.begin(), pairs.end(), std::make_pair(b, b)) == pairs.end()) pairs.push_back({b, b});
+    if (c.fixed.shared_ratio)
+      for (auto& b : st.blocks) pairs.push_back({&b.a, &st.ratio});
     bool ok = cov.Compute(pairs, problem.get());
     if (!ok) {
       // Which parameters lie in the null space: from the Jacobian's SVD.
@@ -478,10 +508,24 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
       co.min_reciprocal_condition_number = 1e-12;
       ceres::Covariance pinv(co);
       ok = pinv.Compute(pairs, problem.get());
-      if (ok)
+      if (ok) {
         for (std::size_t h = 0; h < nh; ++h) pinv.GetCovarianceBlock(blocks[h], blocks[h], &var[h]);
+        if (c.fixed.shared_ratio)
+          for (std::size_t o = 0; o < st.blocks.size(); ++o) pinv.GetCovarianceBlock(&st.blocks[o].a, &st.ratio, &cov_a_ratio[o]);
+      }
     } else {
       for (std::size_t h = 0; h < nh; ++h) cov.GetCovarianceBlock(blocks[h], blocks[h], &var[h]);
+      if (c.fixed.shared_ratio)
+        for (std::size_t o = 0; o < st.blocks.size(); ++o) cov.GetCovarianceBlock(&st.blocks[o].a, &st.ratio, &cov_a_ratio[o]);
+    }
+    // With a shared ratio the b slots hold var(1/alpha): turn them into var(b),
+    // b = a / alpha, by the delta method.
+    if (c.fixed.shared_ratio) {
+      cov_ratio = var[2];
+      for (std::size_t o = 0; o < st.blocks.size(); ++o) {
+        const double a = st.blocks[o].a, q = st.ratio;
+        var[2 + 4 * o] = q * q * var[1 + 4 * o] + a * a * cov_ratio + 2 * a * q * cov_a_ratio[o];
+      }
     }
   }
   const double inflate = std::max(1.0, res.chi2_per_dof);
@@ -634,6 +678,20 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
     return p;
   };
   res.phi_J = make(0, "phi_J", c.best.phi_J, 1.0, c.fixed.phi_J);
+  if (c.fixed.shared_ratio) {
+    FitParam al;
+    al.name = "alpha";
+    al.value = 1.0 / c.best.ratio;
+    // err of 1/q from var(q); the bootstrap's spread of the alphas implied by the first observable.
+    al.err_cov = std::sqrt(std::max(0.0, cov_ratio) * inflate) / (c.best.ratio * c.best.ratio);
+    std::vector<double> alphas;
+    for (std::size_t k = 0; k < boot[1].size(); ++k) alphas.push_back(boot[1][k] / boot[2][k]);
+    al.err_boot = sd(alphas);
+    const double stat = al.err_boot > 0 ? std::sqrt(0.5 * (al.err_cov * al.err_cov + al.err_boot * al.err_boot)) : al.err_cov;
+    al.err = stat;
+    al.identifiable = std::isfinite(al.err) && ident[2];
+    res.alpha = al;
+  }
   res.identifiable = res.phi_J.identifiable;
   for (std::size_t o = 0; o < c.data.size(); ++o) {
     const Block& b = c.best.blocks[o];

@@ -41,6 +41,8 @@ struct FitSpec {
   bool windows = true;   // systematic spread over fitting windows
   int threads = 1;
   unsigned seed = 1;
+  // Joint fits: one ratio alpha = a/b for every observable, Eq. (alpha).
+  bool shared_alpha = false;
 };
 
 struct FitParam {
@@ -67,6 +69,7 @@ struct ObservableFit {
 struct FitResult {
   FitMode mode;
   FitParam phi_J;
+  std::optional<FitParam> alpha;  // with FitSpec::shared_alpha
   std::vector<ObservableFit> fits;
   double chi2 = 0, chi2_per_dof = 0, aic = 0;
   std::size_t n_points = 0, n_params = 0;

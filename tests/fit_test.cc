@@ -155,6 +155,27 @@ TEST(Collapse, FixedParametersStayFixedAndJointFitSharesPhiJ) {
   EXPECT_LT(j.phi_J.err, fit_collapse({synthetic(t, 0.01, 0.01, 5)}, quick()).phi_J.err);
 }
 
+TEST(Collapse, JointFitWithASharedAlphaRecoversIt) {
+  // Mean-field exponents share alpha = (Delta + 4)/2 = 2.5, Eq. (alpha).
+  Truth s;  // S: y_phi = 1, y_gamma = 0.4
+  Truth t = s;
+  t.obs = Observable::T;
+  t.a = 3.0;  // x_phi, x_gamma = 1.2 for Delta = 1
+  t.b = 1.2;
+  t.A = 20.0;
+  FitSpec spec = quick();
+  spec.shared_alpha = true;
+  const FitResult r = fit_collapse({synthetic(s, 0.01, 0.01, 21), synthetic(t, 0.01, 0.01, 22)}, spec);
+  ASSERT_TRUE(r.alpha.has_value());
+  EXPECT_NEAR(r.alpha->value, 2.5, 3 * r.alpha->err);
+  EXPECT_GT(r.alpha->err, 0.0);
+  EXPECT_LT(r.alpha->err, 0.1);
+  EXPECT_NEAR(r.find("y_phi")->value / r.find("y_gamma")->value, r.alpha->value, 1e-9);
+  EXPECT_NEAR(r.find("x_phi")->value / r.find("x_gamma")->value, r.alpha->value, 1e-9);
+  EXPECT_NEAR(r.find("y_gamma")->value, 0.4, 3 * r.find("y_gamma")->err);
+  EXPECT_THROW(fit_collapse({synthetic(s, 0.01, 0.01, 21)}, spec), FitError);  // one observable: nothing to share
+}
+
 TEST(LocalExponents, PaperPairsOnAPowerLaw) {
   // At phi_J, S = c gdot^0.4 exactly: every pair gives 0.4, spread 0.
   CollapseData d;
