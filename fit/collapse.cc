@@ -670,8 +670,14 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
       p.err_cov = std::abs(jac) * err_cov[h];
       p.err_boot = std::abs(jac) * sd(boot[h]);
       p.err_sys = std::abs(jac) * std::sqrt(sys2[h]);
-      // Two estimates of the same statistical variance: their mean.
-      const double stat = p.err_boot > 0 ? std::sqrt(0.5 * (p.err_cov * p.err_cov + p.err_boot * p.err_boot)) : p.err_cov;
+      // Two estimates of the same statistical variance: their mean; but when
+      // they disagree by more than a factor 2 (a nonlinear fit, or a
+      // covariance from a pseudo-inverse) the larger.
+      double stat = p.err_cov;
+      if (p.err_boot > 0) {
+        const double lo = std::min(p.err_cov, p.err_boot), hi = std::max(p.err_cov, p.err_boot);
+        stat = hi > 2 * lo ? hi : std::sqrt(0.5 * (p.err_cov * p.err_cov + p.err_boot * p.err_boot));
+      }
       p.err = std::sqrt(stat * stat + p.err_sys * p.err_sys);
       if (!std::isfinite(p.err)) p.identifiable = false;
     }
