@@ -15,7 +15,7 @@ template <class Elastic>
 double max_energy_error(const Elastic& elastic, double dt, double t_total) {
   using Law = Contact<Elastic, LinearDashpot>;
   auto box = testing::cubic_box<2>(200, 0.86, 0.0);
-  auto p = testing::random_particles<2>(200, 0.86, box, 21, 0.0);
+  auto p = testing::random_particles<2>(200, box, 21, 0.0);
   Simulation<2, Law> sim(std::move(p), box, Law{elastic, {0.0}}, dt, 0.3);
   sim.relax(20000, 0.05, 0.2, 0.01);
   // Random velocities, same for every dt: the same trajectory, resolved finer.

@@ -9,11 +9,10 @@
 
 namespace jamscale::testing {
 
-// N poly grains at uniform random positions (overlaps allowed) in a cubic
-// box at packing fraction phi, with random velocities of size ~v_scale on top
-// of the shear profile.
+// N grains at uniform random positions (overlaps allowed) in the box, with
+// random velocities of size ~v_scale on top of the shear profile.
 template <int D>
-Particles<D> random_particles(int n, double phi, const LeesEdwardsBox<D>& box, unsigned seed,
+Particles<D> random_particles(int n, const LeesEdwardsBox<D>& box, unsigned seed,
                               double v_scale = 0.1, Dispersion disp = Dispersion::poly) {
   Particles<D> p;
   p.resize(n);
@@ -31,7 +30,6 @@ Particles<D> random_particles(int n, double phi, const LeesEdwardsBox<D>& box, u
     p.set_position(i, r);
     p.set_velocity(i, v);
   }
-  (void)phi;
   return p;
 }
 

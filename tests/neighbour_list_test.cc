@@ -24,7 +24,7 @@ PairSet as_set(const NeighbourList& nl) {
 template <int D>
 void check_cell_list_equals_all_pairs(int n, double phi) {
   auto box = testing::cubic_box<D>(n, phi, 1e-3);
-  auto p = testing::random_particles<D>(n, phi, box, 11 * D);
+  auto p = testing::random_particles<D>(n, box, 11 * D);
   // Many offsets, wrapping the boundary many times over, including offsets
   // that are not multiples of the cell side.
   for (int k = 0; k < 60; ++k) {
@@ -47,7 +47,7 @@ TEST(CellList, EqualsAllPairsInASmallBox) { check_cell_list_equals_all_pairs<2>(
 template <int D>
 void check_verlet_list_never_misses_a_contact(int n, double phi, double gdot, int steps) {
   auto box = testing::cubic_box<D>(n, phi, gdot);
-  auto p = testing::random_particles<D>(n, phi, box, 5, 0.05);
+  auto p = testing::random_particles<D>(n, box, 5, 0.05);
   using Law = Contact<LinearSpring, LinearDashpot>;
   Simulation<D, Law> sim(std::move(p), box, Law{{1.0}, {1.0}}, 0.1, 0.3);
   sim.relax(5000, 0.2, 0.2, 0.02);

@@ -60,7 +60,7 @@ template <int D>
 void check_momentum_and_twin(int n, double phi) {
   auto box = testing::cubic_box<D>(n, phi, 0.01);
   box.set_offset(0.37 * box.length(0));
-  auto p = testing::random_particles<D>(n, phi, box, 3);
+  auto p = testing::random_particles<D>(n, box, 3);
   const Contact<PowerLaw, HertzDashpot> law{{1.0, 1.5}, {1.0}};
   auto q = p;
   compute_forces<false>(p, box, build_cell_list(p, box, 0.3), law, nullptr);
@@ -84,7 +84,7 @@ TEST(PairLoop, ForcesSumToZeroAndMatchTheAllPairsKernel4D) { check_momentum_and_
 
 TEST(Stress, TensorIsSymmetricAndSAndPArePositiveInADenseShearedSystem) {
   auto box = testing::cubic_box<2>(400, 0.86, 1e-3);
-  auto p = testing::random_particles<2>(400, 0.86, box, 9, 0.0);
+  auto p = testing::random_particles<2>(400, box, 9, 0.0);
   Simulation<2, Linear> sim(std::move(p), box, Linear{{1.0}, {1.0}}, 0.2, 0.3);
   sim.relax(5000, 0.2, 0.2, 0.02);
   double S = 0, P = 0;
