@@ -707,8 +707,26 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
     const std::size_t h = 1 + 4 * o;
     f.params.push_back(make(h + 0, nm.phi, b.a, 1.0, c.fixed.obs[o][0]));
     f.params.push_back(make(h + 1, nm.gamma, b.b, 1.0, c.fixed.obs[o][1]));
+    // An exponent that ran to its bound is not determined by the data: its
+    // covariance error would be a statement about the bound.
+    auto at_bound = [](double v, double lo, double hi) { return v <= lo * (1 + 1e-6) || v >= hi * (1 - 1e-6); };
+    if (!c.fixed.obs[o][0] && at_bound(b.a, 0.2, 20.0)) {
+      f.params[0].identifiable = false;
+      res.notes.push_back(std::string(nm.phi) + " ran to the edge of its allowed range (0.2 to 20): not identifiable from these data");
+    }
+    if (!c.fixed.obs[o][1] && !c.fixed.shared_ratio && at_bound(b.b, 0.02, 3.0)) {
+      f.params[1].identifiable = false;
+      res.notes.push_back(std::string(nm.gamma) + " ran to the edge of its allowed range (0.02 to 3): not identifiable from these data");
+    }
     f.params.push_back(make(h + 2, "A", std::exp(b.lnA), std::exp(b.lnA), c.fixed.obs[o][2]));
     f.params.push_back(make(h + 3, "rate_scale", std::exp(b.lnr), std::exp(b.lnr), c.fixed.obs[o][3]));
+    if (!f.params[0].identifiable || !f.params[1].identifiable) {
+      // A degenerate collapse: phi_J's error bar means nothing either.
+      if (!res.phi_J.fixed && res.phi_J.identifiable) {
+        res.phi_J.identifiable = false;
+        res.notes.push_back("phi_J is not identifiable when an exponent is not");
+      }
+    }
     for (const auto& p : f.params) res.identifiable = res.identifiable && p.identifiable;
     f.knots = c.data[o].spline->knots();
     f.spline.assign(f.knots.size(), 0.0);
@@ -795,7 +813,9 @@ std::vector<WindowPoint> window_scan(const CollapseData& d, const FitSpec& spec)
     s.bootstrap = 0;
     s.windows = false;
     try {
-      out.push_back({r[k], fit_collapse({d}, s)});
+      FitResult fr = fit_collapse({d}, s);
+      // A window with fewer than two points per parameter over-fits: skip it.
+      if (fr.n_points >= 2 * fr.n_params) out.push_back({r[k], std::move(fr)});
     } catch (const FitError&) {
     }
   }

@@ -98,7 +98,8 @@ struct LocalExponent {
 };
 LocalExponent local_exponent(const CollapseData& d, double phi_J);
 
-// Free exponents as a function of the upper gdot limit (Sec. V (i)).
+// Free exponents as a function of the upper gdot limit (Sec. V (i)); windows
+// with fewer than two points per fitted parameter are left out.
 struct WindowPoint {
   double gdot_max;
   FitResult fit;
