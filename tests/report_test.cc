@@ -34,8 +34,8 @@ n = 200
 strain = 3.0
 discard_strain = 0.5
 [grid]
-phi = [0.80, 0.82, 0.84, 0.85, 0.86, 0.88]
-gdot_log = { from = 3e-3, to = 3e-2, per_decade = 3 }
+phi = [0.80, 0.82, 0.83, 0.84, 0.85, 0.86, 0.88]
+gdot_log = { from = 3e-3, to = 3e-2, per_decade = 4 }
 )";
   int status = 0;
   const std::string out = run(std::string(JAMSCALE_BINARY) + " pipeline " + scene + " --out " + dir + " --bootstrap 10 --jobs 2", &status);
