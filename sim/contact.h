@@ -37,6 +37,15 @@ struct LinearSpring {
   double stiffness(double /*xi*/) const { return k; }
 };
 
+// Delta = 3/2 of Eq. (elastic:force) (Hertz) with one sqrt instead of pow();
+// the fast twin of PowerLaw for Delta = 3/2.
+struct HertzSpring {
+  double k = 1.0;
+  double force(double xi, double /*sigma*/) const { return k * xi * std::sqrt(xi); }
+  double energy(double xi, double /*sigma*/) const { return 0.4 * k * xi * xi * std::sqrt(xi); }
+  double stiffness(double xi) const { return 1.5 * k * std::sqrt(xi); }
+};
+
 // Repulsive Lennard-Jones, Eqs. (general:force) and (repLJ), cut at sigma_ij
 // where it vanishes: F = 12 eps / sigma [ (sigma/r)^13 - (sigma/r)^7 ].
 // Its potential is U = eps [ (sigma/r)^12 - 2 (sigma/r)^6 + 1 ], U(sigma) = 0.
@@ -121,6 +130,11 @@ decltype(auto) with_contact_law(const LawParams& p, F&& f) {
     if (p.damping == Damping::hertz)
       return f(Contact<LinearSpring, HertzDashpot>{{p.k}, {p.eta}});
     return f(Contact<LinearSpring, LinearDashpot>{{p.k}, {p.eta}});
+  }
+  if (p.delta == 1.5) {
+    if (p.damping == Damping::hertz)
+      return f(Contact<HertzSpring, HertzDashpot>{{p.k}, {p.eta}});
+    return f(Contact<HertzSpring, LinearDashpot>{{p.k}, {p.eta}});
   }
   if (p.damping == Damping::hertz)
     return f(Contact<PowerLaw, HertzDashpot>{{p.k, p.delta}, {p.eta}});

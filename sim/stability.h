@@ -18,12 +18,14 @@ inline double reference_stiffness(const PowerLaw& e) {
   const double xi = e.delta >= 1.0 ? kReferenceOverlap : 0.1 * kReferenceOverlap;
   return e.stiffness(xi);
 }
+inline double reference_stiffness(const HertzSpring& e) { return e.stiffness(kReferenceOverlap); }
 inline double reference_stiffness(const RepulsiveLJ& e) { return e.stiffness_at_contact(1.0); }
 
 // Soft-start target: the largest overlap (fraction of the smaller diameter)
 // left by the energy minimisation, so that the first steps stay resolved.
 inline double soft_start_overlap(const LinearSpring&) { return 0.25; }
 inline double soft_start_overlap(const PowerLaw&) { return 0.25; }
+inline double soft_start_overlap(const HertzSpring&) { return 0.25; }
 inline double soft_start_overlap(const RepulsiveLJ&) { return 0.02; }
 
 inline double reference_damping(const LinearDashpot& d) { return d.eta; }

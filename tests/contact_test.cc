@@ -35,6 +35,17 @@ TEST(LinearSpring, IsTheDeltaOneTwinOfPowerLaw) {
   expect_force_is_minus_gradient(fast, 0.85, 0.8);
 }
 
+TEST(HertzSpring, IsTheDeltaThreeHalvesTwinOfPowerLaw) {
+  const PowerLaw slow{1.3, 1.5};
+  const HertzSpring fast{1.3};
+  for (double xi : {1e-6, 0.01, 0.1, 0.3}) {
+    EXPECT_NEAR(fast.force(xi, 1.0), slow.force(xi, 1.0), 1e-15 * (1 + slow.force(xi, 1.0)));
+    EXPECT_NEAR(fast.energy(xi, 1.0), slow.energy(xi, 1.0), 1e-15);
+    EXPECT_NEAR(fast.stiffness(xi), slow.stiffness(xi), 1e-14);
+  }
+  expect_force_is_minus_gradient(fast, 0.85, 0.8);
+}
+
 TEST(RepulsiveLJ, ForceIsMinusGradientAndVanishesAtContact) {
   const RepulsiveLJ lj{1.0};
   for (double sigma : {0.7, 1.0})
