@@ -225,23 +225,29 @@ TEST(FitCli, BadTablesGetOneLineNamingTheProblemAndTheRow) {
   EXPECT_TRUE(one_line(r)) << r;
 }
 
-TEST(FitCli, TheShippedTableGivesPhiJWithAnErrorBar) {
-  const std::string table = JAMSCALE_SOURCE_DIR "/data/tables/poly2d_delta1_n1000/table.h5";
-  const std::string json = ::testing::TempDir() + "/shipped_" + std::to_string(getpid()) + ".json";
-  const int rc = std::system((std::string(JAMSCALE_BINARY) + " fit " + table + " --bootstrap 20 --threads 2 --json " + json +
-                              " >/dev/null 2>&1").c_str());
-  ASSERT_EQ(WEXITSTATUS(rc), 0);
-  std::ifstream in(json);
-  const std::string j((std::istreambuf_iterator<char>(in)), {});
-  // phi_J with an error bar, inside the table's phi range [0.826, 0.856].
-  const auto at = j.find("\"phi_J\"");
-  ASSERT_NE(at, std::string::npos);
-  const auto v = j.find("\"value\":", at);
-  const double phi_J = std::stod(j.substr(v + 8));
-  EXPECT_GT(phi_J, 0.826);
-  EXPECT_LT(phi_J, 0.856);
-  const auto e = j.find("\"err\":", at);
-  EXPECT_GT(std::stod(j.substr(e + 6)), 0.0);
+TEST(FitCli, TheShippedTablesGivePhiJWithAnErrorBar) {
+  for (const char* name : {"poly2d_delta1_n1000", "poly2d_hertz_n1000"}) {
+    const std::string table = std::string(JAMSCALE_SOURCE_DIR "/data/tables/") + name + "/table.h5";
+    if (!std::filesystem::exists(table)) {
+      ADD_FAILURE() << "missing shipped table " << table;
+      continue;
+    }
+    const std::string json = ::testing::TempDir() + "/shipped_" + name + std::to_string(getpid()) + ".json";
+    const int rc = std::system((std::string(JAMSCALE_BINARY) + " fit " + table + " --bootstrap 20 --threads 2 --json " +
+                                json + " >/dev/null 2>&1").c_str());
+    ASSERT_EQ(WEXITSTATUS(rc), 0) << name;
+    std::ifstream in(json);
+    const std::string j((std::istreambuf_iterator<char>(in)), {});
+    // phi_J with an error bar, inside the tables' phi range [0.826, 0.856].
+    const auto at = j.find("\"phi_J\"");
+    ASSERT_NE(at, std::string::npos) << name;
+    const auto v = j.find("\"value\":", at);
+    const double phi_J = std::stod(j.substr(v + 8));
+    EXPECT_GT(phi_J, 0.826) << name;
+    EXPECT_LT(phi_J, 0.856) << name;
+    const auto e = j.find("\"err\":", at);
+    EXPECT_GT(std::stod(j.substr(e + 6)), 0.0) << name;
+  }
 }
 
 TEST(FitCli, FitsASyntheticCsvAndWritesTheDocumentedJson) {
