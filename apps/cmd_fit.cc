@@ -1,6 +1,7 @@
 // jamscale fit TABLE: phi_J, exponents and amplitudes by data collapse.
 // jamscale compare TABLE: free vs mean-field vs Hatano, per gdot window.
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <memory>
 #include <set>
@@ -71,6 +72,12 @@ CollapseData load_observable(const Table& t, const std::string& path, Observable
 }
 
 Table load_table(const std::string& path) {
+  // A scan directory (or a shipped table's folder) stands for its table.
+  if (std::filesystem::is_directory(path)) {
+    for (const char* f : {"/table.h5", "/table.csv"})
+      if (std::filesystem::exists(path + f)) return load_table(path + f);
+    throw InvalidValue(path + ": a directory without table.h5 or table.csv");
+  }
   try {
     return read_table(path);
   } catch (const TableError& e) {
@@ -368,7 +375,7 @@ void run_compare(const FitOptions& o) {
 
 void add_fit_options(CLI::App* sub, FitOptions& o, bool with_mode) {
   sub->add_option("table", o.table, "Table: HDF5 from jamscale generate, or CSV with a header naming phi, gdot, the "
-                                    "observable and <obs>_err ('#' lines are comments)")
+                                    "observable and <obs>_err ('#' lines are comments); a directory stands for its table.h5")
       ->required();
   sub->add_option("--observable", o.observable, with_mode ? "T, S, P, omega, or all (joint fit sharing phi_J)" : "T, S, P or omega")
       ->capture_default_str();

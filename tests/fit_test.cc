@@ -227,8 +227,9 @@ TEST(FitCli, BadTablesGetOneLineNamingTheProblemAndTheRow) {
 
 TEST(FitCli, TheShippedTablesGivePhiJWithAnErrorBar) {
   for (const char* name : {"poly2d_delta1_n1000", "poly2d_hertz_n1000"}) {
-    const std::string table = std::string(JAMSCALE_SOURCE_DIR "/data/tables/") + name + "/table.h5";
-    if (!std::filesystem::exists(table)) {
+    // The folder stands for its table: build/jamscale fit data/tables/NAME.
+    const std::string table = std::string(JAMSCALE_SOURCE_DIR "/data/tables/") + name;
+    if (!std::filesystem::exists(table + "/table.h5")) {
       ADD_FAILURE() << "missing shipped table " << table;
       continue;
     }
