@@ -53,18 +53,12 @@ void add_law_options(CLI::App& app, LawOptions& o) {
 
 LawParams validate_law(const LawOptions& o) {
   LawParams p;
-  if (o.law == "power")
-    p.law = ElasticLaw::power;
-  else if (o.law == "lj")
-    p.law = ElasticLaw::lj;
-  else
-    reject("--law", o.law, "power or lj");
-  if (o.damping == "linear")
-    p.damping = Damping::linear;
-  else if (o.damping == "hertz")
-    p.damping = Damping::hertz;
-  else
-    reject("--damping", o.damping, "linear or hertz");
+  const auto law = parse_law(o.law);
+  if (!law) reject("--law", o.law, "power or lj");
+  p.law = *law;
+  const auto damping = parse_damping(o.damping);
+  if (!damping) reject("--damping", o.damping, "linear or hertz");
+  p.damping = *damping;
   p.delta = o.delta;
   p.k = o.k;
   p.eta = o.eta;

@@ -185,8 +185,7 @@ Solved solve(const std::vector<Prepared>& data, const State& start, const Fixed&
 // Data-derived starts: phi_J across the phi range, b from the log-slope in
 // gdot, a from a small grid, amplitudes from the extreme points.
 std::vector<State> starts(const std::vector<Prepared>& data, const std::vector<Block>& given, const Fixed& fixed,
-                          double phi_J_given, int knots) {
-  (void)knots;
+                          double phi_J_given) {
   std::vector<double> phis;
   for (const auto& d : data) phis.insert(phis.end(), d.phi.begin(), d.phi.end());
   std::sort(phis.begin(), phis.end());
@@ -279,7 +278,7 @@ std::vector<Prepared> prepare(const std::vector<CollapseData>& in, const FitSpec
 
 // Multi-start fit of prepared data; knots placed from each start.
 bool fit_core(Core& c, const std::vector<Block>& given, double phi_J_given) {
-  const auto st = starts(c.data, given, c.fixed, phi_J_given, c.knots);
+  const auto st = starts(c.data, given, c.fixed, phi_J_given);
   bool any = false;
   for (State s : st) {
     std::vector<Prepared> d = c.data;

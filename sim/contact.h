@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cmath>
+#include <optional>
 #include <string>
 
 namespace jamscale {
@@ -114,6 +115,9 @@ struct LawParams {
 
 std::string to_string(ElasticLaw law);
 std::string to_string(Damping damping);
+// The inverse of to_string; nothing for an unknown name.
+std::optional<ElasticLaw> parse_law(const std::string& name);
+std::optional<Damping> parse_damping(const std::string& name);
 
 // Calls f(contact) with the concrete contact law type the parameters name, so
 // that the pair loop is compiled once per law and never branches on it.

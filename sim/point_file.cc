@@ -142,9 +142,9 @@ RunParams read_params(Reader r) {
   RunParams p;
   p.dim = static_cast<int>(r.num("dim"));
   p.dispersion = parse_dispersion(r.text("dispersion")).value_or(Dispersion::poly);
-  p.law.law = r.text("law") == "lj" ? ElasticLaw::lj : ElasticLaw::power;
+  p.law.law = parse_law(r.text("law")).value_or(ElasticLaw::power);
   p.law.delta = r.num("delta");
-  p.law.damping = r.text("damping") == "hertz" ? Damping::hertz : Damping::linear;
+  p.law.damping = parse_damping(r.text("damping")).value_or(Damping::linear);
   p.law.k = r.num("k");
   p.law.eta = r.num("eta");
   p.law.epsilon = r.num("epsilon");

@@ -15,6 +15,16 @@ namespace jamscale {
 
 std::string to_string(ElasticLaw law) { return law == ElasticLaw::lj ? "lj" : "power"; }
 std::string to_string(Damping damping) { return damping == Damping::hertz ? "hertz" : "linear"; }
+std::optional<ElasticLaw> parse_law(const std::string& name) {
+  if (name == "power") return ElasticLaw::power;
+  if (name == "lj") return ElasticLaw::lj;
+  return std::nullopt;
+}
+std::optional<Damping> parse_damping(const std::string& name) {
+  if (name == "linear") return Damping::linear;
+  if (name == "hertz") return Damping::hertz;
+  return std::nullopt;
+}
 
 std::string check_box(const RunParams& p) {
   const auto sigma = make_diameters(p.dispersion, p.n);

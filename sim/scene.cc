@@ -186,19 +186,13 @@ Scene parse_scene_text(const std::string& text, const std::string& path) {
   p.n = static_cast<int>(rd.integer(sys, "system", "n", 500));
 
   const std::string law = rd.string(con, "contact", "law", "power");
-  if (law == "power")
-    p.law.law = ElasticLaw::power;
-  else if (law == "lj")
-    p.law.law = ElasticLaw::lj;
-  else
-    rd.fail("contact.law", "\"" + law + "\"", "range: power or lj");
+  const auto l = parse_law(law);
+  if (!l) rd.fail("contact.law", "\"" + law + "\"", "range: power or lj");
+  p.law.law = *l;
   const std::string damping = rd.string(con, "contact", "damping", "linear");
-  if (damping == "linear")
-    p.law.damping = Damping::linear;
-  else if (damping == "hertz")
-    p.law.damping = Damping::hertz;
-  else
-    rd.fail("contact.damping", "\"" + damping + "\"", "range: linear or hertz");
+  const auto dm = parse_damping(damping);
+  if (!dm) rd.fail("contact.damping", "\"" + damping + "\"", "range: linear or hertz");
+  p.law.damping = *dm;
   p.law.delta = rd.number(con, "contact", "delta", 1.0);
   p.law.k = rd.number(con, "contact", "k", 1.0);
   p.law.eta = rd.number(con, "contact", "eta", 1.0);

@@ -20,6 +20,7 @@
 
 #include "grid.h"
 #include "scene.h"
+#include "shell.h"
 #include "table.h"
 
 extern char** environ;
@@ -35,19 +36,8 @@ std::string tmpdir(const std::string& name) {
   return d;
 }
 
-struct Outcome {
-  int status;
-  std::string out;
-};
-
-Outcome sh(const std::string& cmd) {
-  static int calls = 0;
-  const std::string f = ::testing::TempDir() + "/gen_out_" + std::to_string(getpid()) + "_" + std::to_string(++calls);
-  const int rc = std::system(("(" + cmd + ") >" + f + " 2>&1").c_str());
-  std::ifstream in(f);
-  std::string s((std::istreambuf_iterator<char>(in)), {});
-  return {WEXITSTATUS(rc), s};
-}
+using testing::Outcome;
+using testing::sh;
 
 std::string write_scene(const std::string& dir, const std::string& text) {
   fs::create_directories(dir);

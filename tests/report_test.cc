@@ -9,16 +9,16 @@
 #include <regex>
 #include <string>
 
+#include "shell.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
 std::string run(const std::string& cmd, int* status) {
-  static int n = 0;
-  const std::string f = ::testing::TempDir() + "/rep_" + std::to_string(getpid()) + "_" + std::to_string(++n);
-  *status = WEXITSTATUS(std::system(("(" + cmd + ") >" + f + " 2>&1").c_str()));
-  std::ifstream in(f);
-  return std::string((std::istreambuf_iterator<char>(in)), {});
+  const auto o = jamscale::testing::sh(cmd);
+  *status = o.status;
+  return o.out;
 }
 
 TEST(Pipeline, SmallScanToReportThatABrowserShowsWithTheFitsNumbers) {
