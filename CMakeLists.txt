@@ -18,6 +18,7 @@ option(JAMSCALE_NATIVE "Compile the simulator for the build machine's CPU (-marc
 add_compile_options(-Wall -Wextra)
 
 find_package(GSL REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)

@@ -9,7 +9,7 @@ add_library(jamscale_sim
   statistics.cc
 )
 target_include_directories(jamscale_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(jamscale_sim PUBLIC GSL::gsl tomlplusplus::tomlplusplus jamscale_table)
+target_link_libraries(jamscale_sim PUBLIC GSL::gsl OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus jamscale_table)
 if(JAMSCALE_NATIVE)
   target_compile_options(jamscale_sim PRIVATE -march=native)
 endif()

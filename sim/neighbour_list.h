@@ -45,6 +45,68 @@ NeighbourList build_all_pairs(const Particles<D>& p, const LeesEdwardsBox<D>& bo
   return nl;
 }
 
+// Cells of side >= rc covering the primary box, numbered with x fastest.
+template <int D>
+struct CellGrid {
+  std::array<int, D> nc;
+  Vec<D> side;
+  std::size_t ncells = 1;
+
+  CellGrid(const LeesEdwardsBox<D>& box, double rc) {
+    for (int d = 0; d < D; ++d) {
+      nc[d] = std::max(1, static_cast<int>(std::floor(box.length(d) / rc)));
+      side[d] = box.length(d) / nc[d];
+      ncells *= nc[d];
+    }
+  }
+  std::size_t flat(const std::array<int, D>& c) const {
+    std::size_t k = 0;
+    for (int d = D - 1; d >= 0; --d) k = k * nc[d] + c[d];
+    return k;
+  }
+  std::uint32_t cell_of(const Particles<D>& p, std::size_t i) const {
+    std::array<int, D> c;
+    for (int d = 0; d < D; ++d) {
+      // Clamped: round-off in wrapping can leave x a hair outside [0, L).
+      const double cd = std::floor(p.x[d][i] / side[d]);
+      c[d] = cd < 0.0 ? 0 : (cd >= nc[d] ? nc[d] - 1 : static_cast<int>(cd));
+    }
+    return static_cast<std::uint32_t>(flat(c));
+  }
+};
+
+// Particles sorted by cell (counting sort, stable): cell_start[c] ..
+// cell_start[c+1] index members of cell c.
+struct CellSort {
+  std::vector<std::uint32_t> cell_of, cell_start, members;
+};
+template <int D>
+CellSort sort_into_cells(const Particles<D>& p, const CellGrid<D>& g) {
+  const std::size_t n = p.size();
+  CellSort s;
+  s.cell_of.resize(n);
+  s.cell_start.assign(g.ncells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    s.cell_of[i] = g.cell_of(p, i);
+    ++s.cell_start[s.cell_of[i] + 1];
+  }
+  for (std::size_t c = 0; c < g.ncells; ++c) s.cell_start[c + 1] += s.cell_start[c];
+  s.members.resize(n);
+  std::vector<std::uint32_t> fill(s.cell_start.begin(), s.cell_start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) s.members[fill[s.cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  return s;
+}
+
+// The order that puts the particles of a cell next to each other in memory,
+// cells in row order: neighbours in space become neighbours in the arrays,
+// so the pair loop's reads of x[j] hit the cache (spatial sorting). Applied
+// with Particles::permute at list builds.
+template <int D>
+std::vector<std::uint32_t> spatial_order(const Particles<D>& p, const LeesEdwardsBox<D>& box, double skin) {
+  const double sigma_max = *std::max_element(p.sigma.begin(), p.sigma.end());
+  return sort_into_cells(p, CellGrid<D>(box, sigma_max + skin)).members;
+}
+
 // Fast builder: cells of side >= sigma_max + skin. Rows of cells that meet
 // across the y boundary are shifted in x by the current offset.
 // Precondition: positions wrapped into the primary box; every box side
@@ -53,42 +115,16 @@ template <int D>
 NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& box, double skin) {
   const std::size_t n = p.size();
   const double sigma_max = *std::max_element(p.sigma.begin(), p.sigma.end());
-  const double rc = sigma_max + skin;
-
-  std::array<int, D> nc;
-  Vec<D> cell_side;
-  std::size_t ncells = 1;
-  for (int d = 0; d < D; ++d) {
-    nc[d] = std::max(1, static_cast<int>(std::floor(box.length(d) / rc)));
-    cell_side[d] = box.length(d) / nc[d];
-    ncells *= nc[d];
-  }
-  auto flat = [&](const std::array<int, D>& c) {
-    std::size_t k = 0;
-    for (int d = D - 1; d >= 0; --d) k = k * nc[d] + c[d];
-    return k;
-  };
+  const CellGrid<D> grid(box, sigma_max + skin);
+  const auto& nc = grid.nc;
+  const auto& cell_side = grid.side;
+  const std::size_t ncells = grid.ncells;
+  auto flat = [&](const std::array<int, D>& c) { return grid.flat(c); };
   auto wrap_index = [](int c, int m) { return ((c % m) + m) % m; };
-
-  // Counting sort of particles by cell.
-  std::vector<std::uint32_t> cell_of(n);
-  std::vector<std::uint32_t> cell_start(ncells + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::array<int, D> c;
-    for (int d = 0; d < D; ++d) {
-      // Clamped: round-off in wrapping can leave x a hair outside [0, L).
-      const double cd = std::floor(p.x[d][i] / cell_side[d]);
-      c[d] = cd < 0.0 ? 0 : (cd >= nc[d] ? nc[d] - 1 : static_cast<int>(cd));
-    }
-    cell_of[i] = static_cast<std::uint32_t>(flat(c));
-    ++cell_start[cell_of[i] + 1];
-  }
-  for (std::size_t c = 0; c < ncells; ++c) cell_start[c + 1] += cell_start[c];
-  std::vector<std::uint32_t> members(n);
-  {
-    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) members[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
-  }
+  const CellSort cells = sort_into_cells(p, grid);
+  const auto& cell_of = cells.cell_of;
+  const auto& cell_start = cells.cell_start;
+  const auto& members = cells.members;
 
   // Neighbour cells of every cell, deduplicated (small boxes wrap onto
   // themselves).
@@ -191,15 +227,16 @@ class VerletList {
   long builds() const { return state_.builds; }
   const State& state() const { return state_; }
 
-  // Wraps every particle into the primary box, then builds. box must be at
-  // time_now.
-  void build(Particles<D>& p, const LeesEdwardsBox<D>& box, double time_now) {
+  // Wraps every particle into the primary box, optionally reorders the
+  // particles in space (spatial_order), then builds. box must be at time_now.
+  void build(Particles<D>& p, const LeesEdwardsBox<D>& box, double time_now, bool sort = false) {
     const std::size_t n = p.size();
     for (std::size_t i = 0; i < n; ++i) {
       Vec<D> r = p.position(i);
       box.wrap(r, p.v[0][i]);
       p.set_position(i, r);
     }
+    if (sort) p.permute(spatial_order(p, box, skin_));
     list_ = build_cell_list(p, box, skin_);
     for (int d = 0; d < D; ++d) state_.x0[d] = p.x[d];
     state_.time0 = time_now;
@@ -207,7 +244,8 @@ class VerletList {
     ++state_.builds;
   }
 
-  // Rebuilds the list exactly as it was built at s.time0.
+  // Rebuilds the list exactly as it was built at s.time0 (the particles are
+  // already in the order of that build).
   void restore(const State& s, const Particles<D>& p, LeesEdwardsBox<D> box) {
     state_ = s;
     Particles<D> at_build = p;
@@ -217,22 +255,35 @@ class VerletList {
     sigma_max_ = *std::max_element(p.sigma.begin(), p.sigma.end());
   }
 
-  bool needs_rebuild(const Particles<D>& p, double gdot, double time_now) const {
-    if (list_.start.empty()) return true;
-    const double dgamma = gdot * (time_now - state_.time0);
-    const std::size_t n = p.size();
-    double u2max = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double ux = p.x[0][i] - state_.x0[0][i] - dgamma * state_.x0[1][i];
-      double u2 = ux * ux;
-      for (int d = 1; d < D; ++d) {
-        const double ud = p.x[d][i] - state_.x0[d][i];
-        u2 += ud * ud;
-      }
-      u2max = std::max(u2max, u2);
+  // |u_i|^2, the displacement relative to the affine flow since the build,
+  // dgamma = gdot (t - t0). The integrator calls it as it moves each particle
+  // (one pass instead of two); needs_rebuild is the separate pass.
+  double affine_displacement2(const Particles<D>& p, std::size_t i, double dgamma) const {
+    const double ux = p.x[0][i] - state_.x0[0][i] - dgamma * state_.x0[1][i];
+    double u2 = ux * ux;
+    for (int d = 1; d < D; ++d) {
+      const double ud = p.x[d][i] - state_.x0[d][i];
+      u2 += ud * ud;
     }
+    return u2;
+  }
+  double dgamma(double gdot, double time_now) const { return gdot * (time_now - state_.time0); }
+
+  // The criterion above, given max_i |u_i|^2.
+  bool needs_rebuild(double u2max, double gdot, double time_now) const {
+    if (list_.start.empty()) return true;
     const double umax = std::sqrt(u2max);
-    return 2.0 * umax + std::abs(dgamma) * (sigma_max_ + 2.0 * umax) >= skin_;
+    return 2.0 * umax + std::abs(dgamma(gdot, time_now)) * (sigma_max_ + 2.0 * umax) >= skin_;
+  }
+  double max_affine_displacement2(const Particles<D>& p, double gdot, double time_now) const {
+    if (list_.start.empty()) return 0.0;
+    const double dg = dgamma(gdot, time_now);
+    double u2max = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) u2max = std::max(u2max, affine_displacement2(p, i, dg));
+    return u2max;
+  }
+  bool needs_rebuild(const Particles<D>& p, double gdot, double time_now) const {
+    return needs_rebuild(max_affine_displacement2(p, gdot, time_now), gdot, time_now);
   }
 
  private:

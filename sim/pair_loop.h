@@ -29,27 +29,26 @@ struct ContactSums {
   std::uint32_t worst_i = 0, worst_j = 0;
 };
 
-// F(t) on every particle from positions x(t) and the velocities the caller
-// keeps in p.v (the integrator passes the half-step velocities, see
-// integrator.h). With Measure, also fills *sums.
+// Adds the forces of the pairs (i, j) with i in [i_begin, i_end) to the
+// arrays f (not cleared): F(t) from positions x(t) and the velocities the
+// caller keeps in p.v (the integrator passes the half-step velocities, see
+// simulation.h). With Measure, also adds to *sums. The threaded loop
+// (parallel_forces.h) runs this on slices of i, each into its own arrays.
 template <bool Measure, int D, class Law>
-void compute_forces(Particles<D>& p, const LeesEdwardsBox<D>& box, const NeighbourList& nl,
-                    const Law& law, std::type_identity_t<ContactSums<D>>* sums) {
-  const std::size_t n = p.size();
-  for (int d = 0; d < D; ++d) std::fill(p.f[d].begin(), p.f[d].end(), 0.0);
-
+void accumulate_forces(const Particles<D>& p, const LeesEdwardsBox<D>& box, const NeighbourList& nl,
+                       const Law& law, std::size_t i_begin, std::size_t i_end,
+                       std::type_identity_t<std::array<double*, D>> f,
+                       std::type_identity_t<ContactSums<D>>* sums) {
   const std::uint32_t* start = nl.start.data();
   const std::uint32_t* nbr = nl.nbr.data();
   const double* sigma = p.sigma.data();
   std::array<const double*, D> x, v;
-  std::array<double*, D> f;
   for (int d = 0; d < D; ++d) {
     x[d] = p.x[d].data();
     v[d] = p.v[d].data();
-    f[d] = p.f[d].data();
   }
 
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = i_begin; i < i_end; ++i) {
     Vec<D> ri, vi, fi{};
     for (int d = 0; d < D; ++d) {
       ri[d] = x[d][i];
@@ -101,6 +100,37 @@ void compute_forces(Particles<D>& p, const LeesEdwardsBox<D>& box, const Neighbo
     }
     for (int d = 0; d < D; ++d) f[d][i] += fi[d];
   }
+}
+
+// Adds b to a (the sums of two slices of pairs); b's worst contact wins only
+// if strictly worse, so the merge in slice order keeps the serial loop's
+// choice.
+template <int D>
+void merge(ContactSums<D>& a, const ContactSums<D>& b) {
+  for (int k = 0; k < D * D; ++k) {
+    a.virial[k] += b.virial[k];
+    a.virial_elastic[k] += b.virial_elastic[k];
+  }
+  a.potential_energy += b.potential_energy;
+  a.contacts += b.contacts;
+  if (b.worst_overlap_ratio > a.worst_overlap_ratio) {
+    a.worst_overlap_ratio = b.worst_overlap_ratio;
+    a.worst_i = b.worst_i;
+    a.worst_j = b.worst_j;
+  }
+}
+
+// The serial loop, and the reference for the threaded one: F(t) on every
+// particle into p.f.
+template <bool Measure, int D, class Law>
+void compute_forces(Particles<D>& p, const LeesEdwardsBox<D>& box, const NeighbourList& nl, const Law& law,
+                    std::type_identity_t<ContactSums<D>>* sums) {
+  std::array<double*, D> f;
+  for (int d = 0; d < D; ++d) {
+    std::fill(p.f[d].begin(), p.f[d].end(), 0.0);
+    f[d] = p.f[d].data();
+  }
+  accumulate_forces<Measure>(p, box, nl, law, 0, p.size(), f, sums);
 }
 
 }  // namespace jamscale

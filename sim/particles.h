@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "box.h"
@@ -39,6 +40,20 @@ struct Particles {
   }
   void set_position(std::size_t i, const Vec<D>& r) {
     for (int d = 0; d < D; ++d) x[d][i] = r[d];
+  }
+  // Reorders: new particle k is old particle order[k] (a permutation).
+  void permute(const std::vector<std::uint32_t>& order) {
+    std::vector<double> tmp(order.size());
+    auto apply = [&](std::vector<double>& a) {
+      for (std::size_t k = 0; k < order.size(); ++k) tmp[k] = a[order[k]];
+      a.swap(tmp);
+    };
+    for (int d = 0; d < D; ++d) {
+      apply(x[d]);
+      apply(v[d]);
+      apply(f[d]);
+    }
+    apply(sigma);
   }
   void set_velocity(std::size_t i, const Vec<D>& u) {
     for (int d = 0; d < D; ++d) v[d][i] = u[d];

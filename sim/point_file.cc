@@ -277,6 +277,7 @@ void write_checkpoint(const std::string& path, const PointCheckpoint& c, const s
     w.array("x", c.x);
     w.array("v", c.v);
     w.array("x0", c.x0);
+    w.array("sigma", c.sigma);
     w.num("time", c.time);
     w.num("time0", c.time0);
     w.num("steps", static_cast<double>(c.steps));
@@ -300,6 +301,7 @@ PointCheckpoint read_checkpoint(const std::string& path, const std::string& scen
     c.x = r.array("x");
     c.v = r.array("v");
     c.x0 = r.array("x0");
+    c.sigma = r.array("sigma");
     c.time = r.num("time");
     c.time0 = r.num("time0");
     c.steps = static_cast<long>(r.num("steps"));

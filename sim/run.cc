@@ -65,6 +65,9 @@ Estimate omega_estimate(double gdot, double number_density, const std::vector<do
 
 namespace {
 
+// Production runs reorder the particles in space (cache locality).
+SimOptions production_options(const RunParams& p) { return {p.threads, true}; }
+
 template <int D>
 Particles<D> random_start(const RunParams& p, const LeesEdwardsBox<D>& box) {
   Particles<D> parts;
@@ -170,6 +173,7 @@ class PointRunImpl final : public PointRun {
       c.v.insert(c.v.end(), st.particles.v[d].begin(), st.particles.v[d].end());
       c.x0.insert(c.x0.end(), st.list.x0[d].begin(), st.list.x0[d].end());
     }
+    c.sigma = st.particles.sigma;
     c.time = st.time;
     c.steps = st.steps;
     c.time0 = st.list.time0;
@@ -232,7 +236,7 @@ class PointRunImpl final : public PointRun {
     Vec<D> L;
     L.fill(box_side(D, sigma, p.phi));
     LeesEdwardsBox<D> box(L, p.gdot);
-    return Simulation<D, Law>(random_start<D>(p, box), box, law, p.dt, p.skin);
+    return Simulation<D, Law>(random_start<D>(p, box), box, law, p.dt, p.skin, production_options(p));
   }
 
   void restore(const PointCheckpoint& c) {
@@ -240,13 +244,14 @@ class PointRunImpl final : public PointRun {
     st.particles = sim_.particles();
     const std::size_t n = st.particles.size();
     if (c.dim != D || static_cast<std::size_t>(c.n) != n || c.x.size() != D * n || c.v.size() != D * n ||
-        c.x0.size() != D * n)
+        c.x0.size() != D * n || c.sigma.size() != n)
       throw std::invalid_argument("checkpoint does not match the state point");
     for (int d = 0; d < D; ++d) {
       st.particles.x[d].assign(c.x.begin() + d * n, c.x.begin() + (d + 1) * n);
       st.particles.v[d].assign(c.v.begin() + d * n, c.v.begin() + (d + 1) * n);
       st.list.x0[d].assign(c.x0.begin() + d * n, c.x0.begin() + (d + 1) * n);
     }
+    st.particles.sigma = c.sigma;
     st.time = c.time;
     st.steps = c.steps;
     st.list.time0 = c.time0;
@@ -296,24 +301,39 @@ Throughput throughput_with(const RunParams& p, const Law& law, double warm_strai
   Vec<D> L;
   L.fill(box_side(D, sigma, p.phi));
   LeesEdwardsBox<D> box(L, p.gdot);
-  Simulation<D, Law> sim(random_start<D>(p, box), box, law, p.dt, p.skin);
+  Simulation<D, Law> sim(random_start<D>(p, box), box, law, p.dt, p.skin, production_options(p));
   const double sigma_min = *std::min_element(sigma.begin(), sigma.end());
   sim.relax(20000, soft_start_overlap(law.elastic), 0.2 / reference_stiffness(law.elastic), 0.02 * sigma_min);
   const long warm_steps = static_cast<long>(std::ceil(warm_strain / (p.gdot * p.dt)));
   for (long s = 0; s < warm_steps; ++s) sim.step();
   const long builds0 = sim.verlet().builds();
-  const auto t0 = std::chrono::steady_clock::now();
-  for (long s = 0; s < timed_steps; ++s) {
-    if (s % p.sample_every == 0)
-      sim.step_measured();
-    else
-      sim.step();
+  // Timed in chunks; the median chunk is the figure, so that a few chunks
+  // slowed by the machine's other load do not move it.
+  const long chunks = std::clamp<long>(timed_steps / (20L * p.sample_every), 1, 20);
+  std::vector<double> chunk_ns;
+  double sec = 0.0;
+  long done = 0;
+  for (long c = 0; c < chunks; ++c) {
+    const long steps = timed_steps * (c + 1) / chunks - done;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long s = done; s < done + steps; ++s) {
+      if (s % p.sample_every == 0)
+        sim.step_measured();
+      else
+        sim.step();
+    }
+    const double dt_sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    sec += dt_sec;
+    done += steps;
+    chunk_ns.push_back(1e9 * dt_sec / (static_cast<double>(steps) * p.n));
   }
-  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::sort(chunk_ns.begin(), chunk_ns.end());
   Throughput t;
   t.steps = timed_steps;
   t.seconds = sec;
-  t.ns_per_particle_step = 1e9 * sec / (static_cast<double>(timed_steps) * p.n);
+  t.ns_per_particle_step = chunk_ns[chunk_ns.size() / 2];
+  t.ns_best = chunk_ns.front();
+  t.ns_mean = 1e9 * sec / (static_cast<double>(timed_steps) * p.n);
   t.mean_pairs_per_particle = static_cast<double>(sim.verlet().list().pairs()) / p.n;
   t.list_builds = sim.verlet().builds() - builds0;
   return t;

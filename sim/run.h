@@ -28,6 +28,8 @@ struct RunParams {
   std::uint64_t seed = 1;
   int sample_every = 10;         // steps between measurements
   double skin = 0.3;             // Verlet skin, units of sigma_0
+  // How, not what: not part of a scene, same physics to round-off.
+  int threads = 1;               // OpenMP threads per state point
 };
 
 // One measurement, as stored in the time series.
@@ -74,6 +76,7 @@ struct PointCheckpoint {
   int dim = 0;
   long n = 0;
   std::vector<double> x, v, x0;  // axis-major, D * N each
+  std::vector<double> sigma;     // N: the particles are reordered in space at list builds
   double time = 0, time0 = 0;
   long steps = 0, builds = 0;
   int relax_iterations = 0;
@@ -115,7 +118,9 @@ namespace jamscale {
 // Speed of the production loop in steady state: soft start, warm_strain of
 // shear, then timed_steps steps (measuring every sample_every, as a run does).
 struct Throughput {
-  double ns_per_particle_step = 0;
+  double ns_per_particle_step = 0;  // median over chunks of the timed steps
+  double ns_best = 0;               // fastest chunk
+  double ns_mean = 0;               // total time / (steps N)
   long steps = 0;
   double seconds = 0;
   double mean_pairs_per_particle = 0;  // listed pairs / N

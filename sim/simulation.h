@@ -21,15 +21,25 @@
 #include "neighbour_list.h"
 #include "observables.h"
 #include "pair_loop.h"
+#include "parallel_forces.h"
 #include "particles.h"
 
 namespace jamscale {
 
+// How a Simulation runs, not what it simulates: the physics is the same to
+// round-off for every choice (tests/parallel_test.cc).
+struct SimOptions {
+  int threads = 1;            // OpenMP threads for the pair loop and the update
+  bool spatial_sort = false;  // reorder the particles in space at list builds
+};
+
 template <int D, class Law>
 class Simulation {
  public:
-  Simulation(Particles<D> particles, LeesEdwardsBox<D> box, Law law, double dt, double skin)
-      : p_(std::move(particles)), box_(box), law_(law), dt_(dt), list_(skin) {
+  Simulation(Particles<D> particles, LeesEdwardsBox<D> box, Law law, double dt, double skin,
+             SimOptions options = {})
+      : p_(std::move(particles)), box_(box), law_(law), dt_(dt), list_(skin), options_(options),
+        parallel_(options.threads) {
     sigma_min_ = p_.size() ? *std::min_element(p_.sigma.begin(), p_.sigma.end()) : 1.0;
   }
 
@@ -43,6 +53,7 @@ class Simulation {
   double strain() const { return box_.gdot() * time_; }
   long steps() const { return steps_; }
   const ContactSums<D>& last_contact_sums() const { return csum_; }
+  const SimOptions& options() const { return options_; }
 
   // One step without measurement.
   void step() { advance<false>(nullptr); }
@@ -77,6 +88,7 @@ class Simulation {
         for (int d = 0; d < D; ++d) p_.x[d][i] += scale * p_.f[d][i];
       }
     }
+    u2max_known_ = false;
     // Velocities back on the shear profile at the relaxed positions.
     for (std::size_t i = 0; i < n; ++i) {
       for (int d = 0; d < D; ++d) p_.v[d][i] = 0.0;
@@ -99,6 +111,7 @@ class Simulation {
     steps_ = s.steps;
     box_.set_time(time_);
     list_.restore(s.list, p_, box_);
+    u2max_known_ = false;
   }
 
  private:
@@ -108,7 +121,9 @@ class Simulation {
       for (std::size_t i = 0; i < n; ++i)
         if (!std::isfinite(p_.x[d][i]) || !std::isfinite(p_.v[d][i]))
           fail("a position or velocity is not finite", i, i);
-    list_.build(p_, box_, time_);
+    list_.build(p_, box_, time_, options_.spatial_sort);
+    u2max_ = 0.0;
+    u2max_known_ = true;
   }
 
   [[noreturn]] void fail(const std::string& what, std::size_t i, std::size_t j) const {
@@ -120,9 +135,14 @@ class Simulation {
 
   template <bool Measure>
   void advance(Sample* out) {
-    if (list_.needs_rebuild(p_, box_.gdot(), time_)) rebuild();
+    const bool due = u2max_known_ ? list_.needs_rebuild(u2max_, box_.gdot(), time_)
+                                  : list_.needs_rebuild(p_, box_.gdot(), time_);
+    if (due) rebuild();
     if constexpr (Measure) csum_ = ContactSums<D>{};
-    compute_forces<Measure>(p_, box_, list_.list(), law_, &csum_);
+    if (parallel_.threads() > 1)
+      parallel_.template compute<Measure>(p_, box_, list_.list(), law_, &csum_);
+    else
+      compute_forces<Measure>(p_, box_, list_.list(), law_, &csum_);
 
     const std::size_t n = p_.size();
     const double h = dt_ / p_.mass;
@@ -165,16 +185,28 @@ class Simulation {
         fail(os.str(), fastest, fastest);
       }
     }
-    for (int d = 0; d < D; ++d) {
-      double* v = p_.v[d].data();
-      const double* f = p_.f[d].data();
-      double* x = p_.x[d].data();
-      for (std::size_t i = 0; i < n; ++i) {
-        v[i] += h * f[i];
-        x[i] += dt_ * v[i];
+    // Update, and the displacement since the list was built for the next
+    // step's rebuild test, in one pass.
+    const double t_new = time_ + dt_;
+    const double dgamma = list_.dgamma(box_.gdot(), t_new);
+    const auto update = [&](std::size_t i) {
+      for (int d = 0; d < D; ++d) {
+        p_.v[d][i] += h * p_.f[d][i];
+        p_.x[d][i] += dt_ * p_.v[d][i];
       }
+      return list_.affine_displacement2(p_, i, dgamma);
+    };
+    double u2max = 0.0;
+    if (parallel_.threads() > 1) {
+      const long nl = static_cast<long>(n);
+#pragma omp parallel for num_threads(parallel_.threads()) schedule(static) reduction(max : u2max)
+      for (long i = 0; i < nl; ++i) u2max = std::max(u2max, update(static_cast<std::size_t>(i)));
+    } else {
+      for (std::size_t i = 0; i < n; ++i) u2max = std::max(u2max, update(i));
     }
-    time_ += dt_;
+    u2max_ = u2max;
+    u2max_known_ = true;
+    time_ = t_new;
     ++steps_;
     box_.set_time(time_);
   }
@@ -184,6 +216,10 @@ class Simulation {
   Law law_;
   double dt_;
   VerletList<D> list_;
+  SimOptions options_;
+  ParallelForces<D> parallel_;
+  double u2max_ = 0.0;  // max |u_i|^2 at the current positions, if known
+  bool u2max_known_ = false;
   ContactSums<D> csum_;
   double sigma_min_ = 1.0;
   double time_ = 0.0;
