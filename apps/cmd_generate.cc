@@ -27,6 +27,7 @@ struct GenerateOptions {
   std::string scene;
   std::string out;
   int jobs = 0;
+  int threads = 1;
   bool resume = false;
   std::string shard;
   bool dry_run = false;
@@ -146,6 +147,7 @@ void generate(const GenerateOptions& o) {
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (o.jobs < 0 || o.jobs > 4096) reject("--jobs", std::to_string(o.jobs), "1 to 4096 (0: all cores)");
   const int jobs = o.jobs > 0 ? o.jobs : (farm.active() ? 1 : hw);
+  if (o.threads < 1 || o.threads > 256) reject("--threads", std::to_string(o.threads), "1 to 256");
   if (o.checkpoint_every < 0) reject("--checkpoint-every", str(o.checkpoint_every), "> 0 seconds");
   const auto mine = shard_points(scene, shard_index, shard_count);
   if (mine.empty()) reject("--shard", o.shard, "a shard with at least one of the " + std::to_string(scene.points()) + " points");
@@ -182,6 +184,7 @@ void generate(const GenerateOptions& o) {
   GridOptions g;
   g.dir = o.out;
   g.jobs = jobs;
+  g.threads = o.threads;
   g.shard_index = shard_index;
   g.shard_count = shard_count;
   g.provenance = provenance_map();
@@ -259,6 +262,9 @@ void add_generate(CLI::App& root) {
   sub->add_option("scene", o->scene, "Scene file (TOML)")->required();
   sub->add_option("--out", o->out, "Output directory")->required();
   sub->add_option("--jobs", o->jobs, "Points run at once (default: all cores; 1 per rank under mpirun)");
+  sub->add_option("--threads", o->threads,
+                  "Threads per point (pair loop and update; for large N, with --jobs x --threads <= cores)")
+      ->capture_default_str();
   sub->add_flag("--resume", o->resume, "Resume an interrupted scan (also the default when DIR holds the same scene)");
   sub->add_option("--shard", o->shard, "Run only points k with k mod N = I (I/N, for job arrays; then jamscale merge)");
   sub->add_flag("--dry-run", o->dry_run, "Print each point's steps and estimated wall time, run nothing");

@@ -30,6 +30,7 @@ struct SimulateOptions {
   std::uint64_t seed = 1;
   int sample_every = 10;
   double skin = 0.3;
+  int threads = 1;
   std::string json;
   bool quiet = false;
 };
@@ -53,6 +54,7 @@ RunParams validate(const SimulateOptions& o) {
   p.gdot = o.gdot;
   p.n = o.n;
   p.skin = o.skin;
+  p.threads = o.threads;
   p.dt = o.dt;
   p.discard_strain = o.discard_strain;
   p.strain = o.strain;
@@ -84,6 +86,7 @@ nlohmann::json inputs_json(const RunParams& p) {
   j["seed"] = p.seed;
   j["sample_every"] = p.sample_every;
   j["skin"] = p.skin;
+  j["threads"] = p.threads;
   j["mass"] = 1.0;
   return j;
 }
@@ -188,6 +191,9 @@ void add_simulate(CLI::App& root) {
       ->capture_default_str();
   sub->add_option("--sample-every", o->sample_every, "Steps between measurements")->capture_default_str();
   sub->add_option("--skin", o->skin, "Verlet-list skin, units of sigma_0")->capture_default_str();
+  sub->add_option("--threads", o->threads,
+                  "Threads for the pair loop and the update (same physics to round-off; pays from N ~ 10^4)")
+      ->capture_default_str();
   sub->add_option("--json", o->json, "Write the results, inputs and provenance to this JSON file");
   sub->add_flag("--quiet", o->quiet, "No summary on stdout");
   sub->callback([o, dt] {

@@ -170,7 +170,8 @@ GridReport run_grid(const Scene& scene, const GridOptions& opt) {
       const auto k = next();
       if (!k) break;
       const auto tb = clock::now();
-      const RunParams p = scene.point(*k);
+      RunParams p = scene.point(*k);
+      p.threads = opt.threads;
       const std::string ppath = point_path(opt.dir, *k);
       const std::string cpath = checkpoint_path(opt.dir, *k);
       try {

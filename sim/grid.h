@@ -56,6 +56,7 @@ struct GridProgress {
 struct GridOptions {
   std::string dir;
   int jobs = 1;
+  int threads = 1;  // OpenMP threads per point (RunParams::threads)
   std::size_t shard_index = 0, shard_count = 1;
   Provenance provenance;
   double checkpoint_seconds = 0;  // <= 0: the scene's

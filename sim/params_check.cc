@@ -37,6 +37,7 @@ std::optional<ParamError> check_run_params(RunParams& p, bool dt_given) {
     return ParamError{"n", std::to_string(p.n),
                       "a multiple of " + std::to_string(species) + " (equal numbers of each " + disp + " species)"};
   if (p.n > 50'000'000) return ParamError{"n", std::to_string(p.n), "N <= 5e7"};
+  if (p.threads < 1 || p.threads > 256) return ParamError{"threads", std::to_string(p.threads), "1 to 256"};
   if (!(p.skin > 0.0 && p.skin <= 2.0)) return ParamError{"skin", num(p.skin), "0 < skin <= 2 (units of sigma_0)"};
   if (const auto why = check_box(p); !why.empty()) return ParamError{"n", std::to_string(p.n), why};
 
