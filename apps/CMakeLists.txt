@@ -4,6 +4,7 @@ add_executable(jamscale
   cmd_simulate.cc
   cmd_collide.cc
   cmd_bench.cc
+  cmd_blocking.cc
   cmd_fit.cc
   cmd_generate.cc
   cmd_pipeline.cc

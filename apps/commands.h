@@ -10,6 +10,7 @@ namespace jamscale::cli {
 void add_simulate(CLI::App& root);
 void add_collide(CLI::App& root);
 void add_bench(CLI::App& root);
+void add_blocking(CLI::App& root);  // error bars of any series file
 void add_generate(CLI::App& root);  // generate and merge
 void add_fit(CLI::App& root);       // fit and compare
 void add_pipeline(CLI::App& root);  // pipeline and report

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   cli::add_simulate(app);
   cli::add_collide(app);
   cli::add_bench(app);
+  cli::add_blocking(app);
   cli::add_generate(app);
   cli::add_fit(app);
   cli::add_pipeline(app);
