@@ -31,17 +31,17 @@ inline double true_value(const Truth& t, double phi, double gdot) {
   return t.A * std::pow(rg, t.b) * std::exp(true_log_H(t, u));
 }
 
-// phi from 0.80 to 0.88 (step 0.01), gdot 1e-6 to 1e-3 (two per decade);
+// phi from 0.80 to 0.88 (step 0.01 unless given), gdot 1e-6 to 1e-3 (two per decade);
 // relative noise rel (0: exact values, error bars still rel_err).
 inline CollapseData synthetic(const Truth& t, double rel_noise, double rel_err, unsigned seed,
-                              double phi_lo = 0.80, double phi_hi = 0.88) {
+                              double phi_lo = 0.80, double phi_hi = 0.88, double phi_step = 0.01) {
   CollapseData d;
   d.observable = t.obs;
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> g(0.0, 1.0);
-  for (int i = 0; phi_lo + 0.01 * i <= phi_hi + 1e-9; ++i)
+  for (int i = 0; phi_lo + phi_step * i <= phi_hi + 1e-9; ++i)
     for (int k = 0; k <= 6; ++k) {
-      const double phi = phi_lo + 0.01 * i, gdot = 1e-6 * std::pow(10.0, 0.5 * k);
+      const double phi = phi_lo + phi_step * i, gdot = 1e-6 * std::pow(10.0, 0.5 * k);
       const double x = true_value(t, phi, gdot);
       d.phi.push_back(phi);
       d.gdot.push_back(gdot);
