@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -128,6 +129,61 @@ TEST(Cli, ABlownUpRunStopsWithAMessageNamingTheStep) {
   EXPECT_NE(o.status, 0);
   EXPECT_NE(o.err.find("blew up at step"), std::string::npos) << o.err;
   EXPECT_FALSE(std::filesystem::exists(json));
+}
+
+}  // namespace
+
+namespace {
+
+// jamscale blocking on a series with a known answer: an AR(1) process
+// x_t = rho x_{t-1} + e_t has mean 0 and standard error of the mean
+// sigma_e / (1 - rho) / sqrt(n) for large n (sigma_e = 1, rho = 0.8: 5/sqrt(n)).
+TEST(Cli, BlockingGivesTheKnownErrorOfACorrelatedSeries) {
+  const std::string series = ::testing::TempDir() + "/ar1_" + std::to_string(getpid()) + ".txt";
+  const std::string json = series + ".json";
+  {
+    std::FILE* f = std::fopen(series.c_str(), "w");
+    std::fprintf(f, "# x twice\n");
+    unsigned long long s = 12345;
+    double x = 0.0;
+    const int n = 1 << 17;
+    for (int t = 0; t < n; ++t) {
+      // Box-Muller on a 64-bit LCG: independent of the library's generators.
+      s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+      const double u1 = ((s >> 11) + 0.5) / 9007199254740992.0;
+      s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+      const double u2 = ((s >> 11) + 0.5) / 9007199254740992.0;
+      x = 0.8 * x + std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+      std::fprintf(f, "%.12g %.12g\n", x, 2.0 * x);
+    }
+    std::fclose(f);
+  }
+  const Outcome o = run("blocking " + series + " --json " + json);
+  ASSERT_EQ(o.status, 0) << o.err;
+  std::ifstream in(json);
+  const auto j = nlohmann::json::parse(in);
+  const double expected = 5.0 / std::sqrt(double(1 << 17));
+  EXPECT_NEAR(j["columns"]["x"]["err"].get<double>(), expected, 0.2 * expected);
+  EXPECT_NEAR(j["columns"]["x"]["value"].get<double>(), 0.0, 4.0 * expected);
+  EXPECT_NEAR(j["columns"]["twice"]["err"].get<double>(), 2.0 * j["columns"]["x"]["err"].get<double>(), 1e-12);
+}
+
+TEST(Cli, BlockingRejectsBadFilesInOneLine) {
+  const std::string bad = ::testing::TempDir() + "/bad_" + std::to_string(getpid()) + ".txt";
+  {
+    std::ofstream f(bad);
+    for (int i = 0; i < 20; ++i) f << i << " " << (i == 7 ? "oops" : "1") << "\n";
+  }
+  Outcome o = run("blocking " + bad);
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(lines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find("'oops' is not a number"), std::string::npos) << o.err;
+  o = run("blocking " + bad + " --skip 1.5");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("--skip 1.5"), std::string::npos) << o.err;
+  o = run("blocking /nonexistent/series.txt");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(lines(o.err), 1) << o.err;
 }
 
 }  // namespace
