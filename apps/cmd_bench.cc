@@ -81,8 +81,11 @@ void run(const BenchOptions& o) {
   }
   if (o.threads > 1) {
     // Strong scaling on the largest case: the same run on o.threads threads.
-    const BenchCase& c = cases[2];
-    const double one = j["cases"][2]["ns_per_particle_step"].get<double>();
+    std::size_t big = 0;  // the largest case
+    for (std::size_t k = 0; k < cases.size(); ++k)
+      if (cases[k].params.n > cases[big].params.n) big = k;
+    const BenchCase& c = cases[big];
+    const double one = j["cases"][big]["ns_per_particle_step"].get<double>();
     BenchCase ct = c;
     ct.params.threads = o.threads;
     const Throughput t = measure_throughput(ct.params, o.warm_strain, o.steps);

@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <initializer_list>
 #include <random>
 #include <string>
 #include <vector>
@@ -163,29 +164,22 @@ int main(int argc, char** argv) {
   const std::string dir = argv[1];
   const int replicas = argc > 2 ? std::atoi(argv[2]) : 16;
 
-  std::vector<Condition> noise;
-  for (double e : {0.005, 0.01, 0.02, 0.05, 0.1}) {
-    Condition c{"noise " + std::to_string(e), e};
-    c.noise = e;
-    noise.push_back(c);
-  }
-  sweep(dir + "/methods_noise.dat", noise, replicas);
-
-  std::vector<Condition> window;
-  for (double w : {1.0, 1.5, 2.0, 2.5, 3.0}) {
-    Condition c{"decades " + std::to_string(w), w};
-    c.decades = w;
-    window.push_back(c);
-  }
-  sweep(dir + "/methods_window.dat", window, replicas);
-
-  std::vector<Condition> nphi;
-  for (double step : {0.04, 0.02, 0.01, 0.005, 0.0025}) {
-    Condition c{"phi step " + std::to_string(step), std::round(0.08 / step) + 1};
-    c.phi_step = step;
-    nphi.push_back(c);
-  }
-  sweep(dir + "/methods_nphi.dat", nphi, replicas);
+  // One sweep: the baseline condition with one field set to each value.
+  auto one_field = [&](const char* name, double Condition::*field, std::initializer_list<double> values,
+                       double (*axis)(double)) {
+    std::vector<Condition> conds;
+    for (double v : values) {
+      Condition c{std::string(name) + " " + std::to_string(v), axis(v)};
+      c.*field = v;
+      conds.push_back(c);
+    }
+    sweep(dir + "/methods_" + name + ".dat", conds, replicas);
+  };
+  auto same = [](double v) { return v; };
+  one_field("noise", &Condition::noise, {0.005, 0.01, 0.02, 0.05, 0.1}, same);
+  one_field("window", &Condition::decades, {1.0, 1.5, 2.0, 2.5, 3.0}, same);
+  one_field("nphi", &Condition::phi_step, {0.04, 0.02, 0.01, 0.005, 0.0025},
+            [](double step) { return std::round(0.08 / step) + 1; });  // axis: the number of phi values
 
   std::vector<Condition> stab;
   auto add = [&](const std::string& label, auto&& tweak) {

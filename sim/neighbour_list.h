@@ -79,6 +79,16 @@ struct CellGrid {
 // cell_start[c+1] index members of cell c.
 struct CellSort {
   std::vector<std::uint32_t> cell_of, cell_start, members;
+  // The same sort after Particles::permute(members): particle k is old
+  // particle members[k], and every cell's members are now consecutive.
+  CellSort after_permutation() const {
+    CellSort s{std::vector<std::uint32_t>(members.size()), cell_start, std::vector<std::uint32_t>(members.size())};
+    for (std::size_t k = 0; k < members.size(); ++k) {
+      s.cell_of[k] = cell_of[members[k]];
+      s.members[k] = static_cast<std::uint32_t>(k);
+    }
+    return s;
+  }
 };
 template <int D>
 CellSort sort_into_cells(const Particles<D>& p, const CellGrid<D>& g) {
@@ -97,31 +107,30 @@ CellSort sort_into_cells(const Particles<D>& p, const CellGrid<D>& g) {
   return s;
 }
 
-// The order that puts the particles of a cell next to each other in memory,
-// cells in row order: neighbours in space become neighbours in the arrays,
-// so the pair loop's reads of x[j] hit the cache (spatial sorting). Applied
-// with Particles::permute at list builds.
+
+// The grid of the fast builder: cells of side >= sigma_max + skin.
 template <int D>
-std::vector<std::uint32_t> spatial_order(const Particles<D>& p, const LeesEdwardsBox<D>& box, double skin) {
-  const double sigma_max = *std::max_element(p.sigma.begin(), p.sigma.end());
-  return sort_into_cells(p, CellGrid<D>(box, sigma_max + skin)).members;
+CellGrid<D> list_grid(const Particles<D>& p, const LeesEdwardsBox<D>& box, double skin) {
+  return CellGrid<D>(box, *std::max_element(p.sigma.begin(), p.sigma.end()) + skin);
 }
 
-// Fast builder: cells of side >= sigma_max + skin. Rows of cells that meet
-// across the y boundary are shifted in x by the current offset.
+// Fast builder on list_grid. Rows of cells that meet across the y boundary
+// are shifted in x by the current offset. cells: the particles sorted into
+// list_grid's cells, if the caller has them (VerletList::build does).
 // Precondition: positions wrapped into the primary box; every box side
 // exceeds 2 (sigma_max + skin) (checked at the edge).
 template <int D>
-NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& box, double skin) {
+NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& box, double skin,
+                              const CellSort* sorted = nullptr) {
   const std::size_t n = p.size();
-  const double sigma_max = *std::max_element(p.sigma.begin(), p.sigma.end());
-  const CellGrid<D> grid(box, sigma_max + skin);
+  const CellGrid<D> grid = list_grid(p, box, skin);
   const auto& nc = grid.nc;
   const auto& cell_side = grid.side;
   const std::size_t ncells = grid.ncells;
   auto flat = [&](const std::array<int, D>& c) { return grid.flat(c); };
   auto wrap_index = [](int c, int m) { return ((c % m) + m) % m; };
-  const CellSort cells = sort_into_cells(p, grid);
+  const CellSort own = sorted ? CellSort{} : sort_into_cells(p, grid);
+  const CellSort& cells = sorted ? *sorted : own;
   const auto& cell_of = cells.cell_of;
   const auto& cell_start = cells.cell_start;
   const auto& members = cells.members;
@@ -228,7 +237,7 @@ class VerletList {
   const State& state() const { return state_; }
 
   // Wraps every particle into the primary box, optionally reorders the
-  // particles in space (spatial_order), then builds. box must be at time_now.
+  // particles in space, then builds. box must be at time_now.
   void build(Particles<D>& p, const LeesEdwardsBox<D>& box, double time_now, bool sort = false) {
     const std::size_t n = p.size();
     for (std::size_t i = 0; i < n; ++i) {
@@ -236,8 +245,16 @@ class VerletList {
       box.wrap(r, p.v[0][i]);
       p.set_position(i, r);
     }
-    if (sort) p.permute(spatial_order(p, box, skin_));
-    list_ = build_cell_list(p, box, skin_);
+    // Spatial sorting: permuting by the cell sort's members puts the
+    // particles of a cell next to each other in memory, cells in row order,
+    // so neighbours in space are neighbours in the arrays and the pair loop's
+    // reads of x[j] hit the cache. The sort is then reused for the list.
+    CellSort cells = sort_into_cells(p, list_grid(p, box, skin_));
+    if (sort) {
+      p.permute(cells.members);
+      cells = cells.after_permutation();
+    }
+    list_ = build_cell_list(p, box, skin_, &cells);
     for (int d = 0; d < D; ++d) state_.x0[d] = p.x[d];
     state_.time0 = time_now;
     sigma_max_ = *std::max_element(p.sigma.begin(), p.sigma.end());

@@ -44,10 +44,9 @@ class ParallelForces {
       const int t = omp_get_thread_num();
       const std::size_t lo = bounds_[t];
       std::array<double*, D> f;
-      for (int d = 0; d < D; ++d) {
+      for (int d = 0; d < D; ++d) {  // lo = 0 for thread 0: all of p.f
         f[d] = t == 0 ? p.f[d].data() : buffers_[t - 1][d].data();
         std::fill(f[d] + lo, f[d] + n, 0.0);
-        if (t == 0) std::fill(f[d], f[d] + lo, 0.0);
       }
       accumulate_forces<Measure>(p, box, nl, law, lo, bounds_[t + 1], f, &partial_[t]);
 #pragma omp barrier

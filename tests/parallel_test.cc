@@ -63,12 +63,18 @@ TEST(Parallel, SpatialOrderIsAPermutationThatGroupsCells) {
   box.set_time(11.0);
   Particles<2> p = testing::random_particles<2>(n, box, 5, 0.1);
   const Particles<2> before = p;
-  const auto order = spatial_order(p, box, 0.3);
+  const CellGrid<2> grid = list_grid(p, box, 0.3);
+  const CellSort cells = sort_into_cells(p, grid);
+  const auto& order = cells.members;
   std::vector<std::uint32_t> sorted = order;
   std::sort(sorted.begin(), sorted.end());
   for (int i = 0; i < n; ++i) ASSERT_EQ(sorted[i], static_cast<std::uint32_t>(i));
   p.permute(order);
-  const CellGrid<2> grid(box, 1.0 + 0.3);
+  // The relabelled sort is the sort of the permuted particles.
+  const CellSort again = sort_into_cells(p, grid), relabelled = cells.after_permutation();
+  EXPECT_EQ(again.cell_of, relabelled.cell_of);
+  EXPECT_EQ(again.members, relabelled.members);
+  EXPECT_EQ(again.cell_start, relabelled.cell_start);
   for (int k = 0; k < n; ++k) {
     EXPECT_EQ(p.x[0][k], before.x[0][order[k]]);
     EXPECT_EQ(p.v[1][k], before.v[1][order[k]]);
