@@ -3,6 +3,7 @@ add_library(jamscale_sim
   dispersion.cc
   params_check.cc
   grid.cc
+  pair_correlation.cc
   point_file.cc
   run.cc
   scene.cc
