@@ -178,6 +178,10 @@ GridReport run_grid(const Scene& scene, const GridOptions& opt) {
         if (fs::exists(ppath)) {
           try {
             read_point_file(ppath);
+            // A run killed between writing the point file and removing its
+            // checkpoint leaves the checkpoint behind: it is stale now.
+            std::error_code stale;
+            fs::remove(cpath, stale);
             std::lock_guard<std::mutex> lock(mu);
             ++report.skipped;
             ++progress.done;

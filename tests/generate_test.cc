@@ -196,21 +196,29 @@ TEST(Generate, KillNineThenResumeLosesNothingAndGivesTheSameTable) {
   ASSERT_EQ(sh(gen(scene, ref, "--jobs 2 --quiet")).status, 0);
 
   const std::string cmd = gen(scene, d, "--jobs 2 --quiet");
-  pid_t pid = 0;
-  const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
-  ASSERT_EQ(posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ), 0);
-  // Wait until a checkpoint exists and, if possible, a point has finished.
-  const auto t0 = std::chrono::steady_clock::now();
+  // Kill -9 while a checkpoint of an unfinished point exists. Which points
+  // have checkpoints at the instant of the kill depends on the machine's
+  // load (a point can finish, and drop its checkpoint, between our look and
+  // the kill), so the state after the kill is what counts: up to 5 tries.
   bool have_ckpt = false;
-  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  for (int attempt = 0; attempt < 5 && !have_ckpt; ++attempt) {
+    fs::remove_all(d);
+    pid_t pid = 0;
+    const char* argv[] = {"/bin/sh", "-c", cmd.c_str(), nullptr};
+    ASSERT_EQ(posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ), 0);
+    // Wait until a checkpoint exists and, if possible, a point has finished.
+    const auto t0 = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      const bool ckpt = fs::exists(d + "/checkpoints") && !fs::is_empty(d + "/checkpoints");
+      if (ckpt && fs::exists(d + "/points") && !fs::is_empty(d + "/points")) break;
+    }
+    ::kill(pid, SIGKILL);  // the shell; its child generate too:
+    sh("pkill -9 -f -- '--out " + d + " ' || true");
+    waitpid(pid, nullptr, 0);
     have_ckpt = fs::exists(d + "/checkpoints") && !fs::is_empty(d + "/checkpoints");
-    if (have_ckpt && fs::exists(d + "/points") && !fs::is_empty(d + "/points")) break;
   }
-  ASSERT_TRUE(have_ckpt) << "no checkpoint appeared";
-  ::kill(0 - 0 + pid, SIGKILL);  // the shell; its child generate too:
-  sh("pkill -9 -f -- '--out " + d + " ' || true");
-  waitpid(pid, nullptr, 0);
+  ASSERT_TRUE(have_ckpt) << "no checkpoint survived the kill in 5 tries";
   ASSERT_FALSE(fs::exists(d + "/table.csv"));
 
   std::map<std::string, std::pair<ino_t, long>> finished;
