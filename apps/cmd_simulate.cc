@@ -31,6 +31,9 @@ struct SimulateOptions {
   int sample_every = 10;
   double skin = 0.3;
   int threads = 1;
+  std::string structure;  // g(r) and S(k) JSON; enables g(r)
+  double gr_r_max = 5.0, gr_dr = 0.01;
+  int gr_every = 10;
   std::string json;
   bool quiet = false;
 };
@@ -55,6 +58,11 @@ RunParams validate(const SimulateOptions& o) {
   p.n = o.n;
   p.skin = o.skin;
   p.threads = o.threads;
+  if (!o.structure.empty()) {
+    p.gr_r_max = o.gr_r_max;
+    p.gr_dr = o.gr_dr;
+    p.gr_every = o.gr_every;
+  }
   p.dt = o.dt;
   p.discard_strain = o.discard_strain;
   p.strain = o.strain;
@@ -91,14 +99,64 @@ nlohmann::json inputs_json(const RunParams& p) {
   return j;
 }
 
+// g(r), S(k) and what the paper derives from them, Sec. VI.
+nlohmann::json structure_json(const RunParams& p, const RunResult& r) {
+  const PairCorrelationResult& g = *r.pair_correlation;
+  nlohmann::json j;
+  j["command"] = "simulate --structure";
+  j["provenance"] = provenance();
+  j["inputs"] = inputs_json(p);
+  j["gr_r_max"] = p.gr_r_max;
+  j["gr_dr"] = p.gr_dr;
+  j["gr_every"] = p.gr_every;
+  j["configurations"] = g.configurations;
+  j["number_density"] = g.number_density;
+  std::vector<double> gv, ge, ks;
+  for (const auto& e : g.g) {
+    gv.push_back(e.value);
+    ge.push_back(e.err);
+  }
+  j["r"] = g.r;
+  j["g"] = gv;
+  j["g_err"] = ge;
+  const double k_max = M_PI / g.dr;  // the bins resolve k below pi / dr
+  for (double k = 0.05; k <= std::min(40.0, k_max); k += 0.05) ks.push_back(k);
+  std::vector<double> sv, se;
+  for (const auto& e : structure_factor(g, ks)) {
+    sv.push_back(e.value);
+    se.push_back(e.err);
+  }
+  j["k"] = ks;
+  j["S_k"] = sv;
+  j["S_k_err"] = se;
+  const FirstPeak pk = first_peak(g);
+  j["first_peak"] = {{"r0", pk.r0}, {"g0", pk.g0}, {"h0", pk.h0}};
+  j["Z_from_g"] = contact_number_from_g(g, 1.0);
+  j["Z_counted"] = to_json(r.Z);
+  if (p.law.law == ElasticLaw::power) j["P_elastic_from_g"] = pressure_from_g(g, 1.0, p.law.k, p.law.delta);
+  j["conventions"] = {
+      {"g", "Eq. (barg:def), isotropic, bins of width gr_dr centred at r, one standard error (blocking over chunks)"},
+      {"S_k", "1 + (2 pi)^(D/2) n int r^(D-1) (g - 1) J_{D/2-1}(kr) / (kr)^(D/2-1) dr, cut at gr_r_max: rings for "
+              "k < 2 pi / gr_r_max"},
+      {"Z_from_g", "Eq. (Z:eq) with sigma_0 = 1 and without the paper's factor 1/2 (2 N_contacts / N, as Z_counted); "
+                   "equals Z_counted for monodisperse systems only"},
+      {"P_elastic_from_g", "Eq. (P:eq) with its factor 1/D: S_D n^2 / (2D) int r^D k (1 - r)^Delta g dr; "
+                           "monodisperse systems only, and only as fine as gr_dr is small against the typical "
+                           "overlap (bins are evaluated at their centres)"}};
+  return j;
+}
+
 void run(const SimulateOptions& o) {
   const RunParams p = validate(o);
-  if (!o.json.empty()) {  // fail before the run, not after it
-    std::FILE* probe = std::fopen((o.json + ".tmp.probe").c_str(), "w");
-    if (!probe) reject("--json", o.json, "a path in a writable directory");
-    std::fclose(probe);
-    std::remove((o.json + ".tmp.probe").c_str());
-  }
+  auto probe = [](const char* option, const std::string& path) {  // fail before the run, not after it
+    if (path.empty()) return;
+    std::FILE* f = std::fopen((path + ".tmp.probe").c_str(), "w");
+    if (!f) reject(option, path, "a path in a writable directory");
+    std::fclose(f);
+    std::remove((path + ".tmp.probe").c_str());
+  };
+  probe("--json", o.json);
+  probe("--structure", o.structure);
   ProgressLine bar("strain");
   const RunResult r = run_state_point(p, [&](double done, double total) { bar.update(done, total); });
   bar.finish();
@@ -136,6 +194,10 @@ void run(const SimulateOptions& o) {
       {"Z", "contacts per particle, 2 N_contacts / N"},
       {"err", "one standard error of the time average (automated blocking)"}};
   if (!o.json.empty()) write_json_atomic(o.json, j);
+  if (!o.structure.empty()) {
+    if (!r.pair_correlation) throw InvalidValue("--structure: no g(r) configuration in steady state; run longer");
+    write_json_atomic(o.structure, structure_json(p, r));
+  }
 
   if (!o.quiet) {
     std::printf("jamscale simulate: D=%d %s N=%d phi=%g gdot=%g, %s law Delta=%g, %s damping eta=%g, dt=%g\n",
@@ -153,6 +215,14 @@ void run(const SimulateOptions& o) {
     if (p.target_error > 0 && !r.target_reached)
       std::printf("  target relative error %g on %s not reached within strain %g\n", p.target_error,
                   p.target_observable.c_str(), p.strain);
+    if (r.pair_correlation) {
+      const auto& g = *r.pair_correlation;
+      const FirstPeak pk = first_peak(g);
+      std::printf("  g(r)  : first peak g0 = %.4g at r = %.4g, half-height width h0 = %.3g (%ld configurations)\n",
+                  pk.g0, pk.r0, pk.h0, g.configurations);
+      std::printf("  Z from g(r), Eq. (Z:eq) with sigma_0 = 1: %.4g\n", contact_number_from_g(g, 1.0));
+      std::printf("  written: %s\n", o.structure.c_str());
+    }
     if (!o.json.empty()) std::printf("  written: %s\n", o.json.c_str());
   }
 }
@@ -193,6 +263,15 @@ void add_simulate(CLI::App& root) {
   sub->add_option("--skin", o->skin, "Verlet-list skin, units of sigma_0")->capture_default_str();
   sub->add_option("--threads", o->threads,
                   "Threads for the pair loop and the update (same physics to round-off; pays from N ~ 10^4)")
+      ->capture_default_str();
+  sub->add_option("--structure", o->structure,
+                  "Also accumulate g(r) in steady state (Eq. (barg:def)) and write g(r), S(k), the first peak g0, h0 "
+                  "and Z, P from g(r) (Eqs. (Z:eq), (P:eq)) to this JSON file");
+  sub->add_option("--gr-r-max", o->gr_r_max, "Range of g(r), units of sigma_0 (below L/2 - sigma_max)")
+      ->capture_default_str();
+  sub->add_option("--gr-dr", o->gr_dr, "Bin width of g(r), units of sigma_0")->capture_default_str();
+  sub->add_option("--gr-every", o->gr_every,
+                  "Measurements between g(r) configurations (each costs a neighbour search out to --gr-r-max)")
       ->capture_default_str();
   sub->add_option("--json", o->json, "Write the results, inputs and provenance to this JSON file");
   sub->add_flag("--quiet", o->quiet, "No summary on stdout");

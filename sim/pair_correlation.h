@@ -80,6 +80,7 @@ class PairCorrelation {
   }
 
   long configurations() const { return configurations_; }
+  std::size_t complete_chunks() const { return chunks_.size(); }
 
   // g(r) from the complete chunks (a partial last chunk is left out so that
   // every chunk weighs the same).

@@ -1,5 +1,6 @@
 #include "params_check.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -37,6 +38,16 @@ std::optional<ParamError> check_run_params(RunParams& p, bool dt_given) {
     return ParamError{"n", std::to_string(p.n),
                       "a multiple of " + std::to_string(species) + " (equal numbers of each " + disp + " species)"};
   if (p.n > 50'000'000) return ParamError{"n", std::to_string(p.n), "N <= 5e7"};
+  if (p.gr_r_max != 0.0) {
+    if (!(p.gr_dr > 0.0 && p.gr_dr <= 0.5) || bad(p.gr_dr))
+      return ParamError{"gr_dr", num(p.gr_dr), "0 < dr <= 0.5 (units of sigma_0)"};
+    const auto sigma = make_diameters(p.dispersion, p.n);
+    const double limit = 0.5 * box_side(p.dim, sigma, p.phi) - *std::max_element(sigma.begin(), sigma.end());
+    if (!(p.gr_r_max >= 4.0 * p.gr_dr && p.gr_r_max < limit))
+      return ParamError{"gr_r_max", num(p.gr_r_max),
+                        "4 dr <= r_max < L/2 - sigma_max = " + num(limit) + " (0: no g(r)); a larger --n allows more"};
+    if (p.gr_every < 1) return ParamError{"gr_every", std::to_string(p.gr_every), ">= 1 (measurements)"};
+  }
   if (p.threads < 1 || p.threads > 256) return ParamError{"threads", std::to_string(p.threads), "1 to 256"};
   if (!(p.skin > 0.0 && p.skin <= 2.0)) return ParamError{"skin", num(p.skin), "0 < skin <= 2 (units of sigma_0)"};
   if (const auto why = check_box(p); !why.empty()) return ParamError{"n", std::to_string(p.n), why};

@@ -124,7 +124,9 @@ class PointRunImpl final : public PointRun {
     check_steps_ = std::max<long>(
         p.sample_every, static_cast<long>(std::ceil(std::min(1.0, p.strain / 20.0) / strain_per_step)));
     progress_steps_ = std::max<long>(1, steps_cap_ / 200);
+    if (p.gr_r_max > 0.0) gr_.emplace(p.gr_r_max, p.gr_dr);
     if (from) {
+      if (gr_) throw std::invalid_argument("g(r) runs cannot be resumed from a checkpoint yet");
       restore(*from);
     } else {
       relax_iterations_ = sim_.relax(20000, soft_start_overlap(law.elastic),
@@ -143,6 +145,8 @@ class PointRunImpl final : public PointRun {
         const Sample m = sim_.step_measured();
         series_.push_back({strain_now, m.T, m.S, m.P, m.Z, m.S_kinetic, m.P_kinetic});
         series_wall_.push_back(wall());
+        if (gr_ && strain_now >= p_.discard_strain && series_.size() % p_.gr_every == 0)
+          gr_->add(sim_.particles(), sim_.box());
       } else {
         sim_.step();
       }
@@ -164,6 +168,7 @@ class PointRunImpl final : public PointRun {
   long steps_planned() const override { return steps_cap_; }
 
   PointCheckpoint checkpoint() const override {
+    if (gr_) throw std::logic_error("g(r) runs cannot be checkpointed yet");
     PointCheckpoint c;
     const auto st = sim_.state();
     c.dim = D;
@@ -194,6 +199,7 @@ class PointRunImpl final : public PointRun {
     res.relax_iterations = relax_iterations_;
     res.target_reached = target_reached_;
     res.series = series_;
+    if (gr_ && gr_->complete_chunks() > 0) res.pair_correlation = gr_->result();
     std::size_t first = steady_start(series_, p_.discard_strain);
     if (first >= series_.size()) first = series_.empty() ? 0 : series_.size() - 1;
     res.strain = sim_.strain();
@@ -284,6 +290,7 @@ class PointRunImpl final : public PointRun {
   int relax_iterations_ = 0;
   std::vector<SeriesRow> series_;
   std::vector<double> series_wall_;
+  std::optional<PairCorrelation<D>> gr_;
   bool target_reached_ = false;
   bool finished_ = false;
 };

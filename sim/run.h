@@ -4,11 +4,13 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "contact.h"
 #include "dispersion.h"
+#include "pair_correlation.h"
 #include "statistics.h"
 
 namespace jamscale {
@@ -30,6 +32,13 @@ struct RunParams {
   double skin = 0.3;             // Verlet skin, units of sigma_0
   // How, not what: not part of a scene, same physics to round-off.
   int threads = 1;               // OpenMP threads per state point
+  // g(r), Eq. (barg:def), in steady state (after discard_strain): off when
+  // gr_r_max = 0. It costs (a neighbour search out to r_max), so it is taken
+  // only every gr_every measurements. Not checkpointed yet: generate does not
+  // offer it.
+  double gr_r_max = 0.0;
+  double gr_dr = 0.01;
+  int gr_every = 10;
 };
 
 // One measurement, as stored in the time series.
@@ -53,6 +62,7 @@ struct RunResult {
   double number_density = 0;
   bool target_reached = false;
   std::vector<SeriesRow> series;
+  std::optional<PairCorrelationResult> pair_correlation;  // with RunParams::gr_r_max > 0
 };
 
 // Progress: strain done, strain planned (the cap for target-error runs).

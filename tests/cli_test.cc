@@ -187,3 +187,36 @@ TEST(Cli, BlockingRejectsBadFilesInOneLine) {
 }
 
 }  // namespace
+
+namespace {
+
+// simulate --structure: g(r) of a sheared monodisperse packing, S(k), and Z
+// from Eq. (Z:eq), which must agree with the counted Z (same steady state).
+TEST(Cli, SimulateStructureWritesGAndSAndAgreesOnZ) {
+  const std::string out = ::testing::TempDir() + "/structure_" + std::to_string(getpid()) + ".json";
+  const Outcome o = run("simulate --dispersion mono --phi 0.90 --n 500 --gdot 1e-3 --strain 4 --quiet "
+                        "--structure " + out + " --gr-r-max 4 --gr-dr 0.01 --gr-every 5");
+  ASSERT_EQ(o.status, 0) << o.err;
+  std::ifstream in(out);
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["r"].size(), 400u);
+  ASSERT_EQ(j["g"].size(), j["g_err"].size());
+  EXPECT_EQ(j["g"][10].get<double>(), 0.0);  // r = 0.105: no pair that close
+  const double z_g = j["Z_from_g"].get<double>(), z = j["Z_counted"]["value"].get<double>();
+  const double z_err = j["Z_counted"]["err"].get<double>();
+  EXPECT_GT(z, 3.0);
+  EXPECT_NEAR(z_g, z, 4.0 * z_err + 0.05);
+  EXPECT_GT(j["first_peak"]["g0"].get<double>(), 3.0);
+  EXPECT_FALSE(j["provenance"].is_null());
+}
+
+TEST(Cli, SimulateStructureRejectsARangeBeyondHalfTheBox) {
+  const std::string out = ::testing::TempDir() + "/structure_bad_" + std::to_string(getpid()) + ".json";
+  const Outcome o = run("simulate --n 500 --structure " + out + " --gr-r-max 50");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(lines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find("--gr-r-max 50"), std::string::npos) << o.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+}  // namespace
