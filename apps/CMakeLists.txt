@@ -9,6 +9,7 @@ add_executable(jamscale
   cmd_generate.cc
   cmd_pipeline.cc
   report.cc
+  report_analyses.cc
   merge.cc
   mpi_farm.cc
 )

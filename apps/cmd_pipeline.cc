@@ -16,6 +16,7 @@
 #include "fit_tools.h"
 #include "grid.h"
 #include "report.h"
+#include "report_analyses.h"
 #include "params_check.h"
 #include "run.h"
 #include "scene.h"
@@ -104,6 +105,29 @@ nlohmann::json analyse(const std::string& dir, const Scene& scene, int bootstrap
     FitSpec joint = base;
     joint.bootstrap = std::min(bootstrap, 50);
     an["joint"] = fit_or_error(all, joint, delta);
+  }
+  if (!scene.analyses.empty()) {
+    // The reference phi_J: the scene's (the paper's value), else the joint
+    // fit's, else S's free fit.
+    AnalysisSettings as;
+    as.delta = delta;
+    as.x_max = scene.analysis_x_max;
+    std::string source = "scene [analysis] phi_J";
+    as.phi_J = scene.analysis_phi_J;
+    auto fitted = [&](const nlohmann::json& f, const char* what) {
+      if (!std::isfinite(as.phi_J) && f.is_object() && f.contains("phi_J") && f["phi_J"]["value"].is_number())
+        as.phi_J = f["phi_J"]["value"].get<double>(), source = what;
+    };
+    if (an.contains("joint")) fitted(an["joint"], "joint collapse fit");
+    if (an["observables"].contains("S")) fitted(an["observables"]["S"]["free"], "free collapse fit of S");
+    an["analysis_phi_J"] = {{"value", as.phi_J}, {"source", source}};
+    for (const auto& kind : scene.analyses) {
+      if (!std::isfinite(as.phi_J)) {
+        an["analyses"][kind] = analysis_json(Analysis{kind, kind, {}, {}, {}, {"no phi_J: give [analysis] phi_J in the scene"}, {}});
+        continue;
+      }
+      an["analyses"][kind] = analysis_json(run_analysis(kind, table, as, threads));
+    }
   }
   return an;
 }
@@ -229,6 +253,15 @@ void pipeline(PipelineOptions o) {
   }
   if (an.contains("joint") && !an["joint"].contains("error"))
     std::printf("  joint phi_J = %s (all observables, one phi_J)\n", pm(an["joint"]["phi_J"]).c_str());
+  if (an.contains("analyses")) {
+    const auto& ref = an["analysis_phi_J"];
+    std::printf("  analyses (phi_J = %s from %s):\n", ref["value"].is_number() ? format_number(ref["value"].get<double>()).c_str() : "unknown",
+                ref["source"].get<std::string>().c_str());
+    for (const auto& [kind, a] : an["analyses"].items()) {
+      for (const auto& f : a["findings"]) std::printf("    %s: %s\n", kind.c_str(), f.get<std::string>().c_str());
+      for (const auto& f : a["skipped"]) std::printf("    %s: not done: %s\n", kind.c_str(), f.get<std::string>().c_str());
+    }
+  }
   std::printf("  report: %s (and %s/report.md)\n", html.c_str(), o.out.c_str());
 }
 

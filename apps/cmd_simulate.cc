@@ -130,7 +130,7 @@ nlohmann::json structure_json(const RunParams& p, const RunResult& r) {
   j["S_k"] = sv;
   j["S_k_err"] = se;
   const FirstPeak pk = first_peak(g);
-  j["first_peak"] = {{"r0", pk.r0}, {"g0", pk.g0}, {"h0", pk.h0}};
+  j["first_peak"] = {{"r0", pk.r0}, {"g0", pk.g0}, {"g0_err", pk.g0_err}, {"h0", pk.h0}, {"h0_err", pk.h0_err}};
   j["Z_from_g"] = contact_number_from_g(g, 1.0);
   j["Z_counted"] = to_json(r.Z);
   if (p.law.law == ElasticLaw::power) j["P_elastic_from_g"] = pressure_from_g(g, 1.0, p.law.k, p.law.delta);
@@ -218,8 +218,8 @@ void run(const SimulateOptions& o) {
     if (r.pair_correlation) {
       const auto& g = *r.pair_correlation;
       const FirstPeak pk = first_peak(g);
-      std::printf("  g(r)  : first peak g0 = %.4g at r = %.4g, half-height width h0 = %.3g (%ld configurations)\n",
-                  pk.g0, pk.r0, pk.h0, g.configurations);
+      std::printf("  g(r)  : first peak g0 = %.4g +- %.2g at r = %.4g (bin width %g), half-height width h0 = %.3g +- %.2g (%ld configurations)\n",
+                  pk.g0, pk.g0_err, pk.r0, g.dr, pk.h0, pk.h0_err, g.configurations);
       std::printf("  Z from g(r), Eq. (Z:eq) with sigma_0 = 1: %.4g\n", contact_number_from_g(g, 1.0));
       std::printf("  written: %s\n", o.structure.c_str());
     }

@@ -47,6 +47,15 @@ MergeSummary merge_directory(const std::string& dir, const Scene& scene, const P
     col(name, [f](const PointRecord& r) { return (r.result.*f).value; });
     col(std::string(name) + "_err", [f](const PointRecord& r) { return (r.result.*f).err; });
   }
+  if (scene.base.gr_r_max > 0.0) {  // the first peak of g(r), Sec. IV F
+    auto peak = [](const PointRecord& r) {
+      return r.result.pair_correlation ? first_peak(*r.result.pair_correlation) : FirstPeak{NAN, NAN, NAN, NAN, NAN};
+    };
+    col("g0", [&](const PointRecord& r) { return peak(r).g0; });
+    col("g0_err", [&](const PointRecord& r) { return peak(r).g0_err; });
+    col("h0", [&](const PointRecord& r) { return peak(r).h0; });
+    col("h0_err", [&](const PointRecord& r) { return peak(r).h0_err; });
+  }
   col("N", [](const PointRecord& r) { return double(r.params.n); });
   col("D", [](const PointRecord& r) { return double(r.params.dim); });
   col("strain", [](const PointRecord& r) { return r.result.strain; });
@@ -72,6 +81,7 @@ MergeSummary merge_directory(const std::string& dir, const Scene& scene, const P
                 {"eta", format_number(b.law.eta)},
                 {"epsilon", format_number(b.law.epsilon)},
                 {"dt", format_number(b.dt)},
+                {"gr_dr", format_number(b.gr_dr)},
                 {"N", std::to_string(b.n)},
                 {"points", std::to_string(s.present) + " of " + std::to_string(s.total)},
                 {"units", "m = sigma_0 = k = 1 (epsilon = 1 for lj); *_err are one standard error"}};

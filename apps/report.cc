@@ -15,6 +15,8 @@
 #include "exponents.h"
 #include "fit_tools.h"
 #include "grid.h"
+#include "report_analyses.h"
+#include "report_tools.h"
 
 namespace jamscale::cli {
 
@@ -43,44 +45,6 @@ std::string base64(const std::string& in) {
     out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], '='};
   }
   return out;
-}
-
-std::string num(double x, int digits = 4) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-  return buf;
-}
-std::string exact(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
-
-// gnuplot's enhanced text reads '_' as a subscript: escape it in names.
-std::string esc(std::string s) {
-  for (std::size_t i = 0; (i = s.find('_', i)) != std::string::npos; i += 2) s.insert(i, "\\");
-  return s;
-}
-
-struct Figure {
-  std::string name, caption;
-};
-
-// Runs gnuplot on dir/name.gp (which writes name.png); true on success.
-bool gnuplot(const std::string& dir, const std::string& name) {
-  const std::string cmd = "cd '" + dir + "' && gnuplot " + name + ".gp > " + name + ".log 2>&1";
-  const std::string png = dir + "/" + name + ".png";
-  return std::system(cmd.c_str()) == 0 && fs::exists(png) && fs::file_size(png) > 0;
-}
-
-std::string header(const std::string& name, const std::string& xlabel, const std::string& ylabel, bool logx, bool logy) {
-  std::ostringstream gp;
-  gp << "# " << name << ": restyle and rerun with gnuplot " << name << ".gp\n"
-     << "set terminal pngcairo size 900,620 enhanced font 'DejaVu Sans,12'\nset output '" << name << ".png'\n"
-     << "set xlabel '" << esc(xlabel) << "'\nset ylabel '" << esc(ylabel) << "'\nset key outside right\nset grid\n";
-  if (logx) gp << "set logscale x\nset format x '10^{%L}'\n";
-  if (logy) gp << "set logscale y\nset format y '10^{%L}'\n";
-  return gp.str();
 }
 
 }  // namespace
@@ -300,6 +264,17 @@ std::string write_report(const std::string& dir) {
 
   md << "\n## Verdict (mean-field against Hatano, all rates)\n\n" << verdicts_md.str() << "\n## Figures\n\n";
   for (const auto& f : figures) md << "![" << f.caption << "](report/" << f.name << ".png)\n\n*" << f.caption << "*\n\n";
+  AnalysesSection extra;
+  if (an.contains("analyses")) extra = render_analyses(an["analyses"], fig_dir);
+  md << extra.md;
+  for (const auto& f : extra.figures) {  // the section leaves a placeholder per figure
+    const std::string mark = "<figure data-figure='" + f.name + "'></figure>";
+    const auto at = extra.html.find(mark);
+    if (at != std::string::npos)
+      extra.html.replace(at, mark.size(), "<figure><img alt='" + f.name + "' src='data:image/png;base64," +
+                                              base64(slurp(fig_dir + "/" + f.name + ".png")) + "'><figcaption>" + f.caption +
+                                              "</figcaption></figure>");
+  }
   const auto& prov = an["provenance"];
   std::ostringstream provenance_md;
   provenance_md << "- scene: " << an.value("scene", std::string("?")) << " (hash " << an.value("scene_hash", std::string("?"))
@@ -321,6 +296,7 @@ std::string write_report(const std::string& dir) {
   for (const auto& f : figures)
     html << "<figure><img alt='" << f.name << "' src='data:image/png;base64," << base64(slurp(fig_dir + "/" + f.name + ".png"))
          << "'><figcaption>" << f.caption << "</figcaption></figure>\n";
+  html << extra.html;
   std::string prov_html = provenance_md.str();
   html << "<h2>Provenance</h2><pre>" << prov_html << "</pre>\n"
        << "<script>window.addEventListener('load',function(){var im=document.images,ok=0;for(var i=0;i<im.length;i++)"

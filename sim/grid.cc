@@ -84,9 +84,19 @@ bool prepare_directory(const std::string& dir, const Scene& scene) {
   if (ec) throw GridError("--out " + dir + ": cannot create the directory (" + ec.message() + ")");
   const std::string stored = dir + "/scene.toml";
   if (fs::exists(stored)) {
-    if (read_file(stored) != scene.text)
-      throw GridError("--out " + dir + " holds another scene (" + stored +
-                      " differs from " + scene.path + "); use a new --out");
+    const std::string old_text = read_file(stored);
+    if (old_text != scene.text) {
+      bool same = false;
+      try {
+        same = simulation_identity(parse_scene_text(old_text, stored)) == simulation_identity(scene);
+      } catch (const SceneError&) {
+      }
+      if (!same)
+        throw GridError("--out " + dir + " holds another scene (" + stored + " differs from " + scene.path +
+                        " in more than its [analysis]); use a new --out");
+      // Only the analysis (or comments) changed: the points stand; keep the new text.
+      write_file_atomically(stored, scene.text);
+    }
     return true;
   }
   const std::string tmp = stored + ".tmp." + std::to_string(getpid());
@@ -132,7 +142,7 @@ std::vector<std::size_t> shard_points(const Scene& scene, std::size_t index, std
 GridReport run_grid(const Scene& scene, const GridOptions& opt) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
-  const std::string hash = scene_hash(scene.text);
+  const std::string hash = scene_hash(simulation_identity(scene));
   const double checkpoint_seconds = opt.checkpoint_seconds > 0 ? opt.checkpoint_seconds : scene.checkpoint_seconds;
   const std::vector<std::size_t> mine = shard_points(scene, opt.shard_index, opt.shard_count);
 

@@ -15,9 +15,16 @@ FirstPeak first_peak(const PairCorrelationResult& g) {
   p.r0 = g.r[m];
   p.g0 = g.g[m].value;
   const double half = 0.5 * p.g0;
+  p.g0_err = g.g[m].err;
+  double var_h = 0.0;
   auto crossing = [&](std::size_t inside, std::size_t outside) {
     const double a = g.g[inside].value, b = g.g[outside].value;
-    return g.r[inside] + (g.r[outside] - g.r[inside]) * (a - half) / (a - b);
+    const double t = (a - half) / (a - b);  // the crossing at r_in + t (r_out - r_in)
+    const double slope = (a - b) / std::abs(g.r[outside] - g.r[inside]);
+    // g near the crossing: (1 - t) a + t b, against g0 / 2.
+    const double sg2 = std::pow((1 - t) * g.g[inside].err, 2) + std::pow(t * g.g[outside].err, 2) + std::pow(0.5 * p.g0_err, 2);
+    var_h += sg2 / (slope * slope);
+    return g.r[inside] + (g.r[outside] - g.r[inside]) * t;
   };
   std::size_t lo = m, hi = m;
   while (lo > 0 && g.g[lo - 1].value > half) --lo;
@@ -25,6 +32,7 @@ FirstPeak first_peak(const PairCorrelationResult& g) {
   const double r_lo = lo > 0 ? crossing(lo, lo - 1) : g.r[lo] - 0.5 * g.dr;
   const double r_hi = hi + 1 < g.g.size() ? crossing(hi, hi + 1) : g.r[hi] + 0.5 * g.dr;
   p.h0 = r_hi - r_lo;
+  p.h0_err = std::sqrt(var_h);
   return p;
 }
 

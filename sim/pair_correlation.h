@@ -39,6 +39,31 @@ class PairCorrelation {
  public:
   // r_max must leave the minimum image unique: r_max < L/2 - sigma_max
   // (checked when the first configuration is added).
+  // What a checkpoint keeps of the accumulator.
+  struct State {
+    std::vector<double> chunks;  // complete chunks, bin-major within each
+    std::vector<double> current;
+    long in_current = 0, configurations = 0;
+    double n = 0, density = 0;
+  };
+  State state() const {
+    State s{{}, current_, in_current_, configurations_, n_, density_};
+    for (const auto& c : chunks_) s.chunks.insert(s.chunks.end(), c.begin(), c.end());
+    return s;
+  }
+  void restore(const State& s) {
+    if (s.current.size() != bins_ || s.chunks.size() % bins_ != 0)
+      throw std::invalid_argument("pair correlation: checkpoint has other bins");
+    chunks_.clear();
+    for (std::size_t c = 0; c < s.chunks.size() / bins_; ++c)
+      chunks_.emplace_back(s.chunks.begin() + c * bins_, s.chunks.begin() + (c + 1) * bins_);
+    current_ = s.current;
+    in_current_ = s.in_current;
+    configurations_ = s.configurations;
+    n_ = s.n;
+    density_ = s.density;
+  }
+
   PairCorrelation(double r_max, double dr, long chunk = 10) : r_max_(r_max), dr_(dr), chunk_(chunk) {
     if (!(dr > 0.0) || !(r_max > dr) || chunk < 1) throw std::invalid_argument("pair correlation: bad bins");
     bins_ = static_cast<std::size_t>(std::ceil(r_max / dr - 1e-9));
@@ -117,8 +142,14 @@ class PairCorrelation {
 
 // The first peak: its height g0 (the largest bin) and h0, the width of the
 // region around it where g exceeds g0 / 2 (edges by linear interpolation).
+// Errors: g0's is its bin's; h0's propagates the errors of the bins either
+// side of each half-height crossing (and of g0 / 2) through the linear
+// interpolation, delta r = sigma(g - g0/2) / |dg/dr|, the two edges
+// independent. Note that g0 depends on the bin width dr where the peak is
+// sharper than a bin (jammed states): compare g0 at one dr.
 struct FirstPeak {
   double r0 = 0, g0 = 0, h0 = 0;
+  double g0_err = 0, h0_err = 0;
 };
 FirstPeak first_peak(const PairCorrelationResult& g);
 

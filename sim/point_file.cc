@@ -229,6 +229,20 @@ void write_point_file(const std::string& path, const RunParams& p, const RunResu
     res.num("production_wall_seconds", r.production_wall_seconds);
     res.num("particle_steps_per_second", r.particle_steps_per_second);
     write_series({f.createGroup("/series"), &sum}, r.series);
+    if (r.pair_correlation) {  // g(r) with its error bars, Eq. (barg:def)
+      const PairCorrelationResult& g = *r.pair_correlation;
+      Writer st{f.createGroup("/structure"), &sum};
+      std::vector<double> gv, ge;
+      for (const auto& e : g.g) gv.push_back(e.value), ge.push_back(e.err);
+      st.array("r", g.r);
+      st.array("g", gv);
+      st.array("g_err", ge);
+      st.num("dr", g.dr);
+      st.num("r_max", g.r_max);
+      st.num("number_density", g.number_density);
+      st.num("dim", g.dim);
+      st.num("configurations", static_cast<double>(g.configurations));
+    }
     Writer pv{f.createGroup("/provenance"), &sum};
     for (const auto& [k, v] : prov) pv.text(k, v);
   });
@@ -258,6 +272,20 @@ PointRecord read_point_file(const std::string& path) {
     r.production_wall_seconds = res.num("production_wall_seconds");
     r.particle_steps_per_second = res.num("particle_steps_per_second");
     r.series = read_series({f.openGroup("/series"), &sum});
+    if (f.nameExists("/structure")) {
+      Reader st{f.openGroup("/structure"), &sum};
+      PairCorrelationResult g;
+      g.r = st.array("r");
+      const auto gv = st.array("g"), ge = st.array("g_err");
+      if (gv.size() != g.r.size() || ge.size() != g.r.size()) throw PointFileError(path + ": g(r) columns of different lengths");
+      for (std::size_t i = 0; i < gv.size(); ++i) g.g.push_back({gv[i], ge[i]});
+      g.dr = st.num("dr");
+      g.r_max = st.num("r_max");
+      g.number_density = st.num("number_density");
+      g.dim = static_cast<int>(st.num("dim"));
+      g.configurations = static_cast<long>(st.num("configurations"));
+      r.pair_correlation = g;
+    }
     H5::Group pg = f.openGroup("/provenance");
     Reader pv{pg, &sum};
     for (int a = 0; a < pg.getNumAttrs(); ++a) {
@@ -287,6 +315,12 @@ void write_checkpoint(const std::string& path, const PointCheckpoint& c, const s
     w.array("series_wall", c.series_wall);
     w.num("target_reached", c.target_reached ? 1.0 : 0.0);
     w.num("finished", c.finished ? 1.0 : 0.0);
+    w.array("gr_chunks", c.gr_chunks);
+    w.array("gr_current", c.gr_current);
+    w.num("gr_in_current", static_cast<double>(c.gr_in_current));
+    w.num("gr_configurations", static_cast<double>(c.gr_configurations));
+    w.num("gr_n", c.gr_n);
+    w.num("gr_density", c.gr_density);
     write_series({f.createGroup("/series"), &sum}, c.series);
   });
 }
@@ -311,6 +345,12 @@ PointCheckpoint read_checkpoint(const std::string& path, const std::string& scen
     c.series_wall = r.array("series_wall");
     c.target_reached = r.num("target_reached") != 0.0;
     c.finished = r.num("finished") != 0.0;
+    c.gr_chunks = r.array("gr_chunks");
+    c.gr_current = r.array("gr_current");
+    c.gr_in_current = static_cast<long>(r.num("gr_in_current"));
+    c.gr_configurations = static_cast<long>(r.num("gr_configurations"));
+    c.gr_n = r.num("gr_n");
+    c.gr_density = r.num("gr_density");
     c.series = read_series({f.openGroup("/series"), &sum});
     return c;
   });

@@ -126,7 +126,6 @@ class PointRunImpl final : public PointRun {
     progress_steps_ = std::max<long>(1, steps_cap_ / 200);
     if (p.gr_r_max > 0.0) gr_.emplace(p.gr_r_max, p.gr_dr);
     if (from) {
-      if (gr_) throw std::invalid_argument("g(r) runs cannot be resumed from a checkpoint yet");
       restore(*from);
     } else {
       relax_iterations_ = sim_.relax(20000, soft_start_overlap(law.elastic),
@@ -168,8 +167,16 @@ class PointRunImpl final : public PointRun {
   long steps_planned() const override { return steps_cap_; }
 
   PointCheckpoint checkpoint() const override {
-    if (gr_) throw std::logic_error("g(r) runs cannot be checkpointed yet");
     PointCheckpoint c;
+    if (gr_) {
+      const auto g = gr_->state();
+      c.gr_chunks = g.chunks;
+      c.gr_current = g.current;
+      c.gr_in_current = g.in_current;
+      c.gr_configurations = g.configurations;
+      c.gr_n = g.n;
+      c.gr_density = g.density;
+    }
     const auto st = sim_.state();
     c.dim = D;
     c.n = static_cast<long>(st.particles.size());
@@ -269,6 +276,11 @@ class PointRunImpl final : public PointRun {
     series_wall_ = c.series_wall;
     target_reached_ = c.target_reached;
     finished_ = c.finished;
+    if (gr_) {
+      gr_->restore({c.gr_chunks, c.gr_current, c.gr_in_current, c.gr_configurations, c.gr_n, c.gr_density});
+    } else if (!c.gr_current.empty()) {
+      throw std::invalid_argument("checkpoint has g(r) but the state point does not ask for it");
+    }
   }
 
   bool target_met() const {

@@ -34,8 +34,7 @@ struct RunParams {
   int threads = 1;               // OpenMP threads per state point
   // g(r), Eq. (barg:def), in steady state (after discard_strain): off when
   // gr_r_max = 0. It costs (a neighbour search out to r_max), so it is taken
-  // only every gr_every measurements. Not checkpointed yet: generate does not
-  // offer it.
+  // only every gr_every measurements. Checkpointed with the run.
   double gr_r_max = 0.0;
   double gr_dr = 0.01;
   int gr_every = 10;
@@ -95,6 +94,10 @@ struct PointCheckpoint {
   std::vector<double> series_wall;
   bool target_reached = false;
   bool finished = false;
+  // g(r) so far (RunParams::gr_r_max > 0): PairCorrelation<D>::State.
+  std::vector<double> gr_chunks, gr_current;
+  long gr_in_current = 0, gr_configurations = 0;
+  double gr_n = 0, gr_density = 0;
 };
 
 // One state point that can be advanced in slices, checkpointed and resumed.

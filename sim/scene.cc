@@ -119,7 +119,9 @@ std::string key_of(const std::string& field) {
       {"dim", "system.dim"},        {"n", "system.n"},
       {"delta", "contact.delta"},   {"k", "contact.k"},
       {"eta", "contact.eta"},       {"epsilon", "contact.epsilon"},
-      {"phi", "grid.phi"},          {"gdot", "grid.gdot"}};
+      {"phi", "grid.phi"},          {"gdot", "grid.gdot"},
+      {"gr_r_max", "structure.r_max"}, {"gr_dr", "structure.dr"},
+      {"gr_every", "structure.every"}};
   const auto it = keys.find(field);
   return it != keys.end() ? it->second : "run." + field;
 }
@@ -132,6 +134,11 @@ RunParams Scene::point(std::size_t k) const {
   p.gdot = gdot[k % gdot.size()];
   p.seed = base.seed + k;
   return p;
+}
+
+const std::vector<std::string>& scene_analysis_kinds() {
+  static const std::vector<std::string> k{"viscosity", "garcia_rojo", "omega", "critical", "g0", "hatano_windows"};
+  return k;
 }
 
 std::string scene_hash(const std::string& text) {
@@ -156,7 +163,7 @@ Scene parse_scene_text(const std::string& text, const std::string& path) {
     throw SceneError(os.str());
   }
   const Reader rd{path};
-  rd.only_keys(root, "", {"scene", "system", "contact", "run", "grid"});
+  rd.only_keys(root, "", {"scene", "system", "contact", "run", "grid", "structure", "analysis"});
   Scene s;
   s.path = path;
   s.text = text;
@@ -213,6 +220,35 @@ Scene parse_scene_text(const std::string& text, const std::string& path) {
   if (!(s.checkpoint_seconds > 0.0))
     rd.fail("run.checkpoint_seconds", format_number(s.checkpoint_seconds), "range: > 0");
 
+  // [structure]: g(r) in steady state (sim/pair_correlation.h); checked with
+  // the run parameters below.
+  if (const toml::table* st = rd.table(root, "structure")) {
+    rd.only_keys(*st, "structure", {"r_max", "dr", "every"});
+    p.gr_r_max = rd.number(*st, "structure", "r_max", 2.5);
+    p.gr_dr = rd.number(*st, "structure", "dr", 0.01);
+    p.gr_every = static_cast<int>(rd.integer(*st, "structure", "every", 10));
+  }
+  if (const toml::table* an = rd.table(root, "analysis")) {
+    rd.only_keys(*an, "analysis", {"kinds", "phi_J", "x_max"});
+    if (const toml::node* k = an->get("kinds")) {
+      std::string list;
+      for (const auto& a : scene_analysis_kinds()) list += (list.empty() ? "" : ", ") + a;
+      if (!k->is_array()) rd.fail("analysis.kinds", Reader::shown(*k), "range: a list of " + list);
+      for (const auto& e : *k->as_array()) {
+        const auto v = e.value<std::string>();
+        const auto& kinds = scene_analysis_kinds();
+        if (!v || std::find(kinds.begin(), kinds.end(), *v) == kinds.end()) rd.fail("analysis.kinds", Reader::shown(e), "range: " + list);
+        s.analyses.push_back(*v);
+      }
+    }
+    s.analysis_phi_J = rd.number(*an, "analysis", "phi_J", NAN);
+    if (an->contains("phi_J") && !(s.analysis_phi_J > 0.0 && s.analysis_phi_J < 1.0))
+      rd.fail("analysis.phi_J", format_number(s.analysis_phi_J), "range: 0 < phi_J < 1");
+    s.analysis_x_max = rd.number(*an, "analysis", "x_max", 3.0);
+    if (!(s.analysis_x_max > 0.0) || !std::isfinite(s.analysis_x_max))
+      rd.fail("analysis.x_max", format_number(s.analysis_x_max), "range: > 0");
+  }
+
   s.phi = rd.values(*grid, "phi", "phi_range", false);
   s.gdot = rd.values(*grid, "gdot", "gdot_log", true);
   if (const toml::node* obs = grid->get("observables")) {
@@ -257,12 +293,29 @@ std::string scene_to_toml(const Scene& s, const std::string& comment) {
                           {"seed", static_cast<std::int64_t>(p.seed)}, {"sample_every", p.sample_every}, {"skin", p.skin},
                           {"checkpoint_seconds", s.checkpoint_seconds}}},
       {"grid", toml::table{{"phi", phi}, {"gdot", gdot}, {"observables", obs}}}};
+  if (p.gr_r_max > 0.0)
+    t.insert("structure", toml::table{{"r_max", p.gr_r_max}, {"dr", p.gr_dr}, {"every", p.gr_every}});
+  if (!s.analyses.empty() || std::isfinite(s.analysis_phi_J)) {
+    toml::array kinds;
+    for (const auto& k : s.analyses) kinds.push_back(k);
+    toml::table an{{"kinds", kinds}, {"x_max", s.analysis_x_max}};
+    if (std::isfinite(s.analysis_phi_J)) an.insert("phi_J", s.analysis_phi_J);
+    t.insert("analysis", an);
+  }
   std::ostringstream os;
   std::istringstream lines(comment);
   std::string line;
   while (std::getline(lines, line)) os << "# " << line << "\n";
   os << t << "\n";
   return os.str();
+}
+
+std::string simulation_identity(const Scene& s) {
+  Scene c = s;
+  c.analyses.clear();
+  c.analysis_phi_J = NAN;
+  c.analysis_x_max = 3.0;
+  return scene_to_toml(c, "");
 }
 
 Scene load_scene(const std::string& path) {

@@ -1,6 +1,7 @@
 // A scene: everything about a scan of (phi, gdot) points, read from TOML.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -27,11 +28,20 @@ struct Scene {
   std::vector<double> gdot;
   std::vector<std::string> observables{"T", "S", "P", "omega", "Z"};
   double checkpoint_seconds = 300.0;
+  // [analysis]: the paper's analyses beyond the collapse (fit/analysis.h),
+  // the reference phi_J they use (NAN: the pipeline's fitted one) and the
+  // zero-shear cut x_max of the scaling variable.
+  std::vector<std::string> analyses;
+  double analysis_phi_J = NAN;
+  double analysis_x_max = 3.0;
 
   std::size_t points() const { return phi.size() * gdot.size(); }
   // Point k: phi[k / gdot.size()], gdot[k % gdot.size()], seed base.seed + k.
   RunParams point(std::size_t k) const;
 };
+
+// The analysis names a scene may list (fit/analysis.h's analysis_kinds()).
+const std::vector<std::string>& scene_analysis_kinds();
 
 // Parses and validates (every point's parameters, with the key named).
 Scene parse_scene_text(const std::string& text, const std::string& path);
@@ -43,5 +53,10 @@ std::string scene_to_toml(const Scene& s, const std::string& comment);
 
 // FNV-1a hash of the scene text, hex: identifies a scene across runs.
 std::string scene_hash(const std::string& text);
+
+// What decides the points' results: the scene less its [analysis] table and
+// comments, as canonical TOML. Two scenes with the same identity share a scan
+// directory and its checkpoints (so analyses can be added to a finished scan).
+std::string simulation_identity(const Scene& s);
 
 }  // namespace jamscale

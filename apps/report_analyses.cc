@@ -1,0 +1,163 @@
+#include "report_analyses.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace jamscale::cli {
+
+namespace {
+
+nlohmann::json finite(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+double number(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : NAN; }
+
+std::string html_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
+  return o;
+}
+
+bool draw(const AnalysisFigure& f, const std::string& dir) {
+  std::ofstream dat(dir + "/" + f.name + ".dat");
+  dat << "# " << f.name << ": x y err, one block per curve\n";
+  double lo = INFINITY, hi = -INFINITY;
+  std::ostringstream plot;
+  int block = 0;
+  for (const auto& c : f.curves) {
+    dat << "# " << c.label << "\n";
+    for (std::size_t i = 0; i < c.x.size(); ++i) {
+      dat << exact(c.x[i]) << " " << exact(c.y[i]) << " " << (c.err.empty() ? "0" : exact(c.err[i])) << "\n";
+      if (!c.err.empty()) lo = std::min(lo, c.x[i]), hi = std::max(hi, c.x[i]);
+    }
+    dat << "\n\n";
+    plot << (block ? ", \\\n     " : "plot ") << "'" << f.name << ".dat' index " << block
+         << (c.err.empty() ? " using 1:2 with lines lw 2 lc 'black'" : " using 1:2:3 with yerrorbars pt 7") << " title '"
+         << esc(c.label) << "'";
+    ++block;
+  }
+  dat.close();
+  if (block == 0) return false;
+  int k = 0;
+  for (const auto& g : f.guides) {
+    const std::string fn = "g" + std::to_string(k++);
+    plot << ", \\\n     " << fn << "(x) with lines lw 2" << (g.dashed ? " dt 2" : "") << " title '" << esc(g.label) << "'";
+  }
+  std::ofstream gp(dir + "/" + f.name + ".gp");
+  gp << header(f.name, f.xlabel, f.ylabel, f.logx, f.logy);
+  if (std::isfinite(lo) && hi > lo) {
+    if (f.logx) gp << "set xrange [" << exact(lo / 1.3) << ":" << exact(hi * 1.3) << "]\n";
+    else gp << "set xrange [" << exact(lo - 0.05 * (hi - lo)) << ":" << exact(hi + 0.05 * (hi - lo)) << "]\n";
+  }
+  k = 0;
+  for (const auto& g : f.guides) {
+    // A |x - x0|^e; with x0 != 0 only on the side x < x0 (a divergence at x0).
+    gp << "g" << k++ << "(x) = ";
+    if (g.x0 == 0) gp << exact(g.amplitude) << " * x**" << exact(g.exponent) << "\n";
+    else gp << "(x < " << exact(g.x0) << " ? " << exact(g.amplitude) << " * (" << exact(g.x0) << " - x)**" << exact(g.exponent) << " : 1/0)\n";
+  }
+  gp << "set samples 400\n" << plot.str() << "\n";
+  gp.close();
+  return gnuplot(dir, f.name);
+}
+
+}  // namespace
+
+nlohmann::json analysis_json(const Analysis& a) {
+  nlohmann::json j{{"kind", a.kind}, {"title", a.title}, {"findings", a.findings}, {"skipped", a.skipped}};
+  j["figures"] = nlohmann::json::array();
+  for (const auto& f : a.figures) {
+    nlohmann::json fj{{"name", f.name}, {"caption", f.caption}, {"xlabel", f.xlabel}, {"ylabel", f.ylabel},
+                      {"logx", f.logx}, {"logy", f.logy}};
+    fj["curves"] = nlohmann::json::array();
+    fj["guides"] = nlohmann::json::array();
+    for (const auto& c : f.curves) fj["curves"].push_back({{"label", c.label}, {"x", c.x}, {"y", c.y}, {"err", c.err}});
+    for (const auto& g : f.guides)
+      fj["guides"].push_back({{"label", g.label}, {"amplitude", finite(g.amplitude)}, {"exponent", g.exponent}, {"x0", g.x0},
+                              {"dashed", g.dashed}});
+    j["figures"].push_back(fj);
+  }
+  j["checks"] = nlohmann::json::array();
+  for (const auto& c : a.checks)
+    j["checks"].push_back({{"what", c.what}, {"exponent", finite(c.fit.exponent)}, {"err", finite(c.fit.exponent_err)},
+                           {"chi2_per_dof", finite(c.fit.chi2_per_dof)}, {"n", c.fit.n}, {"predicted", finite(c.predicted)},
+                           {"equation", c.equation}, {"z", finite(c.z())}});
+  j["values"] = nlohmann::json::object();
+  for (const auto& [k, v] : a.values) j["values"][k] = finite(v);
+  return j;
+}
+
+Analysis analysis_from_json(const nlohmann::json& j) {
+  Analysis a;
+  a.kind = j.value("kind", "");
+  a.title = j.value("title", "");
+  for (const auto& s : j.value("findings", nlohmann::json::array())) a.findings.push_back(s.get<std::string>());
+  for (const auto& s : j.value("skipped", nlohmann::json::array())) a.skipped.push_back(s.get<std::string>());
+  for (const auto& fj : j.value("figures", nlohmann::json::array())) {
+    AnalysisFigure f(fj["name"], fj["caption"], fj["xlabel"], fj["ylabel"], fj["logx"], fj["logy"]);
+    for (const auto& c : fj["curves"])
+      f.curves.emplace_back(c["label"].get<std::string>(), c["x"].get<std::vector<double>>(), c["y"].get<std::vector<double>>(),
+                            c["err"].get<std::vector<double>>());
+    for (const auto& g : fj["guides"])
+      if (g["amplitude"].is_number())
+        f.guides.emplace_back(g["label"].get<std::string>(), g["amplitude"].get<double>(), g["exponent"].get<double>(),
+                              g["x0"].get<double>(), g["dashed"].get<bool>());
+    a.figures.push_back(f);
+  }
+  for (const auto& cj : j.value("checks", nlohmann::json::array())) {
+    ExponentCheck c;
+    c.what = cj["what"];
+    c.fit.exponent = number(cj["exponent"]);
+    c.fit.exponent_err = number(cj["err"]);
+    c.fit.chi2_per_dof = number(cj["chi2_per_dof"]);
+    c.fit.n = cj["n"].get<std::size_t>();
+    c.predicted = number(cj["predicted"]);
+    c.equation = cj["equation"];
+    a.checks.push_back(c);
+  }
+  const nlohmann::json values = j.value("values", nlohmann::json::object());
+  for (const auto& [k, v] : values.items()) a.values[k] = number(v);
+  return a;
+}
+
+AnalysesSection render_analyses(const nlohmann::json& analyses, const std::string& fig_dir) {
+  AnalysesSection out;
+  std::ostringstream md, html;
+  for (const auto& [kind, j] : analyses.items()) {
+    const Analysis a = analysis_from_json(j);
+    md << "\n## " << a.title << "\n\n";
+    html << "<h2>" << html_escape(a.title) << "</h2>\n";
+    if (!a.checks.empty()) {
+      md << "| fitted | exponent | error | points | chi2/dof | predicted | equation | z |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+      html << "<table><tr><th>fitted</th><th>exponent</th><th>error</th><th>points</th><th>chi2/dof</th><th>predicted</th>"
+              "<th>equation</th><th>z</th></tr>\n";
+      for (const auto& c : a.checks) {
+        const std::string cells[] = {c.what, num(c.fit.exponent), num(c.fit.exponent_err, 2), std::to_string(c.fit.n),
+                                     num(c.fit.chi2_per_dof, 3), num(c.predicted), "(" + c.equation + ")", num(c.z(), 2)};
+        md << "|";
+        html << "<tr>";
+        for (const auto& cell : cells) md << " " << cell << " |", html << "<td>" << html_escape(cell) << "</td>";
+        md << "\n";
+        html << "</tr>\n";
+      }
+      html << "</table>\n";
+      md << "\n";
+    }
+    html << "<ul>";
+    for (const auto& f : a.findings) md << "- " << f << "\n", html << "<li>" << html_escape(f) << "</li>";
+    for (const auto& s : a.skipped) md << "- not done: " << s << "\n", html << "<li>not done: " << html_escape(s) << "</li>";
+    html << "</ul>\n";
+    md << "\n";
+    for (const auto& f : a.figures)
+      if (draw(f, fig_dir)) {
+        out.figures.push_back({f.name, f.caption});
+        md << "![" << f.caption << "](report/" << f.name << ".png)\n\n*" << f.caption << "*\n\n";
+        html << "<figure data-figure='" << f.name << "'></figure>\n";
+      }
+  }
+  out.md = md.str();
+  out.html = html.str();
+  return out;
+}
+
+}  // namespace jamscale::cli

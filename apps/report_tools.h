@@ -1,0 +1,52 @@
+// Pieces the report's figures share: number formats, gnuplot's escaping, a
+// figure's script header and running gnuplot on it.
+#pragma once
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <string>
+
+namespace jamscale::cli {
+
+inline std::string num(double x, int digits = 4) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+  return buf;
+}
+inline std::string exact(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+// gnuplot's enhanced text reads '_' as a subscript: escape it in names.
+inline std::string esc(std::string s) {
+  for (std::size_t i = 0; (i = s.find('_', i)) != std::string::npos; i += 2) s.insert(i, "\\");
+  return s;
+}
+
+struct Figure {
+  std::string name, caption;
+};
+
+// Runs gnuplot on dir/name.gp (which writes name.png); true on success.
+inline bool gnuplot(const std::string& dir, const std::string& name) {
+  const std::string cmd = "cd '" + dir + "' && gnuplot " + name + ".gp > " + name + ".log 2>&1";
+  const std::string png = dir + "/" + name + ".png";
+  return std::system(cmd.c_str()) == 0 && std::filesystem::exists(png) && std::filesystem::file_size(png) > 0;
+}
+
+inline std::string header(const std::string& name, const std::string& xlabel, const std::string& ylabel, bool logx, bool logy) {
+  std::ostringstream gp;
+  gp << "# " << name << ": restyle and rerun with gnuplot " << name << ".gp\n"
+     << "set terminal pngcairo size 900,620 enhanced font 'DejaVu Sans,12'\nset output '" << name << ".png'\n"
+     << "set xlabel '" << esc(xlabel) << "'\nset ylabel '" << esc(ylabel) << "'\nset key outside right\nset grid\n";
+  if (logx) gp << "set logscale x\nset format x '10^{%L}'\n";
+  if (logy) gp << "set logscale y\nset format y '10^{%L}'\n";
+  return gp.str();
+}
+
+
+}  // namespace jamscale::cli

@@ -1,0 +1,94 @@
+// The first peak g0 of g(r) against gdot and Phi (Figs. g0_ga, g0_phi_jammed,
+// g0_phi_unjammed; Eqs. (g_0:unjammed)-(g_0:critical)).
+#include <cmath>
+
+#include "analysis_common.h"
+
+namespace jamscale {
+
+using namespace detail;
+
+Analysis g0_analysis(const Table& t, const AnalysisSettings& s) {
+  Analysis a;
+  a.kind = "g0";
+  a.title = "First peak g0 of g(r) (Figs. g0_ga, g0_phi_jammed, g0_phi_unjammed)";
+  const Column g0 = column(t, "g0");
+  if (g0.size() == 0) {
+    a.skipped.push_back("the table has no g0 column (give the scene a [structure] table to record g(r))");
+    return a;
+  }
+  const double D = s.delta;
+  // Fig. g0_ga: g0 against gdot per phi.
+  AnalysisFigure ga{"g0_ga", "g0 against gdot, one curve per phi; solid: gdot^(-2/(Delta+4)) at phi_J (Eq. (g_0:critical)), "
+                             "dashed: gdot^(-2/Delta) (Eq. (g_0:unjammed))",
+                    "shear rate gdot", "g0"};
+  double phi_c = g0.phi[0];
+  for (double p : g0.phi)
+    if (std::abs(p - s.phi_J) < std::abs(phi_c - s.phi_J)) phi_c = p;
+  std::set<double> phis(g0.phi.begin(), g0.phi.end());
+  for (double p : phis) {
+    Curve c{"phi = " + fmt(p, 5)};
+    std::vector<double> zx, zy, ze;  // zero-shear points of an unjammed phi
+    for (std::size_t i = 0; i < g0.size(); ++i) {
+      if (g0.phi[i] != p) continue;
+      c.x.push_back(g0.gdot[i]), c.y.push_back(g0.value[i]), c.err.push_back(g0.err[i]);
+      if (p < s.phi_J && in_zero_shear_regime(p, g0.gdot[i], s))
+        zx.push_back(g0.gdot[i]), zy.push_back(g0.value[i]), ze.push_back(g0.err[i]);
+    }
+    ga.curves.push_back(c);
+    if (p == phi_c && add_check(a, "g0 ~ gdot^e at phi = " + fmt(p, 6) + " (nearest phi_J)", c.x, c.y, c.err, -2.0 / (D + 4.0),
+                                "g_0:critical")) {
+      ga.guides.push_back({"gdot^{" + fmt(-2.0 / (D + 4.0)) + "}", fit_fixed_power_law(c.x, c.y, c.err, -2.0 / (D + 4.0)).amplitude,
+                           -2.0 / (D + 4.0)});
+    }
+    if (p < s.phi_J && zx.size() >= 2 &&
+        add_check(a, "g0 ~ gdot^e at phi = " + fmt(p, 6) + ", zero-shear points", zx, zy, ze, -2.0 / D, "g_0:unjammed"))
+      ga.guides.push_back({"gdot^{" + fmt(-2.0 / D) + "} (phi = " + fmt(p, 5) + ")", fit_fixed_power_law(zx, zy, ze, -2.0 / D).amplitude,
+                           -2.0 / D, 0, true});
+  }
+  a.figures.push_back(ga);
+
+  // Figs. g0_phi_jammed and g0_phi_unjammed: against |Phi| per gdot.
+  AnalysisFigure jam{"g0_phi_jammed", "g0 against Phi in the jammed phase, one curve per gdot; dashed: |Phi|^-1 (Eq. (g_0:jammed))",
+                     "Phi = phi - phi_J", "g0"};
+  AnalysisFigure unj{"g0_phi_unjammed", "g0 gdot^(2/Delta) against |Phi| in the unjammed phase, one curve per gdot; dashed: "
+                                        "|Phi|^(4/Delta) (Eq. (g_0:unjammed))",
+                     "|Phi| = phi_J - phi", "g0 gdot^{2/Delta}"};
+  std::vector<double> jx, jy, je, ux, uy, ue;
+  for (double g : rates(g0)) {
+    Curve cj{rate_label(g)}, cu{rate_label(g)};
+    const double scale = std::pow(g, 2.0 / D);
+    for (std::size_t i = 0; i < g0.size(); ++i) {
+      if (g0.gdot[i] != g) continue;
+      const double Phi = g0.phi[i] - s.phi_J;
+      const bool zero = in_zero_shear_regime(g0.phi[i], g, s);
+      if (Phi > 0) {
+        cj.x.push_back(Phi), cj.y.push_back(g0.value[i]), cj.err.push_back(g0.err[i]);
+        if (zero) jx.push_back(Phi), jy.push_back(g0.value[i]), je.push_back(g0.err[i]);
+      } else if (Phi < 0) {
+        cu.x.push_back(-Phi), cu.y.push_back(g0.value[i] * scale), cu.err.push_back(g0.err[i] * scale);
+        if (zero) ux.push_back(-Phi), uy.push_back(cu.y.back()), ue.push_back(cu.err.back());
+      }
+    }
+    if (!cj.x.empty()) jam.curves.push_back(cj);
+    if (!cu.x.empty()) unj.curves.push_back(cu);
+  }
+  if (add_check(a, "g0 ~ |Phi|^e, jammed zero-shear points, all rates", jx, jy, je, -1.0, "g_0:jammed")) {
+    jam.guides.push_back({"fit: |Phi|^{" + fmt(a.checks.back().fit.exponent) + "}", a.checks.back().fit.amplitude,
+                          a.checks.back().fit.exponent});
+    jam.guides.push_back({"|Phi|^{-1}", fit_fixed_power_law(jx, jy, je, -1.0).amplitude, -1.0, 0, true});
+  }
+  if (add_check(a, "g0 gdot^(2/Delta) ~ |Phi|^e, unjammed zero-shear points, all rates", ux, uy, ue, 4.0 / D, "g_0:unjammed")) {
+    unj.guides.push_back({"fit: |Phi|^{" + fmt(a.checks.back().fit.exponent) + "}", a.checks.back().fit.amplitude,
+                          a.checks.back().fit.exponent});
+    unj.guides.push_back({"|Phi|^{" + fmt(4.0 / D) + "}", fit_fixed_power_law(ux, uy, ue, 4.0 / D).amplitude, 4.0 / D, 0, true});
+  }
+  if (!jam.curves.empty()) a.figures.push_back(jam);
+  if (!unj.curves.empty()) a.figures.push_back(unj);
+  for (const auto& c : a.checks)
+    a.findings.push_back(c.what + ": e = " + pm(c.fit.exponent, c.fit.exponent_err) + " against " + fmt(c.predicted) + " (Eq. (" +
+                         c.equation + "), " + fmt(c.z(), 2) + " standard errors)");
+  return a;
+}
+
+}  // namespace jamscale
