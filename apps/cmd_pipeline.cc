@@ -112,6 +112,7 @@ nlohmann::json analyse(const std::string& dir, const Scene& scene, int bootstrap
     AnalysisSettings as;
     as.delta = delta;
     as.x_max = scene.analysis_x_max;
+    as.bootstrap = std::min(bootstrap, 20);
     std::string source = "scene [analysis] phi_J";
     as.phi_J = scene.analysis_phi_J;
     auto fitted = [&](const nlohmann::json& f, const char* what) {

@@ -67,6 +67,7 @@ struct AnalysisSettings {
   // points with gdot / |Phi|^((Delta+4)/2) <= x_max, the mean-field scaling
   // variable of Eq. (S:scale) with y_phi/y_gamma = (Delta+4)/2.
   double x_max = 3.0;
+  int bootstrap = 20;  // replicas for the collapse fits of hatano_windows
 };
 
 bool in_zero_shear_regime(double phi, double gdot, const AnalysisSettings& s);

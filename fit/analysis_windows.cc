@@ -71,7 +71,7 @@ Analysis hatano_windows_analysis(const Table& t, const AnalysisSettings& s, int 
       spec.delta = s.delta;
       spec.gdot_min = w.lo;
       spec.gdot_max = w.hi;
-      spec.bootstrap = 0;  // covariance errors: this is a comparison of chi2
+      spec.bootstrap = s.bootstrap;
       spec.windows = false;
       spec.threads = threads;
       const std::string label = to_string(mode) + " exponents in " + w.name;

@@ -134,6 +134,30 @@ TEST(Scene, ErrorsNameTheKeyTheValueAndTheRange) {
   EXPECT_NE(scene_error("[contact]\ndelta = 0\n[grid]\nphi = [0.8]\ngdot = [1e-3]\n").find("contact.delta = 0"), std::string::npos);
 }
 
+TEST(Scene, AnalysisAndStructureTables) {
+  const std::string grid = "[grid]\nphi = [0.8]\ngdot = [1e-3]\n";
+  const Scene s = parse_scene_text(grid + "[analysis]\nkinds = [\"viscosity\", \"g0\"]\nphi_J = 0.84285\n"
+                                          "[structure]\nr_max = 2.0\ndr = 0.02\nevery = 5\n", "s.toml");
+  EXPECT_EQ(s.analyses, (std::vector<std::string>{"viscosity", "g0"}));
+  EXPECT_EQ(s.analysis_phi_J, 0.84285);
+  EXPECT_EQ(s.base.gr_r_max, 2.0);
+  EXPECT_EQ(s.point(0).gr_every, 5);
+  // The scene written back keeps both.
+  const Scene back = parse_scene_text(scene_to_toml(s, "x"), "back.toml");
+  EXPECT_EQ(back.analyses, s.analyses);
+  EXPECT_EQ(back.base.gr_dr, 0.02);
+  // Analyses do not change what is simulated; g(r) does.
+  EXPECT_EQ(simulation_identity(s), simulation_identity(parse_scene_text(grid + "[structure]\nr_max = 2.0\ndr = 0.02\nevery = 5\n", "s.toml")));
+  EXPECT_NE(simulation_identity(s), simulation_identity(parse_scene_text(grid, "s.toml")));
+  const std::string kind = scene_error(grid + "[analysis]\nkinds = [\"viscosty\"]\n");
+  EXPECT_NE(kind.find("analysis.kinds = 'viscosty'"), std::string::npos) << kind;
+  EXPECT_NE(kind.find("garcia_rojo"), std::string::npos) << kind;  // the accepted names
+  EXPECT_NE(scene_error(grid + "[analysis]\nphi_J = 1.5\n").find("analysis.phi_J = 1.5"), std::string::npos);
+  EXPECT_NE(scene_error(grid + "[analysis]\nx_max = 0\n").find("analysis.x_max = 0"), std::string::npos);
+  EXPECT_NE(scene_error(grid + "[structure]\ndr = 0\n").find("structure.dr = 0"), std::string::npos);
+  EXPECT_NE(scene_error(grid + "[structure]\nrmax = 2\n").find("unknown key 'structure.rmax'"), std::string::npos);
+}
+
 TEST(Scene, ShippedScenesParse) {
   for (const auto& e : fs::recursive_directory_iterator(JAMSCALE_SOURCE_DIR "/data/scenes"))
     if (e.path().extension() == ".toml") EXPECT_NO_THROW(load_scene(e.path().string())) << e.path();

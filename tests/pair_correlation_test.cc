@@ -92,6 +92,41 @@ TEST(PairCorrelation, DiluteSystemTendsToOneAtLargeRAndK) {
 // A sheared dense monodisperse packing: Z from Eq. (Z:eq) is the counted
 // contact number, and the pressure of Eq. (P:eq) is the elastic virial
 // pressure up to the bins' discretisation.
+TEST(PairCorrelation, FirstPeakErrorBarsMatchTheSpreadOfNoisyCopies) {
+  // A Gaussian peak of height 4 and width 0.1 on g = 1, bins 0.01, 3 %
+  // errors: g0_err and h0_err against the spread over 4000 noisy copies.
+  PairCorrelationResult g;
+  g.dr = 0.01;
+  g.dim = 2;
+  for (int b = 0; b < 200; ++b) {
+    const double r = 0.005 + 0.01 * b, v = 1.0 + 3.0 * std::exp(-0.5 * std::pow((r - 1.0) / 0.1, 2));
+    g.r.push_back(r);
+    g.g.push_back({v, 0.03 * v});
+  }
+  const FirstPeak exact = first_peak(g);
+  EXPECT_NEAR(exact.g0, 4.0, 0.01);
+  // Half height 2 is reached at 3 exp(-x^2/2) = 1, x = sqrt(2 ln 3) sigma.
+  EXPECT_NEAR(exact.h0, 2 * std::sqrt(2 * std::log(3.0)) * 0.1, 0.002);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  double s1 = 0, s2 = 0, h1 = 0, h2 = 0;
+  const int reps = 4000;
+  for (int k = 0; k < reps; ++k) {
+    PairCorrelationResult q = g;
+    for (auto& e : q.g) e.value += e.err * n(rng);
+    // g0 from the exact peak bin, as the error bar refers to it
+    std::size_t m = 0;
+    for (std::size_t b = 0; b < g.g.size(); ++b)
+      if (g.g[b].value > g.g[m].value) m = b;
+    s1 += q.g[m].value, s2 += q.g[m].value * q.g[m].value;
+    const double h = first_peak(q).h0;
+    h1 += h, h2 += h * h;
+  }
+  const double sd_g0 = std::sqrt(s2 / reps - std::pow(s1 / reps, 2)), sd_h0 = std::sqrt(h2 / reps - std::pow(h1 / reps, 2));
+  EXPECT_NEAR(exact.g0_err / sd_g0, 1.0, 0.1);
+  EXPECT_NEAR(exact.h0_err / sd_h0, 1.0, 0.25) << exact.h0_err << " against " << sd_h0;
+}
+
 TEST(PairCorrelation, ContactNumberAndPressureFromG) {
   const int n = 500;
   auto box = testing::cubic_box<2>(n, 0.86, 1e-3, Dispersion::mono);

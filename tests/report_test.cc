@@ -82,4 +82,64 @@ gdot_log = { from = 3e-3, to = 3e-2, per_decade = 4 }
   EXPECT_GE(checked, 40);
 }
 
+TEST(Pipeline, AnalysesAddedToAFinishedScanReuseItsPointsAndReachTheReport) {
+  const std::string dir = ::testing::TempDir() + "/pipe_an_" + std::to_string(getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir + "_scene");
+  const std::string scene = dir + "_scene/an.toml";
+  const std::string body = R"([scene]
+name = "an"
+[system]
+n = 200
+[run]
+strain = 2.0
+discard_strain = 0.5
+[structure]
+r_max = 2.0
+dr = 0.05
+every = 1
+[grid]
+phi = [0.80, 0.82, 0.84, 0.86, 0.88]
+gdot = [1e-3, 3e-3, 1e-2]
+)";
+  std::ofstream(scene) << body;
+  int status = 0;
+  std::string out = run(std::string(JAMSCALE_BINARY) + " generate " + scene + " --out " + dir + " --jobs 2", &status);
+  ASSERT_EQ(status, 0) << out;
+  std::ifstream csv(dir + "/table.csv");
+  std::string line, header;
+  while (std::getline(csv, line))
+    if (line.rfind("phi,", 0) == 0) header = line;
+  EXPECT_NE(header.find(",g0,g0_err,h0,h0_err,"), std::string::npos) << header;
+
+  std::ofstream(scene) << body << "[analysis]\nkinds = [\"viscosity\", \"garcia_rojo\", \"omega\", \"critical\", \"g0\", "
+                                  "\"hatano_windows\"]\nphi_J = 0.843\nx_max = 1e6\n";  // every point in the 'zero-shear' fits
+  out = run(std::string(JAMSCALE_BINARY) + " pipeline " + scene + " --out " + dir + " --bootstrap 5 --jobs 2", &status);
+  ASSERT_EQ(status, 0) << out;
+  EXPECT_NE(out.find("0 computed"), std::string::npos) << out;  // the points stand
+  EXPECT_NE(out.find("analyses (phi_J = 0.843 from scene [analysis] phi_J)"), std::string::npos) << out;
+  std::ifstream aj(dir + "/analysis.json");
+  const nlohmann::json an = nlohmann::json::parse(aj);
+  ASSERT_EQ(an["analyses"].size(), 6u);
+  EXPECT_FALSE(an["analyses"]["critical"]["checks"].empty());
+  EXPECT_FALSE(an["analyses"]["g0"]["checks"].empty());
+  for (const auto& c : an["analyses"]["critical"]["checks"]) {
+    EXPECT_TRUE(c["exponent"].is_number()) << c;
+    EXPECT_GT(c["err"].get<double>(), 0.0) << c;  // every exponent with an error bar
+  }
+  for (const char* f : {"/report/eta_all.png", "/report/eta_L.png", "/report/omega.png", "/report/critical.png",
+                        "/report/g0_ga.png", "/report/critical.gp", "/report/critical.dat"})
+    EXPECT_TRUE(fs::exists(dir + f)) << f;
+  std::ifstream md(dir + "/report.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), {});
+  EXPECT_NE(text.find("## Viscosity mu = S/gdot"), std::string::npos);
+  EXPECT_NE(text.find("(g_0:critical)"), std::string::npos);
+
+  // A change to what is simulated is still refused.
+  std::ofstream(scene) << body << "[contact]\neta = 0.5\n";
+  out = run(std::string(JAMSCALE_BINARY) + " generate " + scene + " --out " + dir, &status);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(out.find("holds another scene"), std::string::npos) << out;
+}
+
 }  // namespace

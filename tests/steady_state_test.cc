@@ -2,6 +2,8 @@
 // reproducible, and the measured state is the paper's.
 #include <gtest/gtest.h>
 
+#include "point_file.h"
+
 #include <cmath>
 
 #include "run.h"
@@ -119,6 +121,54 @@ TEST(Checkpoint, ResumedRunIsIdenticalToTheBitToAnUninterruptedOne) {
     ASSERT_EQ(resumed.series.size(), whole.series.size());
     EXPECT_EQ(resumed.series.back().S, whole.series.back().S);
   }
+}
+
+TEST(Checkpoint, GOfRSurvivesACheckpointFileBitForBit) {
+  RunParams p = paper_point(9);
+  p.phi = 0.84;
+  p.n = 256;
+  p.gdot = 1e-2;
+  p.strain = 4.0;
+  p.gr_r_max = 2.0;
+  p.gr_dr = 0.05;
+  p.gr_every = 2;
+  const RunResult whole = run_state_point(p);
+  ASSERT_TRUE(whole.pair_correlation);
+  auto first = PointRun::start(p);
+  first->advance(1301);  // strain 2.6: in steady state, g(r) chunks under way
+  ASSERT_FALSE(first->finished());
+  const std::string path = ::testing::TempDir() + "/gr_checkpoint.h5";
+  write_checkpoint(path, first->checkpoint(), "hash");
+  first.reset();
+  const PointCheckpoint c = read_checkpoint(path, "hash");
+  EXPECT_GT(c.gr_configurations, 0);
+  auto second = PointRun::resume(p, &c);
+  while (!second->advance(997)) {
+  }
+  const RunResult resumed = second->result();
+  ASSERT_TRUE(resumed.pair_correlation);
+  const auto &a = *whole.pair_correlation, &b = *resumed.pair_correlation;
+  EXPECT_EQ(a.configurations, b.configurations);
+  ASSERT_EQ(a.g.size(), b.g.size());
+  for (std::size_t i = 0; i < a.g.size(); ++i) {
+    EXPECT_EQ(a.g[i].value, b.g[i].value) << "bin " << i;
+    EXPECT_EQ(a.g[i].err, b.g[i].err) << "bin " << i;
+  }
+  // The point file keeps g(r) and its errors.
+  const std::string pf = ::testing::TempDir() + "/gr_point.h5";
+  write_point_file(pf, p, resumed, {{"test", "1"}});
+  const PointRecord rec = read_point_file(pf);
+  ASSERT_TRUE(rec.result.pair_correlation);
+  EXPECT_EQ(rec.result.pair_correlation->g[30].value, b.g[30].value);
+  EXPECT_EQ(rec.result.pair_correlation->g[30].err, b.g[30].err);
+  EXPECT_EQ(first_peak(*rec.result.pair_correlation).g0, first_peak(b).g0);
+  // A checkpoint without g(r) does not resume a run that asks for it.
+  RunParams q = p;
+  q.gr_r_max = 0.0;
+  auto plain = PointRun::start(q);
+  plain->advance(500);
+  const PointCheckpoint pc = plain->checkpoint();
+  EXPECT_THROW(PointRun::resume(p, &pc), std::invalid_argument);
 }
 
 }  // namespace
