@@ -266,6 +266,56 @@ void pipeline(PipelineOptions o) {
   std::printf("  report: %s (and %s/report.md)\n", html.c_str(), o.out.c_str());
 }
 
+std::string slurp_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InvalidValue("cannot read " + path);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+// A collection (Figs. yg, ygd): each scene's pipeline into DIR/<scene name>,
+// then y_gamma and y'_gamma against Delta from their critical analyses.
+void run_collection(const Collection& c, const PipelineOptions& o) {
+  std::vector<Scene> scenes;
+  for (const auto& path : c.scenes) {
+    scenes.push_back(load_scene(path));
+    const auto& k = scenes.back().analyses;
+    if (std::find(k.begin(), k.end(), "critical") == k.end())
+      throw InvalidValue("collection " + c.path + ": scene " + path + " lacks [analysis] kinds = [\"critical\"] (delta_scan needs it)");
+  }
+  std::filesystem::create_directories(o.out);
+  std::string budget;
+  if (!o.budget.empty())  // shared equally by the parts
+    budget = std::to_string(static_cast<long>(parse_duration(o.budget) / static_cast<double>(c.scenes.size()))) + "s";
+  std::vector<DeltaPoint> points;
+  nlohmann::json parts = nlohmann::json::array();
+  for (std::size_t i = 0; i < scenes.size(); ++i) {
+    PipelineOptions po = o;
+    po.scene = c.scenes[i];
+    po.out = o.out + "/" + scenes[i].name;
+    po.budget = budget;
+    if (!o.quiet) std::printf("jamscale pipeline: collection %s, part %zu of %zu: %s\n", c.name.c_str(), i + 1, scenes.size(), po.scene.c_str());
+    pipeline(po);
+    if (farm_rank() != 0) continue;
+    const nlohmann::json an = nlohmann::json::parse(slurp_file(po.out + "/analysis.json"));
+    points.push_back({an["delta"].get<double>(), analysis_from_json(an["analyses"]["critical"])});
+    parts.push_back({{"scene", scenes[i].name}, {"dir", po.out}, {"delta", an["delta"]}});
+  }
+  if (farm_rank() != 0) return;
+  nlohmann::json an;
+  an["collection"] = c.name;
+  an["description"] = c.description;
+  an["path"] = c.path;
+  an["parts"] = parts;
+  an["provenance"] = provenance();
+  const Analysis scan = delta_scan_analysis(points);
+  an["analyses"][scan.kind] = analysis_json(scan);
+  write_file_atomically(o.out + "/analysis.json", an.dump(2) + "\n");
+  const std::string html = write_report(o.out);
+  std::printf("\njamscale pipeline: collection %s\n", c.name.c_str());
+  for (const auto& f : scan.findings) std::printf("  %s\n", f.c_str());
+  std::printf("  report: %s (and %s/report.md)\n", html.c_str(), o.out.c_str());
+}
+
 }  // namespace
 
 void add_pipeline(CLI::App& root) {
@@ -286,6 +336,8 @@ void add_pipeline(CLI::App& root) {
   sub->add_flag("--quiet", o->quiet, "No progress or log lines");
   sub->callback([o] {
     if (o->bootstrap < 0 || o->bootstrap > 100000) reject("--bootstrap", std::to_string(o->bootstrap), "0 to 100000");
+    if (!o->scene.empty())
+      if (const auto c = load_collection(o->scene)) return run_collection(*c, *o);
     pipeline(*o);
   });
 
@@ -306,6 +358,11 @@ void add_pipeline(CLI::App& root) {
       while (std::getline(in, line) && (line.empty() || line[0] == '#'))
         if (const auto at = line.find("Estimated cost"); at != std::string::npos) cost = line.substr(line.find(':', at) + 2);
       try {
+        if (const auto c = load_collection(f)) {
+          std::printf("%s\n    %s; a collection of %zu scenes, run one after the other\n    %s\n", fs::relative(f, *scenes_dir).c_str(),
+                      c->description.c_str(), c->scenes.size(), cost.c_str());
+          continue;
+        }
         const Scene s = load_scene(f);
         std::printf("%s\n    %s; %zu points\n    %s\n", fs::relative(f, *scenes_dir).c_str(), s.description.c_str(),
                     s.points(), cost.c_str());

@@ -47,6 +47,41 @@ std::string base64(const std::string& in) {
   return out;
 }
 
+// A collection's report: its joint analyses and links to each part's report.
+std::string write_collection_report(const std::string& dir, const nlohmann::json& an) {
+  const std::string fig_dir = dir + "/report";
+  fs::create_directories(fig_dir);
+  AnalysesSection sec = render_analyses(an["analyses"], fig_dir);
+  const std::string name = an.value("collection", std::string("collection"));
+  std::ostringstream md, html, parts;
+  for (const auto& p : an["parts"])
+    parts << "- " << p["scene"].get<std::string>() << " (Delta = " << num(p["delta"].get<double>()) << "): "
+          << p["dir"].get<std::string>() << "/report.html\n";
+  const auto& prov = an["provenance"];
+  std::ostringstream provenance;
+  provenance << "- collection: " << an.value("path", std::string("?")) << "\n- jamscale " << prov.value("version", "")
+             << ", commit " << prov.value("git_commit", "") << ", host " << prov.value("host", "") << ", "
+             << prov.value("date", "") << "\n- command: `" << prov.value("command_line", "") << "`\n";
+  md << "# jamscale report: " << name << "\n\n" << an.value("description", std::string()) << "\n\n## Parts\n\n"
+     << parts.str() << sec.md << "## Provenance\n\n" << provenance.str();
+  write_file_atomically(dir + "/report.md", md.str());
+  for (const auto& f : sec.figures) {
+    const std::string mark = "<figure data-figure='" + f.name + "'></figure>";
+    const auto at = sec.html.find(mark);
+    if (at != std::string::npos)
+      sec.html.replace(at, mark.size(), "<figure><img alt='" + f.name + "' src='data:image/png;base64," +
+                                            base64(slurp(fig_dir + "/" + f.name + ".png")) + "'><figcaption>" + f.caption +
+                                            "</figcaption></figure>");
+  }
+  html << "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>jamscale report: " << name
+       << "</title>\n<style>body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse}"
+          "td,th{border:1px solid #ccc;padding:3px 6px}img{max-width:100%}</style></head><body>\n<h1>jamscale report: "
+       << name << "</h1>\n<h2>Parts</h2><pre>" << parts.str() << "</pre>\n" << sec.html << "<h2>Provenance</h2><pre>"
+       << provenance.str() << "</pre>\n</body></html>\n";
+  write_file_atomically(dir + "/report.html", html.str());
+  return dir + "/report.html";
+}
+
 }  // namespace
 
 std::string write_report(const std::string& dir) {
@@ -55,6 +90,7 @@ std::string write_report(const std::string& dir) {
   const std::string apath = dir + "/analysis.json";
   if (!fs::exists(apath)) throw InvalidValue("report: " + apath + " missing; run jamscale pipeline first");
   const nlohmann::json an = nlohmann::json::parse(slurp(apath));
+  if (an.contains("collection")) return write_collection_report(dir, an);
   const std::string table_path = an.at("table").get<std::string>();
   const Table table = load_table(table_path);
   const double delta = an.at("delta").get<double>();
@@ -68,9 +104,6 @@ std::string write_report(const std::string& dir) {
     const CollapseData d = load_observable(table, table_path, obs, 0);
     const nlohmann::json& free = oa.at("free");
     if (free.contains("error")) continue;
-    const double phi_J = free["phi_J"]["value"].is_number() ? free["phi_J"]["value"].get<double>() : NAN;
-    const double a = free[nm.phi]["value"].is_number() ? free[nm.phi]["value"].get<double>() : NAN;
-    const double b = free[nm.gamma]["value"].is_number() ? free[nm.gamma]["value"].get<double>() : NAN;
     const ExponentPair mf = mean_field(obs, delta);
     const auto ht = hatano(obs, delta);
 
@@ -98,9 +131,17 @@ std::string write_report(const std::string& dir) {
       if (gnuplot(fig_dir, name))
         figures.push_back({name, obs_name + " against gdot for each phi (raw data, one standard error)"});
     }
-    // 2. Collapse in the paper's two-branch form.
-    if (std::isfinite(phi_J) && std::isfinite(a) && std::isfinite(b)) {
-      const std::string name = "collapse_" + obs_name;
+    // 2. Collapse in the paper's two-branch form: the free fit, and the
+    // mean-field exponents with phi_J fitted (Figs. S_Dhalf, S_Dtwo, S_LJ, S:elastic).
+    for (const std::string mode : {"free", "mean-field"}) {
+      if (!oa.contains(mode) || oa[mode].contains("error")) continue;
+      const nlohmann::json& fit = oa[mode];
+      auto value = [&](const char* k, double def) {
+        return fit.contains(k) && fit[k]["value"].is_number() ? fit[k]["value"].get<double>() : def;
+      };
+      const double phi_J = value("phi_J", NAN), a = value(nm.phi, NAN), b = value(nm.gamma, NAN);
+      if (!(std::isfinite(phi_J) && std::isfinite(a) && std::isfinite(b))) continue;
+      const std::string name = (mode == "free" ? "collapse_" : "collapse_mf_") + obs_name;
       std::ofstream dat(fig_dir + "/" + name + ".dat");
       dat << "# gdot/|Phi|^(a/b)  X/|Phi|^a  err; block 0 jammed (Phi > 0), block 1 unjammed (Phi < 0)\n";
       for (int branch : {1, -1}) {
@@ -123,13 +164,12 @@ std::string write_report(const std::string& dir) {
         if (Phi < 0 && x < ux) ux = x, uy = y;
         if (Phi > 0 && x < jx) jx = x, jy = y;
       }
-      const double A = free["A"]["value"].is_number() ? free["A"]["value"].get<double>() : 1.0;
-      const double r = free["rate_scale"]["value"].is_number() ? free["rate_scale"]["value"].get<double>() : 1.0;
+      const double A = value("A", 1.0), r = value("rate_scale", 1.0);
       const Asymptotes as = asymptotes(obs);
       std::ofstream gp(fig_dir + "/" + name + ".gp");
       gp << header(name, "gdot / |Phi|^{" + num(a / b) + "}", obs_name + " / |Phi|^{" + num(a) + "}", true, true)
          << "set title 'phi\\_J = " << num(phi_J, 6) << ", " << esc(nm.phi) << " = " << num(a) << ", " << esc(nm.gamma)
-         << " = " << num(b) << " (free fit)'\n"
+         << " = " << num(b) << (mode == "free" ? " (free fit)" : " (mean-field exponents, phi\\_J fitted)") << "'\n"
          << "crit(x) = " << exact(A * std::pow(r, b)) << " * x**" << exact(b) << "\n"
          << "plot '" << name << ".dat' index 0 using 1:2:3 with yerrorbars pt 7 title 'jammed (phi > phi_J)', \\\n"
          << "     '" << name << ".dat' index 1 using 1:2:3 with yerrorbars pt 6 title 'unjammed (phi < phi_J)', \\\n"
@@ -144,7 +184,7 @@ std::string write_report(const std::string& dir) {
       gp << "\n";
       gp.close();
       if (gnuplot(fig_dir, name))
-        figures.push_back({name, "collapse of " + obs_name + ", Eq. (" + obs_name + ":scale) in the paper's two-branch form, "
+        figures.push_back({name, (mode == "free" ? std::string("collapse of ") : "collapse with the mean-field exponents (chi2/dof " + num(fit.value("chi2_per_dof", NAN), 3) + ") of ") + obs_name + ", Eq. (" + obs_name + ":scale) in the paper's two-branch form, "
                                  "with guide lines proportional to gdot^" + nm.gamma + " and the unjammed and jammed limits"});
     }
     // 3. Residuals of the free fit.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <map>
@@ -163,6 +164,8 @@ Scene parse_scene_text(const std::string& text, const std::string& path) {
     throw SceneError(os.str());
   }
   const Reader rd{path};
+  if (root.contains("collection"))
+    throw SceneError("scene " + path + ": a collection of scenes ([collection]), not one scene: run it with jamscale pipeline");
   rd.only_keys(root, "", {"scene", "system", "contact", "run", "grid", "structure", "analysis"});
   Scene s;
   s.path = path;
@@ -316,6 +319,52 @@ std::string simulation_identity(const Scene& s) {
   c.analysis_phi_J = NAN;
   c.analysis_x_max = 3.0;
   return scene_to_toml(c, "");
+}
+
+std::optional<Collection> load_collection(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw SceneError("scene " + path + ": cannot read the file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  toml::table root;
+  try {
+    root = toml::parse(ss.str(), path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << "scene " << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
+    throw SceneError(os.str());
+  }
+  const Reader rd{path};
+  const toml::table* c = rd.table(root, "collection");
+  if (!c) return std::nullopt;
+  rd.only_keys(root, "", {"scene", "collection"});
+  rd.only_keys(*c, "collection", {"scenes", "analysis"});
+  Collection col;
+  col.path = path;
+  col.text = ss.str();
+  const toml::table empty;
+  const toml::table& meta = rd.table(root, "scene") ? *rd.table(root, "scene") : empty;
+  rd.only_keys(meta, "scene", {"name", "description"});
+  col.name = rd.string(meta, "scene", "name", path);
+  col.description = rd.string(meta, "scene", "description", "");
+  col.analysis = rd.string(*c, "collection", "analysis", "delta_scan");
+  if (col.analysis != "delta_scan") rd.fail("collection.analysis", "\"" + col.analysis + "\"", "range: delta_scan");
+  const toml::node* list = c->get("scenes");
+  if (!list || !list->is_array() || list->as_array()->empty())
+    rd.fail("collection.scenes", list ? Reader::shown(*list) : "(missing)", "range: a list of scene files");
+  const std::filesystem::path base = std::filesystem::path(path).parent_path();
+  for (const auto& e : *list->as_array()) {
+    const auto v = e.value<std::string>();
+    if (!v) rd.fail("collection.scenes", Reader::shown(e), "range: scene file names (strings)");
+    const std::string sub = (base / *v).string();
+    try {
+      load_scene(sub);
+    } catch (const SceneError& err) {
+      throw SceneError("scene " + path + ": collection.scenes entry '" + *v + "': " + err.what());
+    }
+    col.scenes.push_back(sub);
+  }
+  return col;
 }
 
 Scene load_scene(const std::string& path) {

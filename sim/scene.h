@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -42,6 +43,19 @@ struct Scene {
 
 // The analysis names a scene may list (fit/analysis.h's analysis_kinds()).
 const std::vector<std::string>& scene_analysis_kinds();
+
+// A collection: several scenes run one after the other and analysed
+// together (e.g. Figs. yg, ygd: one scene per Delta). TOML with [scene]
+// name and description and [collection] scenes (paths relative to the file)
+// and analysis (delta_scan).
+struct Collection {
+  std::string name, description, path, text;
+  std::vector<std::string> scenes;  // resolved paths
+  std::string analysis = "delta_scan";
+};
+// nullopt when the file is no collection (has no [collection] table);
+// SceneError for a bad one (each listed scene is loaded and checked).
+std::optional<Collection> load_collection(const std::string& path);
 
 // Parses and validates (every point's parameters, with the key named).
 Scene parse_scene_text(const std::string& text, const std::string& path);

@@ -160,7 +160,13 @@ TEST(Scene, AnalysisAndStructureTables) {
 
 TEST(Scene, ShippedScenesParse) {
   for (const auto& e : fs::recursive_directory_iterator(JAMSCALE_SOURCE_DIR "/data/scenes"))
-    if (e.path().extension() == ".toml") EXPECT_NO_THROW(load_scene(e.path().string())) << e.path();
+    if (e.path().extension() == ".toml") {
+      if (const auto c = load_collection(e.path().string())) {  // its scenes are loaded and checked
+        EXPECT_GE(c->scenes.size(), 2u) << e.path();
+        continue;
+      }
+      EXPECT_NO_THROW(load_scene(e.path().string())) << e.path();
+    }
 }
 
 // --- tables ---------------------------------------------------------------
