@@ -142,4 +142,35 @@ gdot = [1e-3, 3e-3, 1e-2]
   EXPECT_NE(out.find("holds another scene"), std::string::npos) << out;
 }
 
+TEST(Pipeline, CollectionRunsEachSceneThenYGammaAgainstDelta) {
+  const std::string dir = ::testing::TempDir() + "/coll_" + std::to_string(getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir + "_scenes");
+  for (const char* d : {"1.0", "2.0"}) {
+    std::ofstream(dir + "_scenes/d" + std::string(d, 1) + ".toml") << "[scene]\nname = \"d" << d[0] << "\"\n[system]\nn = 200\n"
+        "[contact]\ndelta = " << d << "\n[run]\nstrain = 1.5\ndiscard_strain = 0.5\n[grid]\nphi = [0.86]\n"
+        "gdot = [1e-3, 3e-3, 1e-2]\n[analysis]\nkinds = [\"critical\"]\nphi_J = 0.84285\n";
+  }
+  const std::string coll = dir + "_scenes/yg.toml";
+  std::ofstream(coll) << "[scene]\nname = \"yg\"\n[collection]\nscenes = [\"d1.toml\", \"d2.toml\"]\n";
+  int status = 0;
+  const std::string out = run(std::string(JAMSCALE_BINARY) + " pipeline " + coll + " --out " + dir + " --bootstrap 5 --jobs 2", &status);
+  ASSERT_EQ(status, 0) << out;
+  for (const char* f : {"/d1/report.html", "/d2/report.html", "/report.html", "/report.md", "/report/yg.png", "/report/ygd.png"})
+    EXPECT_TRUE(fs::exists(dir + f)) << f;
+  std::ifstream aj(dir + "/analysis.json");
+  const nlohmann::json an = nlohmann::json::parse(aj);
+  const auto& scan = an["analyses"]["delta_scan"];
+  ASSERT_EQ(scan["checks"].size(), 4u) << scan;  // y_gamma and yp_gamma at two Delta
+  EXPECT_DOUBLE_EQ(scan["checks"][0]["predicted"].get<double>(), 2.0 / 5.0);   // Delta = 1
+  EXPECT_DOUBLE_EQ(scan["checks"][1]["predicted"].get<double>(), 4.0 / 6.0);   // Delta = 2
+  // A part without the critical analysis is refused before anything runs.
+  std::ofstream(dir + "_scenes/bad.toml") << "[grid]\nphi = [0.86]\ngdot = [1e-2]\n";
+  std::ofstream(coll) << "[scene]\nname = \"yg\"\n[collection]\nscenes = [\"d1.toml\", \"bad.toml\"]\n";
+  const std::string bad = run(std::string(JAMSCALE_BINARY) + " pipeline " + coll + " --out " + dir + "_bad", &status);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(bad.find("bad.toml lacks [analysis] kinds = [\"critical\"]"), std::string::npos) << bad;
+  EXPECT_FALSE(fs::exists(dir + "_bad"));
+}
+
 }  // namespace
