@@ -10,6 +10,7 @@ add_executable(jamscale
   cmd_pipeline.cc
   report.cc
   report_analyses.cc
+  structure_figures.cc
   merge.cc
   mpi_farm.cc
 )

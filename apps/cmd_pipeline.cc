@@ -17,6 +17,7 @@
 #include "grid.h"
 #include "report.h"
 #include "report_analyses.h"
+#include "structure_figures.h"
 #include "params_check.h"
 #include "run.h"
 #include "scene.h"
@@ -129,6 +130,13 @@ nlohmann::json analyse(const std::string& dir, const Scene& scene, int bootstrap
       }
       an["analyses"][kind] = analysis_json(run_analysis(kind, table, as, threads));
     }
+  }
+  if (scene.base.gr_r_max > 0.0) {  // g(r) recorded: its figures
+    double phi_J = scene.analysis_phi_J;
+    if (!std::isfinite(phi_J) && an.contains("analysis_phi_J") && an["analysis_phi_J"]["value"].is_number())
+      phi_J = an["analysis_phi_J"]["value"].get<double>();
+    if (!std::isfinite(phi_J)) phi_J = 0.5 * (scene.phi.front() + scene.phi.back());
+    an["analyses"]["structure"] = analysis_json(structure_analysis(dir, scene, phi_J));
   }
   return an;
 }

@@ -18,6 +18,13 @@ std::string html_escape(const std::string& s) {
   return o;
 }
 
+// A markdown table cell: '|' would end it.
+std::string md_cell(const std::string& s) {
+  std::string o;
+  for (char c : s) o += c == '|' ? std::string("\\|") : std::string(1, c);
+  return o;
+}
+
 bool draw(const AnalysisFigure& f, const std::string& dir) {
   std::ofstream dat(dir + "/" + f.name + ".dat");
   dat << "# " << f.name << ": x y err, one block per curve\n";
@@ -136,7 +143,7 @@ AnalysesSection render_analyses(const nlohmann::json& analyses, const std::strin
                                      num(c.fit.chi2_per_dof, 3), num(c.predicted), "(" + c.equation + ")", num(c.z(), 2)};
         md << "|";
         html << "<tr>";
-        for (const auto& cell : cells) md << " " << cell << " |", html << "<td>" << html_escape(cell) << "</td>";
+        for (const auto& cell : cells) md << " " << md_cell(cell) << " |", html << "<td>" << html_escape(cell) << "</td>";
         md << "\n";
         html << "</tr>\n";
       }

@@ -120,7 +120,7 @@ gdot = [1e-3, 3e-3, 1e-2]
   EXPECT_NE(out.find("analyses (phi_J = 0.843 from scene [analysis] phi_J)"), std::string::npos) << out;
   std::ifstream aj(dir + "/analysis.json");
   const nlohmann::json an = nlohmann::json::parse(aj);
-  ASSERT_EQ(an["analyses"].size(), 6u);
+  ASSERT_EQ(an["analyses"].size(), 7u);  // the six and the g(r) figures
   EXPECT_FALSE(an["analyses"]["critical"]["checks"].empty());
   EXPECT_FALSE(an["analyses"]["g0"]["checks"].empty());
   for (const auto& c : an["analyses"]["critical"]["checks"]) {
@@ -128,7 +128,8 @@ gdot = [1e-3, 3e-3, 1e-2]
     EXPECT_GT(c["err"].get<double>(), 0.0) << c;  // every exponent with an error bar
   }
   for (const char* f : {"/report/eta_all.png", "/report/eta_L.png", "/report/omega.png", "/report/critical.png",
-                        "/report/g0_ga.png", "/report/critical.gp", "/report/critical.dat"})
+                        "/report/g0_ga.png", "/report/critical.gp", "/report/critical.dat", "/report/gr_ga.png",
+                        "/report/gr_all.png", "/report/sk_all.png"})
     EXPECT_TRUE(fs::exists(dir + f)) << f;
   std::ifstream md(dir + "/report.md");
   const std::string text((std::istreambuf_iterator<char>(md)), {});

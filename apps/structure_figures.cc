@@ -1,0 +1,109 @@
+#include "structure_figures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "grid.h"
+#include "point_file.h"
+
+namespace jamscale::cli {
+
+namespace {
+
+std::string fmt(double x) {
+  std::ostringstream os;
+  os.precision(4);
+  os << x;
+  return os.str();
+}
+
+}  // namespace
+
+Analysis structure_analysis(const std::string& dir, const Scene& scene, double phi_J) {
+  Analysis a;
+  a.kind = "structure";
+  a.title = "Pair correlation g(r) and structure factor S(k) (Figs. gr_all, sk_all, gr_ga)";
+  std::vector<PointRecord> recs;
+  for (std::size_t k = 0; k < scene.points(); ++k) try {
+      PointRecord r = read_point_file(point_path(dir, k));
+      if (r.result.pair_correlation && r.result.pair_correlation->g.size() > 1) recs.push_back(std::move(r));
+    } catch (const std::exception&) {
+    }
+  if (recs.empty()) {
+    a.skipped.push_back("no point with g(r) (give the scene a [structure] table)");
+    return a;
+  }
+  std::set<double> phis, rates;
+  for (const auto& r : recs) phis.insert(r.params.phi), rates.insert(r.params.gdot);
+  auto nearest = [&](double target) {
+    double best = *phis.begin();
+    for (double p : phis)
+      if (std::abs(p - target) < std::abs(best - target)) best = p;
+    return best;
+  };
+  auto curve_g = [](const PointRecord& r, const std::string& label) {
+    Curve c{label};
+    for (std::size_t i = 0; i < r.result.pair_correlation->r.size(); ++i) {
+      c.x.push_back(r.result.pair_correlation->r[i]);
+      c.y.push_back(r.result.pair_correlation->g[i].value);
+      c.err.push_back(std::isfinite(r.result.pair_correlation->g[i].err) ? r.result.pair_correlation->g[i].err : 0.0);
+    }
+    return c;
+  };
+  const double phi_c = nearest(phi_J);
+  AnalysisFigure ga{"gr_ga", "g(r) at phi = " + fmt(phi_c) + " (nearest phi_J) for each gdot (Fig. gr_ga)", "r / sigma_0", "g(r)",
+                    false, false};
+  for (const auto& r : recs)
+    if (r.params.phi == phi_c) ga.curves.push_back(curve_g(r, "gdot = " + fmt(r.params.gdot)));
+  a.figures.push_back(ga);
+
+  AnalysisFigure all{"gr_all", "g(r) at phi nearest phi_J - 0.01, phi_J, phi_J + 0.01 for the largest and smallest gdot (Fig. gr_all)",
+                     "r / sigma_0", "g(r)", false, false};
+  AnalysisFigure sk{"sk_all", "S(k) from g(r) by the Hankel transform with J_{D/2-1} (sim/pair_correlation.h), same points as gr_all "
+                              "(Fig. sk_all); the transform is cut at r_max, so k below 2 pi / r_max rings",
+                    "k sigma_0", "S(k)", false, false};
+  const std::set<double> chosen_rates{*rates.begin(), *rates.rbegin()};
+  std::set<double> chosen_phi{nearest(phi_J - 0.01), phi_c, nearest(phi_J + 0.01)};
+  for (const auto& r : recs) {
+    if (!chosen_phi.count(r.params.phi) || !chosen_rates.count(r.params.gdot)) continue;
+    const std::string label = "phi = " + fmt(r.params.phi) + ", gdot = " + fmt(r.params.gdot);
+    all.curves.push_back(curve_g(r, label));
+    const auto& g = *r.result.pair_correlation;
+    std::vector<double> ks;
+    const double k_lo = 2 * M_PI / g.r_max, k_hi = std::min(20.0, M_PI / g.dr);
+    for (double k = k_lo; k <= k_hi; k += 0.05) ks.push_back(k);
+    Curve c{label};
+    const auto s = structure_factor(g, ks);
+    for (std::size_t i = 0; i < ks.size(); ++i)
+      c.x.push_back(ks[i]), c.y.push_back(s[i].value), c.err.push_back(std::isfinite(s[i].err) ? s[i].err : 0.0);
+    sk.curves.push_back(c);
+  }
+  a.figures.push_back(all);
+  a.figures.push_back(sk);
+
+  // Z from g(r), Eq. (Z:eq), against the counted Z: the largest difference
+  // in units of the counted Z's error.
+  double worst = 0;
+  std::size_t compared = 0;
+  if (scene.base.dispersion != Dispersion::mono) {
+    a.skipped.push_back("Z from g(r), Eq. (Z:eq), is compared with the counted Z only in monodisperse systems (one contact distance)");
+    return a;
+  }
+  for (const auto& r : recs) {
+    if (!(r.result.Z.err > 0)) continue;
+    const double z = (contact_number_from_g(*r.result.pair_correlation, 1.0) - r.result.Z.value) / r.result.Z.err;
+    worst = std::max(worst, std::abs(z));
+    ++compared;
+  }
+  if (compared) {
+    a.values["Z_from_g_max_z"] = worst;
+    a.findings.push_back("Z from g(r), Eq. (Z:eq) with sigma_0 = 1, against the counted Z on " + std::to_string(compared) +
+                         " points: the largest difference is " + fmt(worst) + " standard errors of the counted Z "
+                         "(monodisperse contact distance; for poly- and bidisperse systems contacts lie below 1 and the two differ)");
+  }
+  return a;
+}
+
+}  // namespace jamscale::cli
