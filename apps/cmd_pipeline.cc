@@ -33,6 +33,12 @@ struct PipelineOptions {
   bool quiet = false;
 };
 
+std::string slurp_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InvalidValue("cannot read " + path);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
 nlohmann::json fit_or_error(const std::vector<CollapseData>& d, FitSpec spec, double delta, FitResult* keep = nullptr) {
   try {
     FitResult r = fit_collapse(d, spec);
@@ -222,20 +228,42 @@ void pipeline(PipelineOptions o) {
   if (!o.budget.empty()) {
     const double budget = parse_duration(o.budget);
     Scene sc = load_scene(o.scene);
+    const std::string scaled = o.out + "/budget-scene.toml", key_path = o.out + "/budget-source.txt";
+    // The scaling rests on a speed measurement, so it may come out otherwise
+    // on a busy machine: a rerun with the same scene and budget reuses the
+    // scaled scene it made (taking the scene's [analysis] as it is now).
+    const std::string key = scene_hash(simulation_identity(sc)) + " " + format_number(budget) + "\n";
+    bool reused = false;
+    if (std::filesystem::exists(scaled) && std::filesystem::exists(key_path) && slurp_file(key_path) == key) {
+      Scene old = load_scene(scaled);
+      old.analyses = sc.analyses;
+      old.analysis_phi_J = sc.analysis_phi_J;
+      old.analysis_x_max = sc.analysis_x_max;
+      const std::string text = slurp_file(scaled);
+      const std::string head = text.substr(0, text.find("\n[") == std::string::npos ? 0 : text.find("\n[") + 1);
+      std::string body;
+      std::istringstream lines(head);
+      for (std::string line; std::getline(lines, line);)
+        if (line.rfind("# ", 0) == 0) body += line.substr(2) + "\n";
+      write_file_atomically(scaled, scene_to_toml(old, body));
+      o.scene = scaled;
+      reused = true;
+      if (!o.quiet) std::printf("jamscale pipeline: --budget %s: reusing the scaled scene %s\n", o.budget.c_str(), scaled.c_str());
+    }
     const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    const std::string changes = fit_budget(sc, budget, jobs);
+    const std::string changes = reused ? std::string() : fit_budget(sc, budget, jobs);
     if (!changes.empty()) {
       std::printf("jamscale pipeline: %s", changes.c_str());
       std::filesystem::create_directories(o.out);
-      const std::string scaled = o.out + "/budget-scene.toml";
       write_file_atomically(scaled, scene_to_toml(sc, "Scaled down from " + o.scene + " by jamscale pipeline\n" + changes));
       try {
         load_scene(scaled);  // what was written must be a valid scene
       } catch (const SceneError& e) {
         throw InvalidValue(std::string("--budget: the scaled scene is invalid: ") + e.what());
       }
+      write_file_atomically(key_path, key);
       o.scene = scaled;
-    } else if (!o.quiet) {
+    } else if (!reused && !o.quiet) {
       std::printf("jamscale pipeline: the scene fits --budget %s as it is\n", o.budget.c_str());
     }
   }
@@ -272,12 +300,6 @@ void pipeline(PipelineOptions o) {
     }
   }
   std::printf("  report: %s (and %s/report.md)\n", html.c_str(), o.out.c_str());
-}
-
-std::string slurp_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InvalidValue("cannot read " + path);
-  return std::string((std::istreambuf_iterator<char>(in)), {});
 }
 
 // A collection (Figs. yg, ygd): each scene's pipeline into DIR/<scene name>,

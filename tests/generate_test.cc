@@ -386,6 +386,15 @@ TEST(Pipeline, BudgetScalesTheSceneDownAndSaysWhatChanged) {
   EXPECT_LT(scaled.base.strain, 40.0);
   EXPECT_GE(scaled.gdot.size(), 4u);
   EXPECT_TRUE(fs::exists(d + "/table.csv"));
+  // Rerun on a loaded machine, with an analysis added: the scaled scene is
+  // reused (not re-derived from a slower speed measurement) and the points stand.
+  write_scene(d + "_scene", text + "[analysis]\nkinds = [\"critical\"]\nphi_J = 0.84\n");
+  const Outcome again = sh("(yes > /dev/null & yes > /dev/null & " + std::string(JAMSCALE_BINARY) + " pipeline " + scene + " --out " + d +
+                           " --budget 2s --bootstrap 0 --jobs 2; s=$?; kill %1 %2; exit $s)");
+  ASSERT_EQ(again.status, 0) << again.out;
+  EXPECT_NE(again.out.find("reusing the scaled scene"), std::string::npos) << again.out;
+  EXPECT_NE(again.out.find("0 computed"), std::string::npos) << again.out;
+  EXPECT_EQ(load_scene(d + "/budget-scene.toml").analyses, std::vector<std::string>{"critical"});
   const Outcome bad = sh(std::string(JAMSCALE_BINARY) + " pipeline " + scene + " --out " + d + "_x --budget soon");
   EXPECT_NE(bad.status, 0);
   EXPECT_NE(bad.out.find("--budget soon"), std::string::npos) << bad.out;
