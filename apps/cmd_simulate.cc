@@ -245,7 +245,7 @@ void add_simulate(CLI::App& root) {
   sub->add_option("--gdot", o->gdot, "Shear rate gdot (> 0), in inverse time units")->capture_default_str();
   sub->add_option("--n", o->n, "Number of particles N (a multiple of the number of species)")
       ->capture_default_str();
-  CLI::Option* dt = sub->add_option("--dt", o->dt, "Time step (default 0.2, or 0.01 for the LJ law, as in the paper)");
+  CLI::Option* dt = sub->add_option("--dt", o->dt, "Time step (default 0.2, or 0.01 for the LJ law, as in the paper; 0.05 for Delta < 1, where 0.2 heats the system)");
   sub->add_option("--strain", o->strain,
                   "Total strain gdot t to run; with --target-error, the strain cap")
       ->capture_default_str();

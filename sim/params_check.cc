@@ -55,7 +55,12 @@ std::optional<ParamError> check_run_params(RunParams& p, bool dt_given) {
   if (dt_given) {
     if (!(p.dt > 0.0) || bad(p.dt)) return ParamError{"dt", num(p.dt), "dt > 0"};
   } else {
-    p.dt = p.law.law == ElasticLaw::lj ? 0.01 : 0.2;
+    // The paper's steps (Sec. III A), except Delta < 1: there the stiffness
+    // k Delta xi^(Delta-1) diverges at grazing contact and dt = 0.2 heats the
+    // system (measured at Delta = 0.5, phi = 0.84285, gdot = 5e-5, N = 500:
+    // T 6.6e-6 at dt = 0.2 against 3.8e-7 at 0.1, 0.05 and 0.025; Z 1.5
+    // against 3.4). 0.05 is the paper's own convergence check.
+    p.dt = p.law.law == ElasticLaw::lj ? 0.01 : p.law.delta < 1.0 ? 0.05 : 0.2;
   }
   bool exact = false;
   const double bound = dt_bound(p.law, &exact);

@@ -115,6 +115,8 @@ gdot_log = { from = 1e-6, to = 1e-3, per_decade = 2 })",
   EXPECT_EQ(s.point(8).seed, 1u + 8u);
   const Scene lj = parse_scene_text("[contact]\nlaw = \"lj\"\n[grid]\nphi = [0.6]\ngdot = [1e-3]\n", "s.toml");
   EXPECT_EQ(lj.base.dt, 0.01);  // the paper's LJ step
+  // Delta < 1: 0.2 heats the system (docs/results.md), 0.05 does not.
+  EXPECT_EQ(parse_scene_text("[contact]\ndelta = 0.5\n[grid]\nphi = [0.84]\ngdot = [1e-3]\n", "s.toml").base.dt, 0.05);
 }
 
 TEST(Scene, ErrorsNameTheKeyTheValueAndTheRange) {
