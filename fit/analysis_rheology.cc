@@ -103,6 +103,11 @@ Analysis garcia_rojo_analysis(const Table& t, const AnalysisSettings& s) {
   std::vector<double> inv(y.size()), inv_e(y.size());
   for (std::size_t i = 0; i < y.size(); ++i) inv[i] = 1.0 / y[i], inv_e[i] = e[i] / (y[i] * y[i]);
   const LineFit l = fit_line(phi, inv, inv_e);
+  if (!(l.c1 < 0)) {  // sqrt(T)/mu must fall towards a divergence
+    a.skipped.push_back("sqrt(T)/mu does not fall with phi at gdot = " + fmt(g) + ": no phi_mu to fit");
+    a.figures.push_back(f);
+    return a;
+  }
   const double phi_mu = -l.c0 / l.c1, c = -1.0 / l.c1;
   const double k = l.inflation();
   const double var = (l.cov00 / (l.c1 * l.c1) - 2 * l.cov01 * l.c0 / std::pow(l.c1, 3) + l.cov11 * l.c0 * l.c0 / std::pow(l.c1, 4)) * k * k;
