@@ -11,6 +11,17 @@ namespace {
 
 nlohmann::json finite(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 double number(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : NAN; }
+// JSON has no NaN (nlohmann writes null): read it back as NaN.
+std::vector<double> numbers(const nlohmann::json& j) {
+  std::vector<double> v;
+  for (const auto& x : j) v.push_back(number(x));
+  return v;
+}
+nlohmann::json finite_array(const std::vector<double>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (double x : v) a.push_back(std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr));
+  return a;
+}
 
 std::string html_escape(const std::string& s) {
   std::string o;
@@ -34,7 +45,10 @@ bool draw(const AnalysisFigure& f, const std::string& dir) {
   for (const auto& c : f.curves) {
     dat << "# " << c.label << "\n";
     for (std::size_t i = 0; i < c.x.size(); ++i) {
-      dat << exact(c.x[i]) << " " << exact(c.y[i]) << " " << (c.err.empty() ? "0" : exact(c.err[i])) << "\n";
+      if (!std::isfinite(c.x[i]) || !std::isfinite(c.y[i])) continue;  // nothing to draw
+      // A point without an error bar is drawn with none (gnuplot would drop a NaN).
+      const double e = c.err.empty() || !std::isfinite(c.err[i]) ? 0.0 : c.err[i];
+      dat << exact(c.x[i]) << " " << exact(c.y[i]) << " " << exact(e) << "\n";
       if (!c.err.empty()) lo = std::min(lo, c.x[i]), hi = std::max(hi, c.x[i]);
     }
     dat << "\n\n";
@@ -78,7 +92,8 @@ nlohmann::json analysis_json(const Analysis& a) {
                       {"logx", f.logx}, {"logy", f.logy}};
     fj["curves"] = nlohmann::json::array();
     fj["guides"] = nlohmann::json::array();
-    for (const auto& c : f.curves) fj["curves"].push_back({{"label", c.label}, {"x", c.x}, {"y", c.y}, {"err", c.err}});
+    for (const auto& c : f.curves)
+      fj["curves"].push_back({{"label", c.label}, {"x", finite_array(c.x)}, {"y", finite_array(c.y)}, {"err", finite_array(c.err)}});
     for (const auto& g : f.guides)
       fj["guides"].push_back({{"label", g.label}, {"amplitude", finite(g.amplitude)}, {"exponent", g.exponent}, {"x0", g.x0},
                               {"dashed", g.dashed}});
@@ -103,8 +118,7 @@ Analysis analysis_from_json(const nlohmann::json& j) {
   for (const auto& fj : j.value("figures", nlohmann::json::array())) {
     AnalysisFigure f(fj["name"], fj["caption"], fj["xlabel"], fj["ylabel"], fj["logx"], fj["logy"]);
     for (const auto& c : fj["curves"])
-      f.curves.emplace_back(c["label"].get<std::string>(), c["x"].get<std::vector<double>>(), c["y"].get<std::vector<double>>(),
-                            c["err"].get<std::vector<double>>());
+      f.curves.emplace_back(c["label"].get<std::string>(), numbers(c["x"]), numbers(c["y"]), numbers(c["err"]));
     for (const auto& g : fj["guides"])
       if (g["amplitude"].is_number())
         f.guides.emplace_back(g["label"].get<std::string>(), g["amplitude"].get<double>(), g["exponent"].get<double>(),

@@ -8,7 +8,9 @@
 // exact shell volume S_D (r_hi^D - r_lo^D) / D. Error bars: the histograms of
 // consecutive chunks of configurations are kept, and each bin's mean gets the
 // blocking error of its chunk series (statistics.h), as every other average
-// in jamscale does.
+// in jamscale does. Memory stays bounded for fine bins and long runs: when
+// max_chunks chunks are complete, neighbours are added in pairs and the chunk
+// length doubles (one blocking step, which the error analysis would do anyway).
 #pragma once
 
 #include <cmath>
@@ -45,9 +47,10 @@ class PairCorrelation {
     std::vector<double> current;
     long in_current = 0, configurations = 0;
     double n = 0, density = 0;
+    long chunk = 0;  // configurations per chunk now
   };
   State state() const {
-    State s{{}, current_, in_current_, configurations_, n_, density_};
+    State s{{}, current_, in_current_, configurations_, n_, density_, chunk_};
     for (const auto& c : chunks_) s.chunks.insert(s.chunks.end(), c.begin(), c.end());
     return s;
   }
@@ -57,15 +60,19 @@ class PairCorrelation {
     chunks_.clear();
     for (std::size_t c = 0; c < s.chunks.size() / bins_; ++c)
       chunks_.emplace_back(s.chunks.begin() + c * bins_, s.chunks.begin() + (c + 1) * bins_);
+    if (s.chunk < 1 || s.in_current >= s.chunk) throw std::invalid_argument("pair correlation: checkpoint has a bad chunk length");
     current_ = s.current;
+    chunk_ = s.chunk;
     in_current_ = s.in_current;
     configurations_ = s.configurations;
     n_ = s.n;
     density_ = s.density;
   }
 
-  PairCorrelation(double r_max, double dr, long chunk = 10) : r_max_(r_max), dr_(dr), chunk_(chunk) {
-    if (!(dr > 0.0) || !(r_max > dr) || chunk < 1) throw std::invalid_argument("pair correlation: bad bins");
+  PairCorrelation(double r_max, double dr, long chunk = 10, std::size_t max_chunks = 64)
+      : r_max_(r_max), dr_(dr), chunk_(chunk), max_chunks_(max_chunks) {
+    if (!(dr > 0.0) || !(r_max > dr) || chunk < 1 || max_chunks < 8 || max_chunks % 2)
+      throw std::invalid_argument("pair correlation: bad bins");
     bins_ = static_cast<std::size_t>(std::ceil(r_max / dr - 1e-9));
     current_.assign(bins_, 0.0);
   }
@@ -99,6 +106,14 @@ class PairCorrelation {
     ++configurations_;
     if (in_current_ == chunk_) {
       chunks_.push_back(current_);
+      if (chunks_.size() == max_chunks_) {  // pairs of chunks into one, twice as long
+        for (std::size_t c = 0; c < max_chunks_ / 2; ++c) {
+          chunks_[c] = chunks_[2 * c];
+          for (std::size_t b = 0; b < bins_; ++b) chunks_[c][b] += chunks_[2 * c + 1][b];
+        }
+        chunks_.resize(max_chunks_ / 2);
+        chunk_ *= 2;
+      }
       current_.assign(bins_, 0.0);
       in_current_ = 0;
     }
@@ -133,6 +148,7 @@ class PairCorrelation {
  private:
   double r_max_, dr_;
   long chunk_;
+  std::size_t max_chunks_;
   std::size_t bins_ = 0;
   std::vector<double> current_;
   std::vector<std::vector<double>> chunks_;

@@ -321,6 +321,7 @@ void write_checkpoint(const std::string& path, const PointCheckpoint& c, const s
     w.num("gr_configurations", static_cast<double>(c.gr_configurations));
     w.num("gr_n", c.gr_n);
     w.num("gr_density", c.gr_density);
+    w.num("gr_chunk", static_cast<double>(c.gr_chunk));
     write_series({f.createGroup("/series"), &sum}, c.series);
   });
 }
@@ -351,6 +352,7 @@ PointCheckpoint read_checkpoint(const std::string& path, const std::string& scen
     c.gr_configurations = static_cast<long>(r.num("gr_configurations"));
     c.gr_n = r.num("gr_n");
     c.gr_density = r.num("gr_density");
+    c.gr_chunk = static_cast<long>(r.num("gr_chunk"));
     c.series = read_series({f.openGroup("/series"), &sum});
     return c;
   });

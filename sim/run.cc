@@ -176,6 +176,7 @@ class PointRunImpl final : public PointRun {
       c.gr_configurations = g.configurations;
       c.gr_n = g.n;
       c.gr_density = g.density;
+      c.gr_chunk = g.chunk;
     }
     const auto st = sim_.state();
     c.dim = D;
@@ -277,7 +278,7 @@ class PointRunImpl final : public PointRun {
     target_reached_ = c.target_reached;
     finished_ = c.finished;
     if (gr_) {
-      gr_->restore({c.gr_chunks, c.gr_current, c.gr_in_current, c.gr_configurations, c.gr_n, c.gr_density});
+      gr_->restore({c.gr_chunks, c.gr_current, c.gr_in_current, c.gr_configurations, c.gr_n, c.gr_density, c.gr_chunk});
     } else if (!c.gr_current.empty()) {
       throw std::invalid_argument("checkpoint has g(r) but the state point does not ask for it");
     }

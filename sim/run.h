@@ -96,7 +96,7 @@ struct PointCheckpoint {
   bool finished = false;
   // g(r) so far (RunParams::gr_r_max > 0): PairCorrelation<D>::State.
   std::vector<double> gr_chunks, gr_current;
-  long gr_in_current = 0, gr_configurations = 0;
+  long gr_in_current = 0, gr_configurations = 0, gr_chunk = 0;
   double gr_n = 0, gr_density = 0;
 };
 

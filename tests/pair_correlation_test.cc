@@ -42,6 +42,28 @@ TEST(PairCorrelation, IdealGasIsOneWithinErrors) {
   EXPECT_LT(chi2 / bins, 1.5);
 }
 
+TEST(PairCorrelation, ChunksMergeInPairsWithoutChangingTheMeanAndSurviveACheckpoint) {
+  const int n = 300;
+  LeesEdwardsBox<2> box({20.0, 20.0}, 1e-3);
+  PairCorrelation<2> merged(4.0, 0.1, 1, 8), plain(4.0, 0.1, 1, 64), resumed(4.0, 0.1, 1, 8);
+  for (int c = 0; c < 32; ++c) {
+    const auto p = testing::random_particles<2>(n, box, 500 + c, 0.0, Dispersion::mono);
+    merged.add(p, box);
+    plain.add(p, box);
+    if (c == 12) resumed.restore(merged.state());  // mid-way, after one merge
+    if (c >= 13) resumed.add(p, box);
+  }
+  EXPECT_LE(merged.complete_chunks(), 8u);
+  const auto a = merged.result(), b = plain.result(), r = resumed.result();
+  EXPECT_EQ(a.configurations, 32);
+  EXPECT_EQ(b.configurations, 32);
+  for (std::size_t i = 0; i < a.g.size(); ++i) {
+    EXPECT_NEAR(a.g[i].value, b.g[i].value, 1e-12) << "bin " << i;
+    EXPECT_EQ(r.g[i].value, a.g[i].value) << "bin " << i;
+    EXPECT_EQ(r.g[i].err, a.g[i].err) << "bin " << i;
+  }
+}
+
 // Hard discs at phi = 0.05 by random sequential addition: g = 0 inside the
 // core, g -> 1 beyond a few diameters, S(k) -> 1 at large k.
 TEST(PairCorrelation, DiluteSystemTendsToOneAtLargeRAndK) {
