@@ -53,7 +53,8 @@ bool draw(const AnalysisFigure& f, const std::string& dir) {
     }
     dat << "\n\n";
     plot << (block ? ", \\\n     " : "plot ") << "'" << f.name << ".dat' index " << block
-         << (c.err.empty() ? " using 1:2 with lines lw 2 lc 'black'" : " using 1:2:3 with yerrorbars pt 7") << " title '"
+         << (c.err.empty() ? " using 1:2 with lines lw 2 lc 'black'" : f.join ? " using 1:2:3 with yerrorlines pt 7" : " using 1:2:3 with yerrorbars pt 7")
+         << " title '"
          << esc(c.label) << "'";
     ++block;
   }
@@ -89,7 +90,7 @@ nlohmann::json analysis_json(const Analysis& a) {
   j["figures"] = nlohmann::json::array();
   for (const auto& f : a.figures) {
     nlohmann::json fj{{"name", f.name}, {"caption", f.caption}, {"xlabel", f.xlabel}, {"ylabel", f.ylabel},
-                      {"logx", f.logx}, {"logy", f.logy}};
+                      {"logx", f.logx}, {"logy", f.logy}, {"join", f.join}};
     fj["curves"] = nlohmann::json::array();
     fj["guides"] = nlohmann::json::array();
     for (const auto& c : f.curves)
@@ -117,6 +118,7 @@ Analysis analysis_from_json(const nlohmann::json& j) {
   for (const auto& s : j.value("skipped", nlohmann::json::array())) a.skipped.push_back(s.get<std::string>());
   for (const auto& fj : j.value("figures", nlohmann::json::array())) {
     AnalysisFigure f(fj["name"], fj["caption"], fj["xlabel"], fj["ylabel"], fj["logx"], fj["logy"]);
+    f.join = fj.value("join", true);
     for (const auto& c : fj["curves"])
       f.curves.emplace_back(c["label"].get<std::string>(), numbers(c["x"]), numbers(c["y"]), numbers(c["err"]));
     for (const auto& g : fj["guides"])

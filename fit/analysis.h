@@ -36,6 +36,7 @@ struct AnalysisFigure {
       : name(std::move(n)), caption(std::move(c)), xlabel(std::move(xl)), ylabel(std::move(yl)), logx(lx), logy(ly) {}
   std::string name, caption, xlabel, ylabel;
   bool logx = true, logy = true;
+  bool join = true;  // join each curve's points (false: scattered points, as in a collapse)
   std::vector<Curve> curves;
   std::vector<Guide> guides;
 };

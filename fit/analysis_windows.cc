@@ -30,6 +30,7 @@ AnalysisFigure collapse_figure(const std::string& name, const std::string& what,
                                ", y_gamma = " + fmt(b) + ", phi_J fitted: " + pm(phi_J, r.phi_J.err) + "); chi2/dof " +
                                fmt(r.chi2_per_dof),
                      "gdot / |Phi|^{y_phi/y_gamma}", "S / |Phi|^{y_phi}"};
+  fig.join = false;
   Curve jam{"jammed (phi > phi_J)"}, unj{"unjammed (phi < phi_J)"};
   for (std::size_t i : f.used) {
     const double Phi = d.phi[i] - phi_J;
