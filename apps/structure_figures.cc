@@ -53,14 +53,15 @@ Analysis structure_analysis(const std::string& dir, const Scene& scene, double p
     return c;
   };
   const double phi_c = nearest(phi_J);
+  // g on a log scale: with bins fine enough for g0 the contact peak is hundreds of times the rest.
   AnalysisFigure ga{"gr_ga", "g(r) at phi = " + fmt(phi_c) + " (nearest phi_J) for each gdot (Fig. gr_ga)", "r / sigma_0", "g(r)",
-                    false, false};
+                    false, true};
   for (const auto& r : recs)
     if (r.params.phi == phi_c) ga.curves.push_back(curve_g(r, "gdot = " + fmt(r.params.gdot)));
   a.figures.push_back(ga);
 
   AnalysisFigure all{"gr_all", "g(r) at phi nearest phi_J - 0.01, phi_J, phi_J + 0.01 for the largest and smallest gdot (Fig. gr_all)",
-                     "r / sigma_0", "g(r)", false, false};
+                     "r / sigma_0", "g(r)", false, true};
   AnalysisFigure sk{"sk_all", "S(k) from g(r) by the Hankel transform with J_{D/2-1} (sim/pair_correlation.h), same points as gr_all "
                               "(Fig. sk_all); the transform is cut at r_max, so k below 2 pi / r_max rings",
                     "k sigma_0", "S(k)", false, false};
