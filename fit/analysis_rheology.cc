@@ -58,6 +58,19 @@ Analysis viscosity_analysis(const Table& t, const AnalysisSettings& s) {
                          " zero-shear points against the predicted " + fmt(predicted) + " (" + fmt(c.z(), 2) +
                          " standard errors); chi2/dof of the prediction with its amplitude fitted: " + fmt(p.chi2_per_dof));
   }
+  // How much the exponent owes to the cut: the same fit with x_max a third
+  // and three times as large.
+  for (double factor : {1.0 / 3.0, 3.0}) {
+    AnalysisSettings t = s;
+    t.x_max = s.x_max * factor;
+    std::vector<double> tx, ty, te;
+    for (std::size_t i = 0; i < S.size(); ++i)
+      if (S.phi[i] < s.phi_J && in_zero_shear_regime(S.phi[i], S.gdot[i], t)) {
+        const double g = S.gdot[i];
+        tx.push_back(s.phi_J - S.phi[i]), ty.push_back(S.value[i] / (g * g)), te.push_back(S.err[i] / (g * g));
+      }
+    add_check(a, "mu/gdot ~ |Phi|^e, cut sensitivity, " + regime_note(t), tx, ty, te, predicted, "unjammed:scaling");
+  }
   // The plateau: points outside the zero-shear regime lie below the line.
   std::size_t plateau = 0;
   for (std::size_t i = 0; i < S.size(); ++i)
