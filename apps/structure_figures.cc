@@ -102,7 +102,7 @@ Analysis structure_analysis(const std::string& dir, const Scene& scene, double p
     a.values["Z_from_g_max_z"] = worst;
     a.findings.push_back("Z from g(r), Eq. (Z:eq) with sigma_0 = 1, against the counted Z on " + std::to_string(compared) +
                          " points: the largest difference is " + fmt(worst) + " standard errors of the counted Z "
-                         "(monodisperse contact distance; for poly- and bidisperse systems contacts lie below 1 and the two differ)");
+                         "(one contact distance, sigma_0 = 1, in a monodisperse system)");
   }
   return a;
 }
