@@ -47,6 +47,18 @@ std::string base64(const std::string& in) {
   return out;
 }
 
+// The analyses section leaves a placeholder per figure: the image goes in, inline.
+void embed_figures(AnalysesSection& sec, const std::string& fig_dir) {
+  for (const auto& f : sec.figures) {
+    const std::string mark = "<figure data-figure='" + f.name + "'></figure>";
+    const auto at = sec.html.find(mark);
+    if (at != std::string::npos)
+      sec.html.replace(at, mark.size(), "<figure><img alt='" + f.name + "' src='data:image/png;base64," +
+                                            base64(slurp(fig_dir + "/" + f.name + ".png")) + "'><figcaption>" + f.caption +
+                                            "</figcaption></figure>");
+  }
+}
+
 // A collection's report: its joint analyses and links to each part's report.
 std::string write_collection_report(const std::string& dir, const nlohmann::json& an) {
   const std::string fig_dir = dir + "/report";
@@ -65,14 +77,7 @@ std::string write_collection_report(const std::string& dir, const nlohmann::json
   md << "# jamscale report: " << name << "\n\n" << an.value("description", std::string()) << "\n\n## Parts\n\n"
      << parts.str() << sec.md << "## Provenance\n\n" << provenance.str();
   write_file_atomically(dir + "/report.md", md.str());
-  for (const auto& f : sec.figures) {
-    const std::string mark = "<figure data-figure='" + f.name + "'></figure>";
-    const auto at = sec.html.find(mark);
-    if (at != std::string::npos)
-      sec.html.replace(at, mark.size(), "<figure><img alt='" + f.name + "' src='data:image/png;base64," +
-                                            base64(slurp(fig_dir + "/" + f.name + ".png")) + "'><figcaption>" + f.caption +
-                                            "</figcaption></figure>");
-  }
+  embed_figures(sec, fig_dir);
   html << "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>jamscale report: " << name
        << "</title>\n<style>body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse}"
           "td,th{border:1px solid #ccc;padding:3px 6px}img{max-width:100%}</style></head><body>\n<h1>jamscale report: "
@@ -307,14 +312,7 @@ std::string write_report(const std::string& dir) {
   AnalysesSection extra;
   if (an.contains("analyses")) extra = render_analyses(an["analyses"], fig_dir);
   md << extra.md;
-  for (const auto& f : extra.figures) {  // the section leaves a placeholder per figure
-    const std::string mark = "<figure data-figure='" + f.name + "'></figure>";
-    const auto at = extra.html.find(mark);
-    if (at != std::string::npos)
-      extra.html.replace(at, mark.size(), "<figure><img alt='" + f.name + "' src='data:image/png;base64," +
-                                              base64(slurp(fig_dir + "/" + f.name + ".png")) + "'><figcaption>" + f.caption +
-                                              "</figcaption></figure>");
-  }
+  embed_figures(extra, fig_dir);
   const auto& prov = an["provenance"];
   std::ostringstream provenance_md;
   provenance_md << "- scene: " << an.value("scene", std::string("?")) << " (hash " << an.value("scene_hash", std::string("?"))
