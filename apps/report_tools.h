@@ -21,9 +21,11 @@ inline std::string exact(double x) {
   return buf;
 }
 
-// gnuplot's enhanced text reads '_' as a subscript: escape it in names.
+// gnuplot's enhanced text reads '_' as a subscript: escape it in names; and
+// a quote inside gnuplot's single-quoted strings is written twice (y'_gamma).
 inline std::string esc(std::string s) {
   for (std::size_t i = 0; (i = s.find('_', i)) != std::string::npos; i += 2) s.insert(i, "\\");
+  for (std::size_t i = 0; (i = s.find('\'', i)) != std::string::npos; i += 2) s.insert(i, "'");
   return s;
 }
 

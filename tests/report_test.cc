@@ -159,6 +159,11 @@ TEST(Pipeline, CollectionRunsEachSceneThenYGammaAgainstDelta) {
   ASSERT_EQ(status, 0) << out;
   for (const char* f : {"/d1/report.html", "/d2/report.html", "/report.html", "/report.md", "/report/yg.png", "/report/ygd.png"})
     EXPECT_TRUE(fs::exists(dir + f)) << f;
+  std::ifstream hj(dir + "/report.html");
+  const std::string html((std::istreambuf_iterator<char>(hj)), {});
+  std::size_t images = 0;
+  for (std::size_t at = 0; (at = html.find("data:image/png;base64", at)) != std::string::npos; ++at) ++images;
+  EXPECT_EQ(images, 2u);  // Figs. yg and ygd drawn (gnuplot ran) and embedded
   std::ifstream aj(dir + "/analysis.json");
   const nlohmann::json an = nlohmann::json::parse(aj);
   const auto& scan = an["analyses"]["delta_scan"];
