@@ -56,6 +56,16 @@ std::string read_file(const std::string& path) {
   return ss.str();
 }
 
+void remove_temporaries_of(const std::string& path) {
+  const fs::path p(path);
+  const std::string prefix = p.filename().string() + ".tmp.";
+  std::error_code ec;
+  std::vector<fs::path> stale;
+  for (const auto& e : fs::directory_iterator(p.parent_path(), ec))
+    if (e.path().filename().string().rfind(prefix, 0) == 0) stale.push_back(e.path());
+  for (const auto& f : stale) fs::remove(f, ec);
+}
+
 }  // namespace
 
 DirLock::DirLock(const std::string& dir, bool shared, const std::string& shard_tag) {
@@ -184,6 +194,11 @@ GridReport run_grid(const Scene& scene, const GridOptions& opt) {
       p.threads = opt.threads;
       const std::string ppath = point_path(opt.dir, *k);
       const std::string cpath = checkpoint_path(opt.dir, *k);
+      // A kill -9 during a write leaves "<file>.tmp.<pid>.<thread>" behind.
+      // Point k is this worker's alone (shards split the points), so any
+      // temporary of its files is stale.
+      remove_temporaries_of(ppath);
+      remove_temporaries_of(cpath);
       try {
         if (fs::exists(ppath)) {
           try {

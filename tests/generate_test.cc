@@ -273,6 +273,24 @@ TEST(Generate, KillNineThenResumeLosesNothingAndGivesTheSameTable) {
   EXPECT_TRUE(fs::is_empty(d + "/checkpoints"));
 }
 
+// A kill -9 inside write_file_atomically leaves "<file>.tmp.<pid>.<thread>"
+// beside the file; the next run must not keep it (this is what made the
+// kill -9 test above fail now and then: the kill landed mid-write).
+TEST(Generate, TemporariesOfAKilledWriteAreRemovedOnTheNextRun) {
+  const std::string d = tmpdir("tmpleft");
+  const std::string scene = write_scene(d + "_scene", kSmall);
+  fs::create_directories(d + "/checkpoints");
+  fs::create_directories(d + "/points");
+  const std::string c_tmp = d + "/checkpoints/point_0002.h5.tmp.12345.678";
+  const std::string p_tmp = d + "/points/point_0001.h5.tmp.12345.678";
+  std::ofstream(c_tmp) << "half a checkpoint";
+  std::ofstream(p_tmp) << "half a point";
+  ASSERT_EQ(sh(gen(scene, d, "--quiet")).status, 0);
+  EXPECT_FALSE(fs::exists(c_tmp));
+  EXPECT_FALSE(fs::exists(p_tmp));
+  EXPECT_TRUE(fs::is_empty(d + "/checkpoints"));
+}
+
 TEST(Generate, CorruptPointFileIsReportedByNameAndRecomputed) {
   const std::string d = tmpdir("corrupt");
   const std::string scene = write_scene(d + "_scene", kSmall);
