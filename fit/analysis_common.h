@@ -7,6 +7,7 @@
 #include <string>
 
 #include "analysis.h"
+#include "power_law.h"
 
 namespace jamscale::detail {
 
@@ -56,6 +57,18 @@ inline bool add_check(Analysis& a, const std::string& what, const std::vector<do
   c.equation = equation;
   a.checks.push_back(c);
   return true;
+}
+
+// The guides of a check that add_check has just recorded: the fitted power
+// law (solid) and the predicted exponent with its amplitude fitted to the
+// same points (dashed). var names the abscissa in the labels ("|Phi|").
+inline FixedPowerLaw draw_fit_and_prediction(AnalysisFigure& f, const ExponentCheck& c, const std::string& var,
+                                             const std::vector<double>& x, const std::vector<double>& y,
+                                             const std::vector<double>& err) {
+  f.guides.push_back({"fit: " + var + "^{" + fmt(c.fit.exponent) + "}", c.fit.amplitude, c.fit.exponent});
+  const FixedPowerLaw p = fit_fixed_power_law(x, y, err, c.predicted);
+  f.guides.push_back({"prediction " + var + "^{" + fmt(c.predicted) + "}", p.amplitude, c.predicted, 0, true});
+  return p;
 }
 
 inline std::string rate_label(double gdot) { return "gdot = " + fmt(gdot, 3); }

@@ -51,9 +51,7 @@ Analysis viscosity_analysis(const Table& t, const AnalysisSettings& s) {
   const double predicted = mf.a * (1.0 - 2.0 / mf.b);
   if (add_check(a, "mu/gdot ~ |Phi|^e, all rates, " + regime_note(s), x, y, e, predicted, "unjammed:scaling")) {
     const auto& c = a.checks.back();
-    f.guides.push_back({"fit: |Phi|^{" + fmt(c.fit.exponent) + "}", c.fit.amplitude, c.fit.exponent});
-    const FixedPowerLaw p = fit_fixed_power_law(x, y, e, predicted);
-    f.guides.push_back({"prediction |Phi|^{-4}", p.amplitude, predicted, 0, true});
+    const FixedPowerLaw p = draw_fit_and_prediction(f, c, "|Phi|", x, y, e);
     a.findings.push_back("mu/gdot ~ |Phi|^" + pm(c.fit.exponent, c.fit.exponent_err) + " on " + std::to_string(c.fit.n) +
                          " zero-shear points against the predicted " + fmt(predicted) + " (" + fmt(c.z(), 2) +
                          " standard errors); chi2/dof of the prediction with its amplitude fitted: " + fmt(p.chi2_per_dof));
@@ -188,8 +186,7 @@ Analysis omega_analysis(const Table& t, const AnalysisSettings& s) {
   }
   if (add_check(a, "omega ~ Phi^e, all rates, " + regime_note(s), x, y, e, predicted, "jammed:scaling")) {
     const auto& c = a.checks.back();
-    f.guides.push_back({"fit: Phi^{" + fmt(c.fit.exponent) + "}", c.fit.amplitude, c.fit.exponent});
-    f.guides.push_back({"prediction Phi^{" + fmt(predicted) + "}", fit_fixed_power_law(x, y, e, predicted).amplitude, predicted, 0, true});
+    draw_fit_and_prediction(f, c, "Phi", x, y, e);
     a.findings.push_back("omega ~ Phi^" + pm(c.fit.exponent, c.fit.exponent_err) + " on the zero-shear jammed points against z_phi = " +
                          fmt(predicted) + " (" + fmt(c.z(), 2) + " standard errors)");
   }

@@ -73,16 +73,10 @@ Analysis g0_analysis(const Table& t, const AnalysisSettings& s) {
     if (!cj.x.empty()) jam.curves.push_back(cj);
     if (!cu.x.empty()) unj.curves.push_back(cu);
   }
-  if (add_check(a, "g0 ~ |Phi|^e, jammed zero-shear points, all rates", jx, jy, je, -1.0, "g_0:jammed")) {
-    jam.guides.push_back({"fit: |Phi|^{" + fmt(a.checks.back().fit.exponent) + "}", a.checks.back().fit.amplitude,
-                          a.checks.back().fit.exponent});
-    jam.guides.push_back({"|Phi|^{-1}", fit_fixed_power_law(jx, jy, je, -1.0).amplitude, -1.0, 0, true});
-  }
-  if (add_check(a, "g0 gdot^(2/Delta) ~ |Phi|^e, unjammed zero-shear points, all rates", ux, uy, ue, 4.0 / D, "g_0:unjammed")) {
-    unj.guides.push_back({"fit: |Phi|^{" + fmt(a.checks.back().fit.exponent) + "}", a.checks.back().fit.amplitude,
-                          a.checks.back().fit.exponent});
-    unj.guides.push_back({"|Phi|^{" + fmt(4.0 / D) + "}", fit_fixed_power_law(ux, uy, ue, 4.0 / D).amplitude, 4.0 / D, 0, true});
-  }
+  if (add_check(a, "g0 ~ |Phi|^e, jammed zero-shear points, all rates", jx, jy, je, -1.0, "g_0:jammed"))
+    draw_fit_and_prediction(jam, a.checks.back(), "|Phi|", jx, jy, je);
+  if (add_check(a, "g0 gdot^(2/Delta) ~ |Phi|^e, unjammed zero-shear points, all rates", ux, uy, ue, 4.0 / D, "g_0:unjammed"))
+    draw_fit_and_prediction(unj, a.checks.back(), "|Phi|", ux, uy, ue);
   if (!jam.curves.empty()) a.figures.push_back(jam);
   if (!unj.curves.empty()) a.figures.push_back(unj);
   for (const auto& c : a.checks)
