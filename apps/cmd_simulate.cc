@@ -32,7 +32,7 @@ struct SimulateOptions {
   double skin = 0.3;
   int threads = 1;
   std::string structure;  // g(r) and S(k) JSON; enables g(r)
-  double gr_r_max = 5.0, gr_dr = 0.01;
+  double gr_r_max = 5.0, gr_dr = 0.01, gr_r_min = 0.0;
   int gr_every = 10;
   std::string json;
   bool quiet = false;
@@ -61,6 +61,7 @@ RunParams validate(const SimulateOptions& o) {
   if (!o.structure.empty()) {
     p.gr_r_max = o.gr_r_max;
     p.gr_dr = o.gr_dr;
+    p.gr_r_min = o.gr_r_min;
     p.gr_every = o.gr_every;
   }
   p.dt = o.dt;
@@ -108,6 +109,7 @@ nlohmann::json structure_json(const RunParams& p, const RunResult& r) {
   j["inputs"] = inputs_json(p);
   j["gr_r_max"] = p.gr_r_max;
   j["gr_dr"] = p.gr_dr;
+  j["gr_r_min"] = p.gr_r_min;
   j["gr_every"] = p.gr_every;
   j["configurations"] = g.configurations;
   j["number_density"] = g.number_density;
@@ -120,11 +122,13 @@ nlohmann::json structure_json(const RunParams& p, const RunResult& r) {
   j["g"] = gv;
   j["g_err"] = ge;
   const double k_max = M_PI / g.dr;  // the bins resolve k below pi / dr
-  for (double k = 0.05; k <= std::min(40.0, k_max); k += 0.05) ks.push_back(k);
   std::vector<double> sv, se;
-  for (const auto& e : structure_factor(g, ks)) {
-    sv.push_back(e.value);
-    se.push_back(e.err);
+  if (g.r_min == 0.0) {  // S(k) needs g(r) from r = 0
+    for (double k = 0.05; k <= std::min(40.0, k_max); k += 0.05) ks.push_back(k);
+    for (const auto& e : structure_factor(g, ks)) {
+      sv.push_back(e.value);
+      se.push_back(e.err);
+    }
   }
   j["k"] = ks;
   j["S_k"] = sv;
@@ -137,7 +141,7 @@ nlohmann::json structure_json(const RunParams& p, const RunResult& r) {
   j["conventions"] = {
       {"g", "Eq. (barg:def), isotropic, bins of width gr_dr centred at r, one standard error (blocking over chunks)"},
       {"S_k", "1 + (2 pi)^(D/2) n int r^(D-1) (g - 1) J_{D/2-1}(kr) / (kr)^(D/2-1) dr, cut at gr_r_max: rings for "
-              "k < 2 pi / gr_r_max"},
+              "k < 2 pi / gr_r_max; empty when gr_r_min > 0"},
       {"Z_from_g", "Eq. (Z:eq) with sigma_0 = 1 and without the paper's factor 1/2 (2 N_contacts / N, as Z_counted); "
                    "equals Z_counted for monodisperse systems only"},
       {"P_elastic_from_g", "Eq. (P:eq) with its factor 1/D: S_D n^2 / (2D) int r^D k (1 - r)^Delta g dr; "
@@ -270,6 +274,10 @@ void add_simulate(CLI::App& root) {
   sub->add_option("--gr-r-max", o->gr_r_max, "Range of g(r), units of sigma_0 (below L/2 - sigma_max)")
       ->capture_default_str();
   sub->add_option("--gr-dr", o->gr_dr, "Bin width of g(r), units of sigma_0")->capture_default_str();
+  sub->add_option("--gr-r-min", o->gr_r_min,
+                  "First bin's lower edge, units of sigma_0: fine bins over the first peak only (no S(k) then; Z and P "
+                  "from g(r) assume no pair closer)")
+      ->capture_default_str();
   sub->add_option("--gr-every", o->gr_every,
                   "Measurements between g(r) configurations (each costs a neighbour search out to --gr-r-max)")
       ->capture_default_str();

@@ -82,6 +82,7 @@ MergeSummary merge_directory(const std::string& dir, const Scene& scene, const P
                 {"epsilon", format_number(b.law.epsilon)},
                 {"dt", format_number(b.dt)},
                 {"gr_dr", format_number(b.gr_dr)},
+                {"gr_r_min", format_number(b.gr_r_min)},
                 {"N", std::to_string(b.n)},
                 {"points", std::to_string(s.present) + " of " + std::to_string(s.total)},
                 {"units", "m = sigma_0 = k = 1 (epsilon = 1 for lj); *_err are one standard error"}};

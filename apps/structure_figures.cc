@@ -72,6 +72,7 @@ Analysis structure_analysis(const std::string& dir, const Scene& scene, double p
     const std::string label = "phi = " + fmt(r.params.phi) + ", gdot = " + fmt(r.params.gdot);
     all.curves.push_back(curve_g(r, label));
     const auto& g = *r.result.pair_correlation;
+    if (g.r_min > 0.0) continue;  // S(k) needs g(r) from r = 0
     std::vector<double> ks;
     const double k_lo = 2 * M_PI / g.r_max, k_hi = std::min(20.0, M_PI / g.dr);
     for (double k = k_lo; k <= k_hi; k += 0.05) ks.push_back(k);
@@ -82,7 +83,10 @@ Analysis structure_analysis(const std::string& dir, const Scene& scene, double p
     sk.curves.push_back(c);
   }
   a.figures.push_back(all);
-  a.figures.push_back(sk);
+  if (!sk.curves.empty())
+    a.figures.push_back(sk);
+  else
+    a.skipped.push_back("Fig. sk_all: S(k) needs g(r) from r = 0, and structure.r_min > 0");
 
   // Z from g(r), Eq. (Z:eq), against the counted Z: the largest difference
   // in units of the counted Z's error.

@@ -61,6 +61,7 @@ double pressure_from_g(const PairCorrelationResult& g, double sigma0, double k, 
 }
 
 std::vector<Estimate> structure_factor(const PairCorrelationResult& g, const std::vector<double>& ks) {
+  if (g.r_min > 0.0) throw std::invalid_argument("S(k) needs g(r) from r = 0 (structure.r_min = 0)");
   const int D = g.dim;
   const double nu = 0.5 * D - 1.0;
   const double pref = std::pow(2.0 * M_PI, 0.5 * D) * g.number_density;

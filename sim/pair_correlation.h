@@ -4,7 +4,8 @@
 // structure factor S(k) (the Hankel transform below it), the first peak g0 and its
 // half-height width h0, Z from Eq. (Z:eq) and the pressure from Eq. (P:eq).
 //
-// Histogram in bins of width dr from 0 to r_max, each bin normalised by its
+// Histogram in bins of width dr from r_min (default 0) to r_max, each bin
+// normalised by its
 // exact shell volume S_D (r_hi^D - r_lo^D) / D. Error bars: the histograms of
 // consecutive chunks of configurations are kept, and each bin's mean gets the
 // blocking error of its chunk series (statistics.h), as every other average
@@ -31,6 +32,7 @@ struct PairCorrelationResult {
   std::vector<double> r;        // bin centres
   std::vector<Estimate> g;      // g(r) with one standard error
   double dr = 0, r_max = 0;
+  double r_min = 0;             // first bin's lower edge; pairs closer are not counted
   double number_density = 0;    // n = N / V
   int dim = 0;
   long configurations = 0;
@@ -69,11 +71,15 @@ class PairCorrelation {
     density_ = s.density;
   }
 
-  PairCorrelation(double r_max, double dr, long chunk = 10, std::size_t max_chunks = 64)
-      : r_max_(r_max), dr_(dr), chunk_(chunk), max_chunks_(max_chunks) {
-    if (!(dr > 0.0) || !(r_max > dr) || chunk < 1 || max_chunks < 8 || max_chunks % 2)
+  // r_min > 0 keeps only the bins from r_min on: the first peak of a
+  // monodisperse system at bins far finer than the overlaps (g0 of grazing
+  // contacts) without r_max / dr bins of empty core. Z and P from g(r) then
+  // assume no pair closer than r_min; S(k) needs r_min = 0.
+  PairCorrelation(double r_max, double dr, long chunk = 10, std::size_t max_chunks = 64, double r_min = 0.0)
+      : r_min_(r_min), r_max_(r_max), dr_(dr), chunk_(chunk), max_chunks_(max_chunks) {
+    if (!(dr > 0.0) || !(r_min >= 0.0) || !(r_max > r_min + dr) || chunk < 1 || max_chunks < 8 || max_chunks % 2)
       throw std::invalid_argument("pair correlation: bad bins");
-    bins_ = static_cast<std::size_t>(std::ceil(r_max / dr - 1e-9));
+    bins_ = static_cast<std::size_t>(std::ceil((r_max - r_min) / dr - 1e-9));
     current_.assign(bins_, 0.0);
   }
 
@@ -98,7 +104,8 @@ class PairCorrelation {
         double r2 = 0.0;
         for (int d = 0; d < D; ++d) r2 += s.dr[d] * s.dr[d];
         const double r = std::sqrt(r2);
-        if (r < r_max_) current_[static_cast<std::size_t>(r / dr_)] += 2.0;  // (i, j) and (j, i)
+        if (r < r_max_ && r >= r_min_)  // (i, j) and (j, i)
+          current_[std::min(bins_ - 1, static_cast<std::size_t>((r - r_min_) / dr_))] += 2.0;
       }
     n_ = static_cast<double>(q.size());
     density_ = n_ / box.volume();
@@ -129,13 +136,14 @@ class PairCorrelation {
     PairCorrelationResult res;
     res.dr = dr_;
     res.r_max = r_max_;
+    res.r_min = r_min_;
     res.dim = D;
     res.number_density = density_;
     res.configurations = static_cast<long>(chunks_.size()) * chunk_;
     const double SD = unit_sphere_surface(D);
     std::vector<double> series(chunks_.size());
     for (std::size_t b = 0; b < bins_; ++b) {
-      const double lo = b * dr_, hi = std::min(r_max_, (b + 1) * dr_);
+      const double lo = r_min_ + b * dr_, hi = std::min(r_max_, r_min_ + (b + 1) * dr_);
       const double shell = SD * (std::pow(hi, D) - std::pow(lo, D)) / D;
       const double norm = 1.0 / (static_cast<double>(chunk_) * n_ * density_ * shell);
       for (std::size_t c = 0; c < chunks_.size(); ++c) series[c] = chunks_[c][b] * norm;
@@ -146,7 +154,7 @@ class PairCorrelation {
   }
 
  private:
-  double r_max_, dr_;
+  double r_min_, r_max_, dr_;
   long chunk_;
   std::size_t max_chunks_;
   std::size_t bins_ = 0;
@@ -186,7 +194,8 @@ double pressure_from_g(const PairCorrelationResult& g, double sigma0, double k, 
 // Errors are propagated from the bins' as if the bins were independent. The
 // transform is cut at r_max without a window, so it rings for k below about
 // 2 pi / r_max in a dense system (it can even go negative there): choose
-// r_max several correlation lengths long for small k.
+// r_max several correlation lengths long for small k. Needs r_min = 0
+// (std::invalid_argument otherwise).
 std::vector<Estimate> structure_factor(const PairCorrelationResult& g, const std::vector<double>& k);
 
 }  // namespace jamscale

@@ -46,6 +46,8 @@ std::optional<ParamError> check_run_params(RunParams& p, bool dt_given) {
     if (!(p.gr_r_max >= 4.0 * p.gr_dr && p.gr_r_max < limit))
       return ParamError{"gr_r_max", num(p.gr_r_max),
                         "4 dr <= r_max < L/2 - sigma_max = " + num(limit) + " (0: no g(r)); a larger --n allows more"};
+    if (!(p.gr_r_min >= 0.0 && p.gr_r_min <= p.gr_r_max - 4.0 * p.gr_dr) || bad(p.gr_r_min))
+      return ParamError{"gr_r_min", num(p.gr_r_min), "0 <= r_min <= r_max - 4 dr = " + num(p.gr_r_max - 4.0 * p.gr_dr)};
     if (p.gr_every < 1) return ParamError{"gr_every", std::to_string(p.gr_every), ">= 1 (measurements)"};
   }
   if (p.threads < 1 || p.threads > 256) return ParamError{"threads", std::to_string(p.threads), "1 to 256"};

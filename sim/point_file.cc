@@ -281,6 +281,8 @@ PointRecord read_point_file(const std::string& path) {
       for (std::size_t i = 0; i < gv.size(); ++i) g.g.push_back({gv[i], ge[i]});
       g.dr = st.num("dr");
       g.r_max = st.num("r_max");
+      // The first bin's lower edge (not stored: files before r_min have 0 there).
+      if (!g.r.empty() && g.r[0] - 0.5 * g.dr > 1e-9 * g.dr) g.r_min = g.r[0] - 0.5 * g.dr;
       g.number_density = st.num("number_density");
       g.dim = static_cast<int>(st.num("dim"));
       g.configurations = static_cast<long>(st.num("configurations"));

@@ -124,7 +124,7 @@ class PointRunImpl final : public PointRun {
     check_steps_ = std::max<long>(
         p.sample_every, static_cast<long>(std::ceil(std::min(1.0, p.strain / 20.0) / strain_per_step)));
     progress_steps_ = std::max<long>(1, steps_cap_ / 200);
-    if (p.gr_r_max > 0.0) gr_.emplace(p.gr_r_max, p.gr_dr);
+    if (p.gr_r_max > 0.0) gr_.emplace(p.gr_r_max, p.gr_dr, 10, 64, p.gr_r_min);
     if (from) {
       restore(*from);
     } else {

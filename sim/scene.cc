@@ -121,7 +121,7 @@ std::string key_of(const std::string& field) {
       {"delta", "contact.delta"},   {"k", "contact.k"},
       {"eta", "contact.eta"},       {"epsilon", "contact.epsilon"},
       {"phi", "grid.phi"},          {"gdot", "grid.gdot"},
-      {"gr_r_max", "structure.r_max"}, {"gr_dr", "structure.dr"},
+      {"gr_r_max", "structure.r_max"}, {"gr_dr", "structure.dr"}, {"gr_r_min", "structure.r_min"},
       {"gr_every", "structure.every"}};
   const auto it = keys.find(field);
   return it != keys.end() ? it->second : "run." + field;
@@ -226,9 +226,10 @@ Scene parse_scene_text(const std::string& text, const std::string& path) {
   // [structure]: g(r) in steady state (sim/pair_correlation.h); checked with
   // the run parameters below.
   if (const toml::table* st = rd.table(root, "structure")) {
-    rd.only_keys(*st, "structure", {"r_max", "dr", "every"});
+    rd.only_keys(*st, "structure", {"r_min", "r_max", "dr", "every"});
     p.gr_r_max = rd.number(*st, "structure", "r_max", 2.5);
     p.gr_dr = rd.number(*st, "structure", "dr", 0.01);
+    p.gr_r_min = rd.number(*st, "structure", "r_min", 0.0);
     p.gr_every = static_cast<int>(rd.integer(*st, "structure", "every", 10));
   }
   if (const toml::table* an = rd.table(root, "analysis")) {
@@ -296,8 +297,11 @@ std::string scene_to_toml(const Scene& s, const std::string& comment) {
                           {"seed", static_cast<std::int64_t>(p.seed)}, {"sample_every", p.sample_every}, {"skin", p.skin},
                           {"checkpoint_seconds", s.checkpoint_seconds}}},
       {"grid", toml::table{{"phi", phi}, {"gdot", gdot}, {"observables", obs}}}};
-  if (p.gr_r_max > 0.0)
-    t.insert("structure", toml::table{{"r_max", p.gr_r_max}, {"dr", p.gr_dr}, {"every", p.gr_every}});
+  if (p.gr_r_max > 0.0) {
+    toml::table st{{"r_max", p.gr_r_max}, {"dr", p.gr_dr}, {"every", p.gr_every}};
+    if (p.gr_r_min > 0.0) st.insert("r_min", p.gr_r_min);  // absent: 0, as scenes before r_min
+    t.insert("structure", std::move(st));
+  }
   if (!s.analyses.empty() || std::isfinite(s.analysis_phi_J)) {
     toml::array kinds;
     for (const auto& k : s.analyses) kinds.push_back(k);

@@ -158,6 +158,15 @@ TEST(Scene, AnalysisAndStructureTables) {
   EXPECT_NE(scene_error(grid + "[analysis]\nx_max = 0\n").find("analysis.x_max = 0"), std::string::npos);
   EXPECT_NE(scene_error(grid + "[structure]\ndr = 0\n").find("structure.dr = 0"), std::string::npos);
   EXPECT_NE(scene_error(grid + "[structure]\nrmax = 2\n").find("unknown key 'structure.rmax'"), std::string::npos);
+  // r_min: bins over the first peak only; kept when written back, and part of what is simulated.
+  const std::string peak = grid + "[structure]\nr_min = 0.98\nr_max = 1.02\ndr = 1e-5\n";
+  const Scene f = parse_scene_text(peak, "f.toml");
+  EXPECT_EQ(f.point(0).gr_r_min, 0.98);
+  EXPECT_EQ(parse_scene_text(scene_to_toml(f, "x"), "back.toml").base.gr_r_min, 0.98);
+  EXPECT_NE(simulation_identity(f), simulation_identity(parse_scene_text(grid + "[structure]\nr_max = 1.02\ndr = 1e-5\n", "s.toml")));
+  const std::string r_min = scene_error(grid + "[structure]\nr_min = 1.5\nr_max = 1.52\ndr = 0.01\n");
+  EXPECT_NE(r_min.find("structure.r_min = 1.5"), std::string::npos) << r_min;
+  EXPECT_NE(r_min.find("r_max - 4 dr = 1.48"), std::string::npos) << r_min;
 }
 
 TEST(Scene, ShippedScenesParse) {

@@ -157,6 +157,7 @@ TEST(PairCorrelation, ContactNumberAndPressureFromG) {
   sim.relax(20000, 0.1, 0.2, 0.02);
   for (int s = 0; s < 300; ++s) sim.step();
   PairCorrelation<2> pc(3.0, 0.001, 1);
+  PairCorrelation<2> peak_only(1.1, 0.001, 1, 64, 0.9);  // structure.r_min: the first peak's bins only
   double z_counted = 0.0, p_virial = 0.0;
   const int configs = 20;
   for (int c = 0; c < configs; ++c) {
@@ -167,6 +168,7 @@ TEST(PairCorrelation, ContactNumberAndPressureFromG) {
     z_counted += 2.0 * sums.contacts / n;
     p_virial += (sums.virial_elastic[0] + sums.virial_elastic[3]) / (2.0 * sim.box().volume());
     pc.add(sim.particles(), sim.box());
+    peak_only.add(sim.particles(), sim.box());
   }
   z_counted /= configs;
   p_virial /= configs;
@@ -179,6 +181,25 @@ TEST(PairCorrelation, ContactNumberAndPressureFromG) {
   EXPECT_GT(peak.g0, 3.0);
   EXPECT_GT(peak.h0, 0.0);
   EXPECT_LT(peak.h0, 0.2);
+
+  // Bins from r_min = 0.9: the same bins as the full histogram there, so the
+  // same first peak, Z and P (no pair is closer than 0.9 here); no S(k).
+  const auto h = peak_only.result();
+  EXPECT_DOUBLE_EQ(h.r_min, 0.9);
+  ASSERT_EQ(h.g.size(), 200u);
+  for (std::size_t b = 0; b < h.g.size(); ++b) {
+    const std::size_t full = 900 + b;
+    ASSERT_NEAR(h.r[b], g.r[full], 1e-12);
+    EXPECT_NEAR(h.g[b].value, g.g[full].value, 1e-9 * (1.0 + g.g[full].value)) << "bin " << b;
+    EXPECT_NEAR(h.g[b].err, g.g[full].err, 1e-9 * (1.0 + g.g[full].err)) << "bin " << b;
+  }
+  EXPECT_NEAR(contact_number_from_g(h, 1.0), z_counted, 1e-9 * z_counted);
+  EXPECT_NEAR(pressure_from_g(h, 1.0, 1.0, 1.0), pressure_from_g(g, 1.0, 1.0, 1.0), 1e-9 * p_virial);
+  const FirstPeak hp = first_peak(h);
+  EXPECT_DOUBLE_EQ(hp.r0, peak.r0);
+  EXPECT_NEAR(hp.g0, peak.g0, 1e-9 * peak.g0);
+  EXPECT_NEAR(hp.h0, peak.h0, 1e-9 * peak.h0);
+  EXPECT_THROW(structure_factor(h, {1.0}), std::invalid_argument);
 }
 
 }  // namespace
