@@ -96,12 +96,21 @@ Analysis structure_analysis(const std::string& dir, const Scene& scene, double p
     a.skipped.push_back("Z from g(r), Eq. (Z:eq), is compared with the counted Z only in monodisperse systems (one contact distance)");
     return a;
   }
+  std::string cut;
   for (const auto& r : recs) {
     if (!(r.result.Z.err > 0)) continue;
+    const auto& g = *r.result.pair_correlation;
+    if (g.r_min > 0.0 && !g.g.empty() && g.g[0].value > 0.0) {  // pairs at r_min: overlaps beyond 1 - r_min are not binned
+      cut += (cut.empty() ? "" : ", ") + std::string("(phi ") + fmt(r.params.phi) + ", gdot " + fmt(r.params.gdot) + ")";
+      continue;
+    }
     const double z = (contact_number_from_g(*r.result.pair_correlation, 1.0) - r.result.Z.value) / r.result.Z.err;
     worst = std::max(worst, std::abs(z));
     ++compared;
   }
+  if (!cut.empty())
+    a.skipped.push_back("Z from g(r) on points with pairs in the first bin, at r_min = " + fmt(scene.base.gr_r_min) +
+                        " (overlaps larger than 1 - r_min are not binned there; a smaller structure.r_min covers them): " + cut);
   if (compared) {
     a.values["Z_from_g_max_z"] = worst;
     a.findings.push_back("Z from g(r), Eq. (Z:eq) with sigma_0 = 1, against the counted Z on " + std::to_string(compared) +

@@ -9,6 +9,10 @@ namespace jamscale {
 
 FirstPeak first_peak(const PairCorrelationResult& g) {
   FirstPeak p;
+  if (g.r_min > 0.0 && !g.g.empty() && g.g[0].value > 0.0) {  // the peak may reach below r_min: unknown
+    p.r0 = p.g0 = p.h0 = p.g0_err = p.h0_err = NAN;
+    return p;
+  }
   std::size_t m = 0;
   for (std::size_t b = 0; b < g.g.size(); ++b)
     if (g.g[b].value > g.g[m].value) m = b;

@@ -170,7 +170,9 @@ class PairCorrelation {
 // side of each half-height crossing (and of g0 / 2) through the linear
 // interpolation, delta r = sigma(g - g0/2) / |dg/dr|, the two edges
 // independent. Note that g0 depends on the bin width dr where the peak is
-// sharper than a bin (jammed states): compare g0 at one dr.
+// sharper than a bin (jammed states): compare g0 at one dr. With r_min > 0
+// and pairs in the first bin the peak may extend below r_min: every field is
+// NaN then (not a number that looks measured).
 struct FirstPeak {
   double r0 = 0, g0 = 0, h0 = 0;
   double g0_err = 0, h0_err = 0;

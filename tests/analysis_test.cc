@@ -177,11 +177,68 @@ TEST(Analysis, G0FollowsEqsG0UnjammedJammedAndCritical) {
   EXPECT_NEAR(check(a, "g0 gdot^(2/Delta)").fit.exponent, 4.0, 1e-9);
   EXPECT_NEAR(check(a, "g0 gdot^(2/Delta)").predicted, 4.0, 1e-12);
   EXPECT_EQ(a.figures.size(), 3u);
+  // Eqs. (g0_P) and (Z:app) on a table that obeys them with a Z that varies:
+  // g0 = Z / P, h0 = P, so g0 ~ P^-1 fails where Z varies and g0 h0 ~ Z holds.
+  Maker z;
+  for (double P : {1e-7, 1e-6, 1e-5, 1e-4}) {
+    const double Zc = 4.0 * std::pow(P / 1e-4, 0.2);
+    z.add(0.62, P, {{"g0", Zc / P}, {"h0", P}, {"P", P}, {"Z", Zc}}, 0.01);
+  }
+  const Analysis za = g0_analysis(z.table(), s);
+  EXPECT_NEAR(check(za, "g0 h0 ~ Z^e").fit.exponent, 1.0, 1e-9);
+  EXPECT_NEAR(check(za, "g0 ~ P^e").fit.exponent, -0.8, 1e-9);
+  EXPECT_NEAR(check(za, "g0 ~ P^e").predicted, -1.0, 1e-12);
   // No g0 column: said, not invented.
   Maker none;
   none.add(0.6, 1e-6, {{"S", 1.0}}, 0.01);
   EXPECT_TRUE(g0_analysis(none.table(), s).checks.empty());
   EXPECT_FALSE(g0_analysis(none.table(), s).skipped.empty());
+}
+
+TEST(Analysis, G0LeavesOutPeaksNarrowerThanFiveBinsAndNeedsAPhiAtPhiJ) {
+  // As above, with h0 = P^(1/Delta) and bins of dr = 2e-8: where h0 < 5 dr the
+  // bins cap g0 at about 1 / (5 dr), as a histogram does. Those points must be
+  // left out (and said); the others still give the exact exponents.
+  AnalysisSettings s;
+  s.phi_J = 0.639;
+  s.delta = 1.0;
+  s.x_max = 1.0;
+  const double dr = 2e-8;
+  Maker m;
+  int capped = 0;
+  for (double Phi : {-0.03, -0.02, -0.01, 0.0, 0.01})
+    for (double g : {1e-7, 1e-6, 1e-5}) {
+      const double a = std::abs(Phi);
+      double P;
+      if (Phi == 0 || g / std::pow(a, 2.5) > 1) P = std::pow(g, 0.4);
+      else P = Phi < 0 ? g * g * std::pow(a, -4.0) : a;
+      const bool narrow = P < 5 * dr;
+      capped += narrow;
+      m.add(s.phi_J + Phi, g, {{"g0", narrow ? 1.0 / (5 * dr) : 1.0 / P}, {"h0", P}}, 0.01);
+    }
+  ASSERT_EQ(capped, 2);  // (Phi -0.03 and -0.02, gdot 1e-7)
+  Table t = m.table();
+  t.metadata.emplace_back("gr_dr", "2e-08");
+  const Analysis a = g0_analysis(t, s);
+  EXPECT_NEAR(check(a, "g0 gdot^(2/Delta)").fit.exponent, 4.0, 1e-9);
+  EXPECT_NEAR(check(a, "g0 ~ gdot^e at phi = 0.609").fit.exponent, -2.0, 1e-9);
+  EXPECT_EQ(check(a, "g0 ~ gdot^e at phi = 0.609").fit.n, 2u);
+  bool said = false;
+  for (const auto& k : a.skipped) said |= k.find("narrower than 5 bins") != std::string::npos && k.find("0.609") != std::string::npos;
+  EXPECT_TRUE(said);
+  // Without the bin width the capped points would be fitted: the same data
+  // then miss 4 (which is why the filter exists).
+  const Analysis blind = g0_analysis(m.table(), s);
+  EXPECT_GT(std::abs(check(blind, "g0 gdot^(2/Delta)").fit.exponent - 4.0), 0.1);
+
+  // No phi within 1e-3 of phi_J: no critical check, and said.
+  AnalysisSettings off = s;
+  off.phi_J = 0.6415;
+  const Analysis c = g0_analysis(t, off);
+  for (const auto& k : c.checks) EXPECT_EQ(k.what.find("nearest phi_J"), std::string::npos) << k.what;
+  bool no_phi = false;
+  for (const auto& k : c.skipped) no_phi |= k.find("no phi within") != std::string::npos;
+  EXPECT_TRUE(no_phi);
 }
 
 TEST(Analysis, HatanoWindowsTellTheExponentSetsApart) {

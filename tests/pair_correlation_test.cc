@@ -200,6 +200,12 @@ TEST(PairCorrelation, ContactNumberAndPressureFromG) {
   EXPECT_NEAR(hp.g0, peak.g0, 1e-9 * peak.g0);
   EXPECT_NEAR(hp.h0, peak.h0, 1e-9 * peak.h0);
   EXPECT_THROW(structure_factor(h, {1.0}), std::invalid_argument);
+  // Bins from 0.999 cut this packing's overlaps (up to several 1e-2): its
+  // first peak is unknown, not a number from the tail.
+  PairCorrelation<2> cut(1.1, 0.001, 1, 64, 0.999);
+  cut.add(sim.particles(), sim.box());
+  const FirstPeak cp = first_peak(cut.result());
+  EXPECT_TRUE(std::isnan(cp.g0) && std::isnan(cp.h0) && std::isnan(cp.g0_err) && std::isnan(cp.h0_err));
 }
 
 }  // namespace

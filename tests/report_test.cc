@@ -143,6 +143,56 @@ gdot = [1e-3, 3e-3, 1e-2]
   EXPECT_NE(out.find("holds another scene"), std::string::npos) << out;
 }
 
+// structure.r_min: bins over the first peak only. Where overlaps reach below
+// r_min (pairs in the first bin) Z from g(r) would be low: such points are
+// named and left out of the Z comparison; S(k) is not drawn.
+TEST(Pipeline, FirstPeakBinsLeaveOutPointsWhoseOverlapsTheyCut) {
+  const std::string dir = ::testing::TempDir() + "/pipe_rmin_" + std::to_string(getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir + "_scene");
+  const std::string scene = dir + "_scene/peak.toml";
+  std::ofstream(scene) << R"([scene]
+name = "peak"
+[system]
+dim = 3
+dispersion = "mono"
+n = 250
+[run]
+strain = 1.5
+discard_strain = 0.5
+[structure]
+r_min = 0.999
+r_max = 1.001
+dr = 1e-5
+every = 1
+[grid]
+phi = [0.60, 0.66]
+gdot = [1e-4, 1e-2]
+[analysis]
+kinds = ["g0"]
+phi_J = 0.639
+)";
+  int status = 0;
+  const std::string out =
+      run(std::string(JAMSCALE_BINARY) + " pipeline " + scene + " --out " + dir + " --bootstrap 2 --jobs 2 --quiet", &status);
+  ASSERT_EQ(status, 0) << out;
+  std::ifstream aj(dir + "/analysis.json");
+  const nlohmann::json st = nlohmann::json::parse(aj)["analyses"]["structure"];
+  std::string skipped;
+  for (const auto& k : st["skipped"]) skipped += k.get<std::string>() + "\n";
+  // Dilute and slow (P ~ 1e-6): overlaps far below 1e-3. Jammed or fast: overlaps of 1e-3 and more.
+  EXPECT_NE(skipped.find("pairs in the first bin"), std::string::npos) << skipped;
+  EXPECT_NE(skipped.find("(phi 0.66, gdot 0.0001)"), std::string::npos) << skipped;
+  EXPECT_NE(skipped.find("(phi 0.66, gdot 0.01)"), std::string::npos) << skipped;
+  EXPECT_EQ(skipped.find("(phi 0.6, gdot 0.0001)"), std::string::npos) << skipped;
+  EXPECT_NE(skipped.find("S(k) needs g(r) from r = 0"), std::string::npos) << skipped;
+  std::string findings;
+  for (const auto& f : st["findings"]) findings += f.get<std::string>();
+  EXPECT_NE(findings.find("against the counted Z on "), std::string::npos) << findings;
+  EXPECT_LT(st["values"]["Z_from_g_max_z"].get<double>(), 5.0) << findings;  // the compared points agree
+  EXPECT_FALSE(fs::exists(dir + "/report/sk_all.png"));
+}
+
 TEST(Pipeline, CollectionRunsEachSceneThenYGammaAgainstDelta) {
   const std::string dir = ::testing::TempDir() + "/coll_" + std::to_string(getpid());
   fs::remove_all(dir);
