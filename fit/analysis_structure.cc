@@ -79,8 +79,9 @@ Analysis g0_analysis(const Table& t, const AnalysisSettings& s) {
         zx.push_back(g0.gdot[i]), zy.push_back(g0.value[i]), ze.push_back(g0.err[i]);
     }
     ga.curves.push_back(c);
-    if (p == phi_c && std::abs(phi_c - s.phi_J) <= kAtPhiJ && add_check(a, "g0 ~ gdot^e at phi = " + fmt(p, 6) + " (nearest phi_J)", c.x, c.y, c.err, -2.0 / (D + 4.0),
-                                "g_0:critical")) {
+    const bool critical = p == phi_c && std::abs(phi_c - s.phi_J) <= kAtPhiJ;
+    if (critical && add_check(a, "g0 ~ gdot^e at phi = " + fmt(p, 6) + " (nearest phi_J)", c.x, c.y, c.err,
+                              -2.0 / (D + 4.0), "g_0:critical")) {
       ga.guides.push_back({"gdot^{" + fmt(-2.0 / (D + 4.0)) + "}", fit_fixed_power_law(c.x, c.y, c.err, -2.0 / (D + 4.0)).amplitude,
                            -2.0 / (D + 4.0)});
     }

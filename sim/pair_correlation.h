@@ -5,8 +5,7 @@
 // half-height width h0, Z from Eq. (Z:eq) and the pressure from Eq. (P:eq).
 //
 // Histogram in bins of width dr from r_min (default 0) to r_max, each bin
-// normalised by its
-// exact shell volume S_D (r_hi^D - r_lo^D) / D. Error bars: the histograms of
+// normalised by its exact shell volume S_D (r_hi^D - r_lo^D) / D. Error bars: the histograms of
 // consecutive chunks of configurations are kept, and each bin's mean gets the
 // blocking error of its chunk series (statistics.h), as every other average
 // in jamscale does. Memory stays bounded for fine bins and long runs: when
