@@ -47,6 +47,31 @@ struct HertzSpring {
   double stiffness(double xi) const { return 1.5 * k * std::sqrt(xi); }
 };
 
+// Delta = n/2 of Eq. (elastic:force) for any whole n (the paper's 0.5, 2 and
+// 2.5 among them) with products and at most one sqrt instead of pow(), which
+// made those scans 5 times slower than Delta = 1. The fast twin of PowerLaw;
+// two_delta is constant during a run, so its loop and test cost no
+// mispredictions.
+struct HalfIntegerPowerLaw {
+  double k = 1.0;
+  int two_delta = 2;
+  double delta() const { return 0.5 * two_delta; }
+  double force(double xi, double /*sigma*/) const {
+    double f = k;
+    for (int i = 0; i < two_delta / 2; ++i) f *= xi;
+    if (two_delta % 2) f *= std::sqrt(xi);
+    return f;
+  }
+  double energy(double xi, double sigma) const { return force(xi, sigma) * xi / (delta() + 1.0); }
+  double stiffness(double xi) const { return delta() * force(xi, 1.0) / xi; }
+};
+
+// The n of Delta = n/2 when Delta is such a value (up to n = 16), else 0.
+inline int half_integer_delta(double delta) {
+  const double n = 2.0 * delta;
+  return n >= 1.0 && n <= 16.0 && n == std::floor(n) ? static_cast<int>(n) : 0;
+}
+
 // Repulsive Lennard-Jones, Eqs. (general:force) and (repLJ), cut at sigma_ij
 // where it vanishes: F = 12 eps / sigma [ (sigma/r)^13 - (sigma/r)^7 ].
 // Its potential is U = eps [ (sigma/r)^12 - 2 (sigma/r)^6 + 1 ], U(sigma) = 0.
@@ -139,6 +164,11 @@ decltype(auto) with_contact_law(const LawParams& p, F&& f) {
     if (p.damping == Damping::hertz)
       return f(Contact<HertzSpring, HertzDashpot>{{p.k}, {p.eta}});
     return f(Contact<HertzSpring, LinearDashpot>{{p.k}, {p.eta}});
+  }
+  if (const int n = half_integer_delta(p.delta)) {
+    if (p.damping == Damping::hertz)
+      return f(Contact<HalfIntegerPowerLaw, HertzDashpot>{{p.k, n}, {p.eta}});
+    return f(Contact<HalfIntegerPowerLaw, LinearDashpot>{{p.k, n}, {p.eta}});
   }
   if (p.damping == Damping::hertz)
     return f(Contact<PowerLaw, HertzDashpot>{{p.k, p.delta}, {p.eta}});

@@ -19,6 +19,9 @@ inline double reference_stiffness(const PowerLaw& e) {
   return e.stiffness(xi);
 }
 inline double reference_stiffness(const HertzSpring& e) { return e.stiffness(kReferenceOverlap); }
+inline double reference_stiffness(const HalfIntegerPowerLaw& e) {  // as PowerLaw's
+  return e.stiffness(e.delta() >= 1.0 ? kReferenceOverlap : 0.1 * kReferenceOverlap);
+}
 inline double reference_stiffness(const RepulsiveLJ& e) { return e.stiffness_at_contact(1.0); }
 
 // Soft-start target: the largest overlap (fraction of the smaller diameter)
@@ -26,6 +29,7 @@ inline double reference_stiffness(const RepulsiveLJ& e) { return e.stiffness_at_
 inline double soft_start_overlap(const LinearSpring&) { return 0.25; }
 inline double soft_start_overlap(const PowerLaw&) { return 0.25; }
 inline double soft_start_overlap(const HertzSpring&) { return 0.25; }
+inline double soft_start_overlap(const HalfIntegerPowerLaw&) { return 0.25; }
 inline double soft_start_overlap(const RepulsiveLJ&) { return 0.02; }
 
 inline double reference_damping(const LinearDashpot& d) { return d.eta; }

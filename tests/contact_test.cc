@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <type_traits>
 
 #include "contact.h"
 
@@ -44,6 +45,32 @@ TEST(HertzSpring, IsTheDeltaThreeHalvesTwinOfPowerLaw) {
     EXPECT_NEAR(fast.stiffness(xi), slow.stiffness(xi), 1e-14);
   }
   expect_force_is_minus_gradient(fast, 0.85, 0.8);
+}
+
+TEST(HalfIntegerPowerLaw, IsTheTwinOfPowerLawForDeltaOneHalfTwoAndFiveHalves) {
+  for (double delta : {0.5, 2.0, 2.5, 3.0, 4.5}) {
+    const PowerLaw slow{1.3, delta};
+    const int n = half_integer_delta(delta);
+    ASSERT_EQ(n, static_cast<int>(2 * delta));
+    const HalfIntegerPowerLaw fast{1.3, n};
+    for (double xi : {1e-6, 0.01, 0.1, 0.3}) {
+      const double f = slow.force(xi, 1.0);
+      EXPECT_NEAR(fast.force(xi, 1.0), f, 1e-14 * f) << delta << " " << xi;
+      EXPECT_NEAR(fast.energy(xi, 1.0), slow.energy(xi, 1.0), 1e-14 * slow.energy(xi, 1.0)) << delta;
+      EXPECT_NEAR(fast.stiffness(xi), slow.stiffness(xi), 1e-13 * slow.stiffness(xi)) << delta;
+    }
+    expect_force_is_minus_gradient(fast, 0.85, 0.8);
+  }
+  EXPECT_EQ(half_integer_delta(1.2), 0);  // other Delta keep pow()
+  EXPECT_EQ(half_integer_delta(0.25), 0);
+  // The scene's Delta = 2 runs the twin, not pow().
+  LawParams p;
+  p.delta = 2.0;
+  EXPECT_TRUE(with_contact_law(p, [](auto c) {
+    return std::is_same_v<typename decltype(c)::elastic_type, HalfIntegerPowerLaw>;
+  }));
+  p.delta = 1.2;
+  EXPECT_TRUE(with_contact_law(p, [](auto c) { return std::is_same_v<typename decltype(c)::elastic_type, PowerLaw>; }));
 }
 
 TEST(RepulsiveLJ, ForceIsMinusGradientAndVanishesAtContact) {
