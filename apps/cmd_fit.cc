@@ -286,10 +286,11 @@ void run_fit(const FitOptions& o) {
     const LocalExponent le = local_exponent(d, r.phi_J.value);
     if (le.values.empty()) continue;
     const std::string name = exponent_names(d.observable).gamma;
-    std::printf("    local %s at phi = %g (Eqs. (eq20)-(eq21), %zu gdot pairs): %.4g +- %.2g (2 sd)\n", name.c_str(),
-                le.phi, le.values.size(), le.mean, le.two_sd);
-    j["local_exponents"][name] = {{"phi", le.phi}, {"mean", le.mean}, {"two_sd", le.two_sd}, {"values", le.values},
-                                  {"pairs", le.pairs}};
+    std::printf("    local %s at phi = %g (Eqs. (eq20)-(eq21), %zu gdot pairs): %.4g +- %.2g (%s)\n", name.c_str(),
+                le.phi, le.values.size(), le.mean, le.two_sd,
+                le.two_sd_propagated ? "2 standard errors of the one pair" : "2 sd");
+    j["local_exponents"][name] = {{"phi", le.phi},       {"mean", le.mean},     {"two_sd", le.two_sd},
+                                  {"values", le.values}, {"pairs", le.pairs}, {"two_sd_propagated", le.two_sd_propagated}};
   }
   if (o.scan && data.size() == 1) {
     std::printf("  window scan (free exponents against the upper gdot limit):\n");

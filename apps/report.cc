@@ -243,7 +243,8 @@ std::string write_report(const std::string& dir) {
       std::ofstream gp(fig_dir + "/" + name + ".gp");
       gp << header(name, "sqrt(gdot_1 gdot_2)", "local " + std::string(nm.gamma), true, false)
          << "set title 'phi = " << num(L["phi"].get<double>()) << ": mean " << num(L["mean"].get<double>()) << " +- "
-         << num(L["two_sd"].get<double>(), 2) << " (2 sd)'\n"
+         << num(L["two_sd"].get<double>(), 2)
+         << (L.value("two_sd_propagated", false) ? " (2 standard errors of the one pair)'\n" : " (2 sd)'\n")
          << "plot '" << name << ".dat' using 1:2 with points pt 7 ps 1.5 title 'two-point " << esc(nm.gamma) << "', "
          << mf.b << " with lines dt 2 title 'mean-field'";
       if (ht) gp << ", " << ht->b << " with lines dt 3 title 'Hatano'";

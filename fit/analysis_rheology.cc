@@ -229,7 +229,9 @@ Analysis critical_analysis(const Table& t, const AnalysisSettings& s) {
     }
     if (!le.values.empty())
       a.findings.push_back(std::string(ob.exponent) + " from Eqs. (eq20)-(eq21) over " + std::to_string(le.values.size()) +
-                           " rate pairs: " + fmt(le.mean, 4) + " +- " + fmt(le.two_sd, 2) + " (2 sd, as the paper plots it); "
+                           " rate pairs: " + fmt(le.mean, 4) + " +- " + fmt(le.two_sd, 2) +
+                           (le.two_sd_propagated ? " (2 standard errors of the one pair, from its points' error bars); "
+                                                 : " (2 sd, as the paper plots it); ") +
                            "mean-field " + fmt(predicted, 4));
   }
   if (const Column g0 = column(t, "g0"); g0.size() > 0) {

@@ -771,33 +771,34 @@ LocalExponent local_exponent(const CollapseData& d, double phi_J) {
   le.phi = d.phi[0];
   for (double p : d.phi)
     if (std::abs(p - phi_J) < std::abs(le.phi - phi_J)) le.phi = p;
-  std::map<double, double> x;  // gdot -> ln X at phi
+  std::map<double, std::pair<double, double>> x;  // gdot -> (ln X, its error) at phi
   for (std::size_t i = 0; i < d.size(); ++i)
-    if (d.phi[i] == le.phi) x[d.gdot[i]] = std::log(d.value[i]);
-  auto at = [&](double g) -> std::optional<double> {
+    if (d.phi[i] == le.phi) x[d.gdot[i]] = {std::log(d.value[i]), d.err[i] / d.value[i]};
+  auto at = [&](double g) -> std::optional<std::pair<double, double>> {
     for (const auto& [gd, v] : x)
       if (std::abs(gd / g - 1) < 0.02) return v;
     return std::nullopt;
   };
+  std::vector<double> errs;
+  auto add = [&](double g1, double g2, std::pair<double, double> v1, std::pair<double, double> v2) {
+    const double dl = std::log(g1) - std::log(g2);
+    le.pairs.push_back({g1, g2});
+    le.values.push_back((v1.first - v2.first) / dl);
+    errs.push_back(std::hypot(v1.second, v2.second) / std::abs(dl));
+  };
   const std::pair<double, double> paper[] = {{5e-7, 1.5e-6}, {1.5e-6, 5e-6}, {5e-6, 1.5e-5},
                                              {1.5e-5, 5e-5}, {5e-7, 5e-6},   {5e-6, 5e-5}};
-  for (const auto& [g1, g2] : paper) {
-    const auto v1 = at(g1), v2 = at(g2);
-    if (v1 && v2) {
-      le.pairs.push_back({g1, g2});
-      le.values.push_back((*v1 - *v2) / (std::log(g1) - std::log(g2)));
-    }
-  }
-  if (le.values.empty()) {  // not the paper's rates: neighbouring pairs of the table's
-    for (auto it = x.begin(); it != x.end() && std::next(it) != x.end(); ++it) {
-      const auto nx = std::next(it);
-      le.pairs.push_back({it->first, nx->first});
-      le.values.push_back((it->second - nx->second) / (std::log(it->first) - std::log(nx->first)));
-    }
+  for (const auto& [g1, g2] : paper)
+    if (const auto v1 = at(g1), v2 = at(g2); v1 && v2) add(g1, g2, *v1, *v2);
+  if (le.values.size() < 2) {  // not the paper's rates: neighbouring pairs of the table's
+    le.pairs.clear(), le.values.clear(), errs.clear();
+    for (auto it = x.begin(); it != x.end() && std::next(it) != x.end(); ++it)
+      add(it->first, std::next(it)->first, it->second, std::next(it)->second);
   }
   if (!le.values.empty()) {
     le.mean = std::accumulate(le.values.begin(), le.values.end(), 0.0) / le.values.size();
-    le.two_sd = 2.0 * sd(le.values);
+    le.two_sd_propagated = le.values.size() < 2;
+    le.two_sd = le.two_sd_propagated ? 2.0 * errs[0] : 2.0 * sd(le.values);
   }
   return le;
 }

@@ -88,13 +88,17 @@ FitResult fit_collapse(const std::vector<CollapseData>& data, const FitSpec& spe
 double model_log_value(const FitResult& r, std::size_t k, double phi, double gdot);
 
 // Two-point local exponents, Eqs. (eq20)-(eq21): at the table's phi nearest
-// phi_J, d ln X / d ln gdot over the paper's six gdot pairs (those present);
-// mean and twice the standard deviation, as the paper plots them.
+// phi_J, d ln X / d ln gdot over the paper's six gdot pairs (those present;
+// fewer than two: the table's neighbouring rates instead); mean and twice
+// the standard deviation, as the paper plots them. A spread needs two
+// values: from one pair, two_sd is twice its error propagated from the two
+// points' error bars (two_sd_propagated).
 struct LocalExponent {
   double phi = 0;
   std::vector<std::pair<double, double>> pairs;  // (gdot1, gdot2)
   std::vector<double> values;
   double mean = 0, two_sd = 0;
+  bool two_sd_propagated = false;
 };
 LocalExponent local_exponent(const CollapseData& d, double phi_J);
 

@@ -188,6 +188,28 @@ TEST(LocalExponents, PaperPairsOnAPowerLaw) {
   EXPECT_EQ(le.values.size(), 6u);
   EXPECT_NEAR(le.mean, 0.4, 1e-12);
   EXPECT_NEAR(le.two_sd, 0.0, 1e-12);
+  EXPECT_FALSE(le.two_sd_propagated);
+}
+
+TEST(LocalExponents, OtherRatesUseNeighboursAndOnePairGetsAPropagatedError) {
+  // Rates 1.58e-6 ... 5e-5 (gdot_log, per_decade = 2) match only one of the
+  // paper's pairs (5e-6, 5e-5): the table's neighbouring pairs are used.
+  CollapseData d;
+  for (double g : {1.5811e-6, 5e-6, 1.5811e-5, 5e-5})
+    d.phi.push_back(0.8429), d.gdot.push_back(g), d.value.push_back(2.0 * std::pow(g, 0.4)), d.err.push_back(0.02 * 2.0 * std::pow(g, 0.4));
+  const LocalExponent le = local_exponent(d, 0.8429);
+  EXPECT_EQ(le.values.size(), 3u);
+  EXPECT_NEAR(le.mean, 0.4, 1e-12);
+  EXPECT_FALSE(le.two_sd_propagated);
+  // Two rates only: one pair, whose spread would be 0; its error is
+  // propagated, 2 sqrt(0.02^2 + 0.02^2) / ln 10 for a decade with 2 % errors.
+  CollapseData two;
+  for (double g : {1e-5, 1e-4})
+    two.phi.push_back(0.8429), two.gdot.push_back(g), two.value.push_back(std::pow(g, 0.4)), two.err.push_back(0.02 * std::pow(g, 0.4));
+  const LocalExponent one = local_exponent(two, 0.8429);
+  ASSERT_EQ(one.values.size(), 1u);
+  EXPECT_TRUE(one.two_sd_propagated);
+  EXPECT_NEAR(one.two_sd, 2.0 * std::sqrt(2.0) * 0.02 / std::log(10.0), 1e-12);
 }
 
 // --- the command line on bad tables -----------------------------------------
