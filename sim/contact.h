@@ -63,7 +63,10 @@ struct HalfIntegerPowerLaw {
     return f;
   }
   double energy(double xi, double sigma) const { return force(xi, sigma) * xi / (delta() + 1.0); }
-  double stiffness(double xi) const { return delta() * force(xi, 1.0) / xi; }
+  double stiffness(double xi) const {  // k Delta xi^(Delta - 1), also at contact
+    if (xi == 0.0) return delta() > 1.0 ? 0.0 : (two_delta == 2 ? k : INFINITY);
+    return delta() * force(xi, 1.0) / xi;
+  }
 };
 
 // The n of Delta = n/2 when Delta is such a value (up to n = 16), else 0.

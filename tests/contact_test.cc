@@ -61,6 +61,9 @@ TEST(HalfIntegerPowerLaw, IsTheTwinOfPowerLawForDeltaOneHalfTwoAndFiveHalves) {
     }
     expect_force_is_minus_gradient(fast, 0.85, 0.8);
   }
+  // At contact, as PowerLaw: 0 for Delta > 1, infinite for Delta < 1.
+  EXPECT_EQ((HalfIntegerPowerLaw{1.3, 4}.stiffness(0.0)), PowerLaw({1.3, 2.0}).stiffness(0.0));
+  EXPECT_EQ((HalfIntegerPowerLaw{1.3, 1}.stiffness(0.0)), PowerLaw({1.3, 0.5}).stiffness(0.0));
   EXPECT_EQ(half_integer_delta(1.2), 0);  // other Delta keep pow()
   EXPECT_EQ(half_integer_delta(0.25), 0);
   // The scene's Delta = 2 runs the twin, not pow().
