@@ -100,7 +100,7 @@ Analysis structure_analysis(const std::string& dir, const Scene& scene, double p
   for (const auto& r : recs) {
     if (!(r.result.Z.err > 0)) continue;
     const auto& g = *r.result.pair_correlation;
-    if (g.r_min > 0.0 && !g.g.empty() && g.g[0].value > 0.0) {  // pairs at r_min: overlaps beyond 1 - r_min are not binned
+    if (misses_pairs_below_r_min(g)) {  // overlaps beyond 1 - r_min are not binned
       cut += (cut.empty() ? "" : ", ") + std::string("(phi ") + fmt(r.params.phi) + ", gdot " + fmt(r.params.gdot) + ")";
       continue;
     }

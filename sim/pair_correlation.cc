@@ -9,7 +9,7 @@ namespace jamscale {
 
 FirstPeak first_peak(const PairCorrelationResult& g) {
   FirstPeak p;
-  if (g.r_min > 0.0 && !g.g.empty() && g.g[0].value > 0.0) {  // the peak may reach below r_min: unknown
+  if (misses_pairs_below_r_min(g)) {  // the peak may reach below r_min: unknown
     p.r0 = p.g0 = p.h0 = p.g0_err = p.h0_err = NAN;
     return p;
   }

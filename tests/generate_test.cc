@@ -418,8 +418,10 @@ TEST(Pipeline, BudgetScalesTheSceneDownAndSaysWhatChanged) {
   // Rerun on a loaded machine, with an analysis added: the scaled scene is
   // reused (not re-derived from a slower speed measurement) and the points stand.
   write_scene(d + "_scene", text + "[analysis]\nkinds = [\"critical\"]\nphi_J = 0.84\n");
-  const Outcome again = sh("(yes > /dev/null & yes > /dev/null & " + std::string(JAMSCALE_BINARY) + " pipeline " + scene + " --out " + d +
-                           " --budget 2s --bootstrap 0 --jobs 2; s=$?; kill %1 %2; exit $s)");
+  // The load's PIDs are killed by number: a non-interactive sh has no job
+  // control, so "kill %1" left them running after the test.
+  const Outcome again = sh("(yes > /dev/null & a=$!; yes > /dev/null & b=$!; " + std::string(JAMSCALE_BINARY) + " pipeline " +
+                           scene + " --out " + d + " --budget 2s --bootstrap 0 --jobs 2; s=$?; kill $a $b; exit $s)");
   ASSERT_EQ(again.status, 0) << again.out;
   EXPECT_NE(again.out.find("reusing the scaled scene"), std::string::npos) << again.out;
   EXPECT_NE(again.out.find("0 computed"), std::string::npos) << again.out;
