@@ -49,7 +49,7 @@ struct HertzSpring {
 
 // Delta = n/2 of Eq. (elastic:force) for any whole n (the paper's 0.5, 2 and
 // 2.5 among them) with products and at most one sqrt instead of pow(), which
-// made those scans 5 times slower than Delta = 1. The fast twin of PowerLaw;
+// made those runs 2.3-2.8 times slower (docs/benchmarks.md). The fast twin of PowerLaw;
 // two_delta is constant during a run, so its loop and test cost no
 // mispredictions.
 struct HalfIntegerPowerLaw {
