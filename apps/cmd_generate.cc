@@ -243,6 +243,12 @@ void merge(const std::string& dir) {
 void set_farm(MpiFarm* farm) { g_farm = farm; }
 int farm_rank() { return g_farm->rank(); }
 
+void print_cost_estimate(const Scene& scene, int jobs) {
+  std::vector<std::size_t> all(scene.points());
+  for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
+  dry_run(scene, all, jobs);
+}
+
 void generate_scan(const std::string& scene, const std::string& out, int jobs, bool quiet) {
   GenerateOptions o;
   o.scene = scene;

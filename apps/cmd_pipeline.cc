@@ -28,6 +28,8 @@ namespace {
 
 struct PipelineOptions {
   std::string scene, out, budget;
+  std::string budget_keep = "size";  // what --budget cuts last: "size" (N) or "rates" (the gdot floor)
+  bool dry_run = false;
   int jobs = 0;
   int bootstrap = 200;
   bool quiet = false;
@@ -170,9 +172,12 @@ double parse_duration(const std::string& s) {
 }
 
 // Scales a scene down until its estimated wall time fits the budget: shorter
-// runs first, then a higher gdot floor, then smaller N, then fewer phi.
-// Returns the changes made, one per line.
-std::string fit_budget(Scene& s, double budget, int jobs) {
+// runs first, then a higher gdot floor, then smaller N, then fewer phi. With
+// keep_rates, smaller N comes before the gdot floor: the small rates are what
+// the paper's window (Sec. V (i)) and the critical exponents need, and N only
+// sets how far finite-size effects reach. Returns the changes made, one per
+// line.
+std::string fit_budget(Scene& s, double budget, int jobs, bool keep_rates) {
   const RunParams mid = s.point(s.points() / 2);
   const Throughput t = measure_throughput(mid, 500 * mid.gdot * mid.dt, std::clamp<long>(3'000'000 / mid.n, 200, 20000));
   const double ns0 = t.ns_per_particle_step;
@@ -186,28 +191,45 @@ std::string fit_budget(Scene& s, double budget, int jobs) {
     return std::max(longest, c / std::max(1, jobs));
   };
   std::ostringstream changes;
+  RunParams& p = s.base;
+  // Each cut returns false when it has nothing left to cut.
+  const auto shorten = [&] {
+    const double min_strain = std::max(3.0 * p.discard_strain, 1.5);
+    if (p.strain <= min_strain * 1.0001) return false;
+    const double old = p.strain;
+    p.strain = std::max(min_strain, 0.5 * p.strain);
+    changes << "run.strain " << old << " -> " << p.strain << "\n";
+    return true;
+  };
+  const auto raise_floor = [&] {
+    if (s.gdot.size() <= 4) return false;  // keep enough rates for a collapse
+    const auto it = std::min_element(s.gdot.begin(), s.gdot.end());
+    changes << "grid.gdot: dropped " << *it << " (the smallest; floor now ";
+    s.gdot.erase(it);
+    changes << *std::min_element(s.gdot.begin(), s.gdot.end()) << ")\n";
+    return true;
+  };
+  const auto halve_n = [&] {
+    RunParams q = p;
+    q.n = p.n / 2 - (p.n / 2) % static_cast<int>(species_diameters(p.dispersion).size());
+    if (!check_box(q).empty() || q.n < 250) return false;
+    changes << "system.n " << p.n << " -> " << q.n << "\n";
+    p.n = q.n;
+    return true;
+  };
+  const auto thin_phi = [&] {
+    if (s.phi.size() < 12) return false;  // keep at least 6 values
+    std::vector<double> kept;
+    for (std::size_t i = 0; i < s.phi.size(); i += 2) kept.push_back(s.phi[i]);
+    changes << "grid.phi: " << s.phi.size() << " -> " << kept.size() << " values (every other one)\n";
+    s.phi = kept;
+    return true;
+  };
   const double start = cost();
   for (int round = 0; round < 64 && cost() > budget; ++round) {
-    RunParams& p = s.base;
-    const double min_strain = std::max(3.0 * p.discard_strain, 1.5);
-    if (p.strain > min_strain * 1.0001) {
-      const double old = p.strain;
-      p.strain = std::max(min_strain, 0.5 * p.strain);
-      changes << "run.strain " << old << " -> " << p.strain << "\n";
-    } else if (s.gdot.size() > 4) {  // keep enough rates for a collapse
-      const auto it = std::min_element(s.gdot.begin(), s.gdot.end());
-      changes << "grid.gdot: dropped " << *it << " (the smallest; floor now ";
-      s.gdot.erase(it);
-      changes << *std::min_element(s.gdot.begin(), s.gdot.end()) << ")\n";
-    } else if (RunParams q = p; (q.n = p.n / 2 - (p.n / 2) % static_cast<int>(species_diameters(p.dispersion).size())), check_box(q).empty() && q.n >= 250) {
-      changes << "system.n " << p.n << " -> " << q.n << "\n";
-      p.n = q.n;
-    } else if (s.phi.size() >= 12) {  // keep at least 6 values
-      std::vector<double> kept;
-      for (std::size_t i = 0; i < s.phi.size(); i += 2) kept.push_back(s.phi[i]);
-      changes << "grid.phi: " << s.phi.size() << " -> " << kept.size() << " values (every other one)\n";
-      s.phi = kept;
-    } else {
+    const bool cut = keep_rates ? (shorten() || halve_n() || raise_floor() || thin_phi())
+                                : (shorten() || raise_floor() || halve_n() || thin_phi());
+    if (!cut) {
       changes << "nothing more to reduce: the scan still needs about " << format_number(std::round(cost())) << " s\n";
       break;
     }
@@ -219,7 +241,20 @@ std::string fit_budget(Scene& s, double budget, int jobs) {
   return head.str() + changes.str();
 }
 
+// pipeline --dry-run: what --budget would change and what the scan would
+// cost, with nothing run or written.
+void pipeline_dry_run(const PipelineOptions& o) {
+  Scene sc = o.scene.empty() ? parse_scene_text(kDemoScene, "the embedded default scene") : load_scene(o.scene);
+  const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (!o.budget.empty()) {
+    const std::string changes = fit_budget(sc, parse_duration(o.budget), jobs, o.budget_keep == "rates");
+    std::printf("jamscale pipeline --dry-run: %s", changes.empty() ? "the scene fits the budget as it is\n" : changes.c_str());
+  }
+  print_cost_estimate(sc, jobs);
+}
+
 void pipeline(PipelineOptions o) {
+  if (o.dry_run) return pipeline_dry_run(o);
   if (o.scene.empty()) {  // the embedded default scene, written beside the output
     std::filesystem::create_directories(o.out);
     o.scene = o.out + "/demo.toml";
@@ -233,7 +268,9 @@ void pipeline(PipelineOptions o) {
     // The scaling rests on a speed measurement, so it may come out otherwise
     // on a busy machine: a rerun with the same scene and budget reuses the
     // scaled scene it made (taking the scene's [analysis] as it is now).
-    const std::string key = scene_hash(simulation_identity(sc)) + " " + format_number(budget) + "\n";
+    const bool keep_rates = o.budget_keep == "rates";
+    const std::string key =
+        scene_hash(simulation_identity(sc)) + " " + format_number(budget) + (keep_rates ? " keep rates" : "") + "\n";
     bool reused = false;
     if (std::filesystem::exists(scaled) && std::filesystem::exists(key_path) && slurp_file(key_path) == key) {
       Scene old = load_scene(scaled);
@@ -252,7 +289,7 @@ void pipeline(PipelineOptions o) {
       if (!o.quiet) std::printf("jamscale pipeline: --budget %s: reusing the scaled scene %s\n", o.budget.c_str(), scaled.c_str());
     }
     const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    const std::string changes = reused ? std::string() : fit_budget(sc, budget, jobs);
+    const std::string changes = reused ? std::string() : fit_budget(sc, budget, jobs, keep_rates);
     if (!changes.empty()) {
       std::printf("jamscale pipeline: %s", changes.c_str());
       std::filesystem::create_directories(o.out);
@@ -313,7 +350,7 @@ void run_collection(const Collection& c, const PipelineOptions& o) {
     if (std::find(k.begin(), k.end(), "critical") == k.end())
       throw InvalidValue("collection " + c.path + ": scene " + path + " lacks [analysis] kinds = [\"critical\"] (delta_scan needs it)");
   }
-  std::filesystem::create_directories(o.out);
+  if (!o.dry_run) std::filesystem::create_directories(o.out);
   std::string budget;
   if (!o.budget.empty())  // shared equally by the parts
     budget = std::to_string(static_cast<long>(parse_duration(o.budget) / static_cast<double>(c.scenes.size()))) + "s";
@@ -326,12 +363,12 @@ void run_collection(const Collection& c, const PipelineOptions& o) {
     po.budget = budget;
     if (!o.quiet) std::printf("jamscale pipeline: collection %s, part %zu of %zu: %s\n", c.name.c_str(), i + 1, scenes.size(), po.scene.c_str());
     pipeline(po);
-    if (farm_rank() != 0) continue;
+    if (farm_rank() != 0 || o.dry_run) continue;
     const nlohmann::json an = nlohmann::json::parse(slurp_file(po.out + "/analysis.json"));
     points.push_back({an["delta"].get<double>(), analysis_from_json(an["analyses"]["critical"])});
     parts.push_back({{"scene", scenes[i].name}, {"dir", po.out}, {"delta", an["delta"]}});
   }
-  if (farm_rank() != 0) return;
+  if (farm_rank() != 0 || o.dry_run) return;
   nlohmann::json an;
   an["collection"] = c.name;
   an["description"] = c.description;
@@ -364,9 +401,16 @@ void add_pipeline(CLI::App& root) {
   sub->add_option("--budget", o->budget,
                   "Wall-time budget (90s, 10m, 2h, 1d): scale the scene down (shorter runs, higher gdot floor, smaller N, "
                   "fewer phi) until its estimated cost fits, and print what changed");
+  sub->add_option("--budget-keep", o->budget_keep,
+                  "What --budget cuts last: 'size' keeps N longest (raises the gdot floor first), 'rates' keeps the "
+                  "smallest gdot longest (halves N first, while N >= 250 and the box is valid)")
+      ->capture_default_str();
+  sub->add_flag("--dry-run", o->dry_run,
+                "Print what --budget would change and each point's estimated wall time; run and write nothing");
   sub->add_flag("--quiet", o->quiet, "No progress or log lines");
   sub->callback([o] {
     if (o->bootstrap < 0 || o->bootstrap > 100000) reject("--bootstrap", std::to_string(o->bootstrap), "0 to 100000");
+    if (o->budget_keep != "size" && o->budget_keep != "rates") reject("--budget-keep", o->budget_keep, "size or rates");
     if (!o->scene.empty())
       if (const auto c = load_collection(o->scene)) return run_collection(*c, *o);
     pipeline(*o);

@@ -5,6 +5,10 @@
 
 #include <string>
 
+namespace jamscale {
+struct Scene;
+}
+
 namespace jamscale::cli {
 
 void add_simulate(CLI::App& root);
@@ -18,6 +22,9 @@ void add_pipeline(CLI::App& root);  // pipeline and report
 // generate SCENE --out DIR, for the pipeline; farm_rank() is 0 off MPI.
 void generate_scan(const std::string& scene, const std::string& out, int jobs, bool quiet);
 int farm_rank();
+// generate --dry-run's table for a scene in memory: each point's steps and
+// estimated wall time on `jobs` jobs, from the simulator's measured speed.
+void print_cost_estimate(const Scene& scene, int jobs);
 
 class MpiFarm;
 void set_farm(MpiFarm* farm);

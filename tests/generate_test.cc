@@ -431,6 +431,44 @@ TEST(Pipeline, BudgetScalesTheSceneDownAndSaysWhatChanged) {
   EXPECT_NE(bad.out.find("--budget soon"), std::string::npos) << bad.out;
 }
 
+// --budget-keep picks which cut comes first once the runs are as short as they
+// may be: the gdot floor (size, the default) or N (rates). --dry-run shows it
+// and writes nothing.
+TEST(Pipeline, BudgetKeepOrdersTheCutsAndDryRunWritesNothing) {
+  const std::string d = tmpdir("budget_keep");
+  const std::string scene = write_scene(d + "_scene", R"([scene]
+name = "budget_keep"
+[system]
+n = 1000
+[run]
+strain = 1.5
+discard_strain = 0.5
+[grid]
+phi = [0.82, 0.84, 0.86]
+gdot = [1e-3, 5e-4, 3e-4, 2e-4, 1.5e-4, 1e-4]
+)");
+  // About 10 s of wall time at 20-40 ns per particle-step: a 0.5 s budget
+  // needs both a smaller N and a higher floor on any machine.
+  const auto dry = [&](const std::string& keep) {
+    return sh(std::string(JAMSCALE_BINARY) + " pipeline " + scene + " --out " + d + " --budget 0.5s --jobs 2 --dry-run" + keep);
+  };
+  const Outcome size = dry(""), rates = dry(" --budget-keep rates");
+  ASSERT_EQ(size.status, 0) << size.out;
+  ASSERT_EQ(rates.status, 0) << rates.out;
+  for (const Outcome* o : {&size, &rates}) {
+    EXPECT_NE(o->out.find("system.n 1000 -> 500"), std::string::npos) << o->out;
+    EXPECT_NE(o->out.find("grid.gdot: dropped 0.0001 "), std::string::npos) << o->out;
+    EXPECT_NE(o->out.find("steps"), std::string::npos) << o->out;  // the cost table of the scaled scene
+  }
+  EXPECT_LT(size.out.find("grid.gdot: dropped"), size.out.find("system.n"));
+  EXPECT_LT(rates.out.find("system.n"), rates.out.find("grid.gdot: dropped"));
+  EXPECT_FALSE(fs::exists(d));
+  const Outcome bad = dry(" --budget-keep both");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.out.find("--budget-keep both"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("size or rates"), std::string::npos) << bad.out;
+}
+
 TEST(Scenes, EveryShippedSceneIsListedWithItsCost) {
   const Outcome o = sh(std::string(JAMSCALE_BINARY) + " scenes");
   ASSERT_EQ(o.status, 0) << o.out;
