@@ -7,6 +7,7 @@ add_library(jamscale_sim
   point_file.cc
   run.cc
   scene.cc
+  series_blocks.cc
   statistics.cc
 )
 target_include_directories(jamscale_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -71,6 +71,8 @@ struct Reader {
     sum->add(v);
     return v;
   }
+  // For a number files before it lack (those add nothing to the checksum).
+  double num_or(const std::string& name, double fallback) { return g.attrExists(name) ? num(name) : fallback; }
   std::string text(const std::string& name) {
     std::string v;
     g.openAttribute(name).read(str_type(), v);
@@ -228,6 +230,7 @@ void write_point_file(const std::string& path, const RunParams& p, const RunResu
     res.num("wall_seconds", r.wall_seconds);
     res.num("production_wall_seconds", r.production_wall_seconds);
     res.num("particle_steps_per_second", r.particle_steps_per_second);
+    res.num("series_block", static_cast<double>(r.series_block));
     write_series({f.createGroup("/series"), &sum}, r.series);
     if (r.pair_correlation) {  // g(r) with its error bars, Eq. (barg:def)
       const PairCorrelationResult& g = *r.pair_correlation;
@@ -271,6 +274,7 @@ PointRecord read_point_file(const std::string& path) {
     r.wall_seconds = res.num("wall_seconds");
     r.production_wall_seconds = res.num("production_wall_seconds");
     r.particle_steps_per_second = res.num("particle_steps_per_second");
+    r.series_block = static_cast<long>(res.num_or("series_block", 1));
     r.series = read_series({f.openGroup("/series"), &sum});
     if (f.nameExists("/structure")) {
       Reader st{f.openGroup("/structure"), &sum};
@@ -324,6 +328,11 @@ void write_checkpoint(const std::string& path, const PointCheckpoint& c, const s
     w.num("gr_n", c.gr_n);
     w.num("gr_density", c.gr_density);
     w.num("gr_chunk", static_cast<double>(c.gr_chunk));
+    w.num("series_block", static_cast<double>(c.series_block));
+    w.array("series_partial", c.series_partial);
+    w.num("series_partial_count", static_cast<double>(c.series_partial_count));
+    w.num("series_partial_wall", c.series_partial_wall);
+    w.num("series_measurements", static_cast<double>(c.series_measurements));
     write_series({f.createGroup("/series"), &sum}, c.series);
   });
 }
@@ -355,6 +364,13 @@ PointCheckpoint read_checkpoint(const std::string& path, const std::string& scen
     c.gr_n = r.num("gr_n");
     c.gr_density = r.num("gr_density");
     c.gr_chunk = static_cast<long>(r.num("gr_chunk"));
+    if (r.g.attrExists("series_block")) {  // checkpoints before series blocks kept every measurement
+      c.series_block = static_cast<long>(r.num("series_block"));
+      c.series_partial = r.array("series_partial");
+      c.series_partial_count = static_cast<long>(r.num("series_partial_count"));
+      c.series_partial_wall = r.num("series_partial_wall");
+      c.series_measurements = static_cast<long>(r.num("series_measurements"));
+    }
     c.series = read_series({f.openGroup("/series"), &sum});
     return c;
   });

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "series_blocks.h"
 #include "simulation.h"
 #include "stability.h"
 
@@ -116,7 +117,7 @@ class PointRunImpl final : public PointRun {
   using clock = std::chrono::steady_clock;
 
   PointRunImpl(const RunParams& p, const Law& law, const PointCheckpoint* from)
-      : p_(p), sim_(initial(p, law)), t_start_(clock::now()) {
+      : p_(p), sim_(initial(p, law)), t_start_(clock::now()), series_(p.series_rows) {
     const auto& sigma = sim_.particles().sigma;
     const double sigma_min = *std::min_element(sigma.begin(), sigma.end());
     const double strain_per_step = p.gdot * p.dt;
@@ -142,9 +143,8 @@ class PointRunImpl final : public PointRun {
       if (sim_.steps() % p_.sample_every == 0) {
         const double strain_now = sim_.strain();
         const Sample m = sim_.step_measured();
-        series_.push_back({strain_now, m.T, m.S, m.P, m.Z, m.S_kinetic, m.P_kinetic});
-        series_wall_.push_back(wall());
-        if (gr_ && strain_now >= p_.discard_strain && series_.size() % p_.gr_every == 0)
+        series_.push({strain_now, m.T, m.S, m.P, m.Z, m.S_kinetic, m.P_kinetic}, wall());
+        if (gr_ && strain_now >= p_.discard_strain && series_.measurements() % p_.gr_every == 0)
           gr_->add(sim_.particles(), sim_.box());
       } else {
         sim_.step();
@@ -193,8 +193,17 @@ class PointRunImpl final : public PointRun {
     c.builds = st.list.builds;
     c.relax_iterations = relax_iterations_;
     c.wall_seconds = wall();
-    c.series = series_;
-    c.series_wall = series_wall_;
+    const SeriesBlocks::State sb = series_.state();
+    c.series = sb.rows;
+    c.series_wall = sb.walls;
+    c.series_block = sb.block;
+    c.series_partial_count = sb.partial_count;
+    if (sb.partial_count > 0) {
+      const SeriesRow& q = sb.partial_sum;
+      c.series_partial = {q.strain, q.T, q.S, q.P, q.Z, q.S_kinetic, q.P_kinetic};
+      c.series_partial_wall = sb.partial_wall;
+    }
+    c.series_measurements = sb.measurements;
     c.target_reached = target_reached_;
     c.finished = finished_;
     return c;
@@ -206,38 +215,41 @@ class PointRunImpl final : public PointRun {
     res.number_density = static_cast<double>(p_.n) / sim_.box().volume();
     res.relax_iterations = relax_iterations_;
     res.target_reached = target_reached_;
-    res.series = series_;
+    const std::vector<SeriesRow>& rows = series_.rows();
+    const long block = series_.block();
+    res.series = rows;
+    res.series_block = block;
     if (gr_ && gr_->complete_chunks() > 0) res.pair_correlation = gr_->result();
-    std::size_t first = steady_start(series_, p_.discard_strain);
-    if (first >= series_.size()) first = series_.empty() ? 0 : series_.size() - 1;
+    std::size_t first = steady_start(rows, p_.discard_strain);
+    if (first >= rows.size()) first = rows.empty() ? 0 : rows.size() - 1;
     res.strain = sim_.strain();
     res.steps = sim_.steps();
-    res.discarded_strain = series_.empty() ? 0.0 : series_[first].strain;
-    res.samples_used = static_cast<long>(series_.size() - first);
+    res.discarded_strain = rows.empty() ? 0.0 : rows[first].strain;
+    res.samples_used = static_cast<long>(rows.size() - first) * block;
     res.list_builds = sim_.verlet().builds();
 
-    const auto T = column(series_, first, &SeriesRow::T);
-    const auto S = column(series_, first, &SeriesRow::S);
+    const auto T = column(rows, first, &SeriesRow::T);
+    const auto S = column(rows, first, &SeriesRow::S);
     res.T = blocking_mean(T);
     res.S = blocking_mean(S);
-    res.P = blocking_mean(column(series_, first, &SeriesRow::P));
-    res.Z = blocking_mean(column(series_, first, &SeriesRow::Z));
-    res.S_kinetic = blocking_mean(column(series_, first, &SeriesRow::S_kinetic));
-    res.P_kinetic = blocking_mean(column(series_, first, &SeriesRow::P_kinetic));
+    res.P = blocking_mean(column(rows, first, &SeriesRow::P));
+    res.Z = blocking_mean(column(rows, first, &SeriesRow::Z));
+    res.S_kinetic = blocking_mean(column(rows, first, &SeriesRow::S_kinetic));
+    res.P_kinetic = blocking_mean(column(rows, first, &SeriesRow::P_kinetic));
     auto Sc = S;
-    const auto Sk = column(series_, first, &SeriesRow::S_kinetic);
+    const auto Sk = column(rows, first, &SeriesRow::S_kinetic);
     for (std::size_t i = 0; i < Sc.size(); ++i) Sc[i] -= Sk[i];
     res.S_contact = blocking_mean(Sc);
-    auto Pc = column(series_, first, &SeriesRow::P);
-    const auto Pk = column(series_, first, &SeriesRow::P_kinetic);
+    auto Pc = column(rows, first, &SeriesRow::P);
+    const auto Pk = column(rows, first, &SeriesRow::P_kinetic);
     for (std::size_t i = 0; i < Pc.size(); ++i) Pc[i] -= Pk[i];
     res.P_contact = blocking_mean(Pc);
     res.omega = omega_estimate(p_.gdot, res.number_density, S, T, res.S, res.T);
 
     res.wall_seconds = wall();
-    const double wall_first = series_wall_.empty() ? 0.0 : series_wall_[first];
+    const double wall_first = series_.walls().empty() ? 0.0 : series_.walls()[first];
     res.production_wall_seconds = res.wall_seconds - wall_first;
-    const long steps_first = static_cast<long>(first) * p_.sample_every;
+    const long steps_first = static_cast<long>(first) * block * p_.sample_every;
     const double prod_steps = static_cast<double>(res.steps - steps_first);
     res.particle_steps_per_second =
         res.production_wall_seconds > 0 ? prod_steps * p_.n / res.production_wall_seconds : 0.0;
@@ -273,8 +285,19 @@ class PointRunImpl final : public PointRun {
     sim_.restore(st);
     relax_iterations_ = c.relax_iterations;
     wall_offset_ = c.wall_seconds;
-    series_ = c.series;
-    series_wall_ = c.series_wall;
+    SeriesBlocks::State sb;
+    sb.rows = c.series;
+    sb.walls = c.series_wall;
+    sb.block = c.series_block;
+    sb.partial_count = c.series_partial_count;
+    if (c.series_partial_count > 0) {
+      const auto& q = c.series_partial;
+      if (q.size() != 7) throw std::invalid_argument("checkpoint: the partial series block is not 7 numbers");
+      sb.partial_sum = {q[0], q[1], q[2], q[3], q[4], q[5], q[6]};
+      sb.partial_wall = c.series_partial_wall;
+    }
+    sb.measurements = c.series_measurements >= 0 ? c.series_measurements : static_cast<long>(c.series.size());
+    series_.restore(std::move(sb));
     target_reached_ = c.target_reached;
     finished_ = c.finished;
     if (gr_) {
@@ -285,8 +308,8 @@ class PointRunImpl final : public PointRun {
   }
 
   bool target_met() const {
-    const std::size_t first = steady_start(series_, p_.discard_strain);
-    const auto c = column(series_, first, field_of(p_.target_observable));
+    const std::size_t first = steady_start(series_.rows(), p_.discard_strain);
+    const auto c = column(series_.rows(), first, field_of(p_.target_observable));
     const Estimate e = blocking_mean(c);
     return e.converged && c.size() >= 64 && std::abs(e.err) <= p_.target_error * std::abs(e.value);
   }
@@ -301,8 +324,7 @@ class PointRunImpl final : public PointRun {
   double wall_offset_ = 0.0;
   long steps_cap_ = 0, check_steps_ = 1, progress_steps_ = 1;
   int relax_iterations_ = 0;
-  std::vector<SeriesRow> series_;
-  std::vector<double> series_wall_;
+  SeriesBlocks series_;
   std::optional<PairCorrelation<D>> gr_;
   bool target_reached_ = false;
   bool finished_ = false;

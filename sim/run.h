@@ -15,6 +15,9 @@
 
 namespace jamscale {
 
+// Rows of the stored time series at most (series_blocks.h).
+constexpr std::size_t kDefaultSeriesRows = 65536;
+
 struct RunParams {
   int dim = 2;
   Dispersion dispersion = Dispersion::poly;
@@ -32,6 +35,9 @@ struct RunParams {
   double skin = 0.3;             // Verlet skin, units of sigma_0
   // How, not what: not part of a scene, same physics to round-off.
   int threads = 1;               // OpenMP threads per state point
+  // Rows of the stored series at most; beyond, rows are means of 2, 4, ...
+  // measurements (series_blocks.h). Not in a scene: storage, not physics.
+  std::size_t series_rows = kDefaultSeriesRows;
   // g(r), Eq. (barg:def), in steady state (after discard_strain): off when
   // gr_r_max = 0. It costs (a neighbour search out to r_max), so it is taken
   // only every gr_every measurements. Checkpointed with the run.
@@ -41,7 +47,8 @@ struct RunParams {
   int gr_every = 10;
 };
 
-// One measurement, as stored in the time series.
+// One measurement, or the mean of a block of consecutive ones with the
+// strain of its first (series_blocks.h), as stored in the time series.
 struct SeriesRow {
   double strain, T, S, P, Z, S_kinetic, P_kinetic;
 };
@@ -62,6 +69,7 @@ struct RunResult {
   double number_density = 0;
   bool target_reached = false;
   std::vector<SeriesRow> series;
+  long series_block = 1;        // measurements per row of series
   std::optional<PairCorrelationResult> pair_correlation;  // with RunParams::gr_r_max > 0
 };
 
@@ -93,6 +101,13 @@ struct PointCheckpoint {
   double wall_seconds = 0;  // spent before the checkpoint
   std::vector<SeriesRow> series;
   std::vector<double> series_wall;
+  // SeriesBlocks::State beyond the rows (files before it: block 1, no
+  // partial block, measurements = rows).
+  long series_block = 1;
+  std::vector<double> series_partial;  // strain, then the sums of the other fields; empty: none
+  long series_partial_count = 0;
+  double series_partial_wall = 0;
+  long series_measurements = -1;  // -1: the number of rows
   bool target_reached = false;
   bool finished = false;
   // g(r) so far (RunParams::gr_r_max > 0): PairCorrelation<D>::State.
