@@ -95,8 +95,11 @@ class PairCorrelation {
       box.wrap(r, vx);
       q.set_position(i, r);
     }
-    // Every pair within sigma_ij + r_max >= r_max is listed.
-    const NeighbourList nl = build_cell_list(q, box, r_max_);
+    // Every pair within r_max is listed: sigma_ij + skin >= sigma_min + skin =
+    // r_max. (A skin of r_max, as before, listed pairs out to sigma_ij + r_max
+    // and cost 1.5 (2D) to 1.8 (3D) times as much at r_max = 4.)
+    const double sigma_min = *std::min_element(p.sigma.begin(), p.sigma.end());
+    const NeighbourList nl = build_cell_list(q, box, std::max(0.0, r_max_ - sigma_min));
     for (std::size_t i = 0; i < q.size(); ++i)
       for (std::uint32_t k = nl.start[i]; k < nl.start[i + 1]; ++k) {
         const auto s = box.separation(q.position(i), q.position(nl.nbr[k]));

@@ -352,6 +352,11 @@ Throughput throughput_with(const RunParams& p, const Law& law, double warm_strai
   // Timed in chunks; the median chunk is the figure, so that a few chunks
   // slowed by the machine's other load do not move it.
   const long chunks = std::clamp<long>(timed_steps / (20L * p.sample_every), 1, 20);
+  // g(r), where the point takes it, at its cadence: it can cost more than the
+  // steps (a search out to r_max, fine bins).
+  std::optional<PairCorrelation<D>> gr;
+  if (p.gr_r_max > 0.0) gr.emplace(p.gr_r_max, p.gr_dr, 10, 64, p.gr_r_min);
+  long measured = 0;
   std::vector<double> chunk_ns;
   double sec = 0.0;
   long done = 0;
@@ -359,10 +364,12 @@ Throughput throughput_with(const RunParams& p, const Law& law, double warm_strai
     const long steps = timed_steps * (c + 1) / chunks - done;
     const auto t0 = std::chrono::steady_clock::now();
     for (long s = done; s < done + steps; ++s) {
-      if (s % p.sample_every == 0)
+      if (s % p.sample_every == 0) {
         sim.step_measured();
-      else
+        if (gr && ++measured % p.gr_every == 0) gr->add(sim.particles(), sim.box());
+      } else {
         sim.step();
+      }
     }
     const double dt_sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     sec += dt_sec;

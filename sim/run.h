@@ -145,7 +145,8 @@ Estimate omega_estimate(double gdot, double number_density, const std::vector<do
 namespace jamscale {
 
 // Speed of the production loop in steady state: soft start, warm_strain of
-// shear, then timed_steps steps (measuring every sample_every, as a run does).
+// shear, then timed_steps steps (measuring every sample_every and taking g(r)
+// every gr_every measurements, as a run does).
 struct Throughput {
   double ns_per_particle_step = 0;  // median over chunks of the timed steps
   double ns_best = 0;               // fastest chunk

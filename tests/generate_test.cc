@@ -401,6 +401,24 @@ TEST(Generate, DryRunEstimatesCostAndRunsNothing) {
   EXPECT_FALSE(fs::exists(d));
 }
 
+// The cost estimate (dry runs, --budget) times g(r) where a point takes it.
+// Here g(r) out to 4 diameters at every step, about 20 pairs per particle
+// binned against the step's 3: the estimate must grow by far more than the
+// machine's noise.
+TEST(Generate, TheCostEstimateIncludesGOfR) {
+  RunParams p;
+  p.phi = 0.84;
+  p.n = 500;
+  p.gdot = 1e-3;
+  p.sample_every = 1;
+  const double plain = measure_throughput(p, 0.05, 2000).ns_per_particle_step;
+  p.gr_r_max = 4.0;
+  p.gr_dr = 0.001;
+  p.gr_every = 1;
+  const double with_gr = measure_throughput(p, 0.05, 2000).ns_per_particle_step;
+  EXPECT_GT(with_gr, 1.5 * plain) << plain << " " << with_gr;
+}
+
 TEST(Pipeline, BudgetScalesTheSceneDownAndSaysWhatChanged) {
   const std::string d = tmpdir("budget");
   std::string text = kSmall;
