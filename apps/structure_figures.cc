@@ -43,12 +43,24 @@ Analysis structure_analysis(const std::string& dir, const Scene& scene, double p
       if (std::abs(p - target) < std::abs(best - target)) best = p;
     return best;
   };
-  auto curve_g = [](const PointRecord& r, const std::string& label) {
+  // At most about kShownBins bins per curve: every m-th bin with its own error
+  // bar, and the highest bin always (fine bins for g0 run to 55000, whose error
+  // bars merge into a band). The analyses use every bin.
+  constexpr std::size_t kShownBins = 400;
+  std::size_t thinned_to = 1;
+  auto curve_g = [&](const PointRecord& r, const std::string& label) {
+    const auto& g = *r.result.pair_correlation;
+    const std::size_t m = (g.r.size() + kShownBins - 1) / kShownBins;
+    thinned_to = std::max(thinned_to, m);
+    std::size_t peak = 0;
+    for (std::size_t i = 0; i < g.g.size(); ++i)
+      if (g.g[i].value > g.g[peak].value) peak = i;
     Curve c{label};
-    for (std::size_t i = 0; i < r.result.pair_correlation->r.size(); ++i) {
-      c.x.push_back(r.result.pair_correlation->r[i]);
-      c.y.push_back(r.result.pair_correlation->g[i].value);
-      c.err.push_back(std::isfinite(r.result.pair_correlation->g[i].err) ? r.result.pair_correlation->g[i].err : 0.0);
+    for (std::size_t i = 0; i < g.r.size(); ++i) {
+      if (i % m != 0 && i != peak) continue;
+      c.x.push_back(g.r[i]);
+      c.y.push_back(g.g[i].value);
+      c.err.push_back(std::isfinite(g.g[i].err) ? g.g[i].err : 0.0);
     }
     return c;
   };
@@ -58,6 +70,8 @@ Analysis structure_analysis(const std::string& dir, const Scene& scene, double p
                     false, true};
   for (const auto& r : recs)
     if (r.params.phi == phi_c) ga.curves.push_back(curve_g(r, "gdot = " + fmt(r.params.gdot)));
+  if (thinned_to > 1)
+    ga.caption += "; 1 bin in " + std::to_string(thinned_to) + " shown, and the highest";
   a.figures.push_back(ga);
 
   AnalysisFigure all{"gr_all", "g(r) at phi nearest phi_J - 0.01, phi_J, phi_J + 0.01 for the largest and smallest gdot (Fig. gr_all)",
@@ -65,6 +79,7 @@ Analysis structure_analysis(const std::string& dir, const Scene& scene, double p
   AnalysisFigure sk{"sk_all", "S(k) from g(r) by the Hankel transform with J_{D/2-1} (sim/pair_correlation.h), same points as gr_all "
                               "(Fig. sk_all); the transform is cut at r_max, so k below 2 pi / r_max rings",
                     "k sigma_0", "S(k)", false, false};
+  thinned_to = 1;
   const std::set<double> chosen_rates{*rates.begin(), *rates.rbegin()};
   std::set<double> chosen_phi{nearest(phi_J - 0.01), phi_c, nearest(phi_J + 0.01)};
   for (const auto& r : recs) {
@@ -82,6 +97,8 @@ Analysis structure_analysis(const std::string& dir, const Scene& scene, double p
       c.x.push_back(ks[i]), c.y.push_back(s[i].value), c.err.push_back(std::isfinite(s[i].err) ? s[i].err : 0.0);
     sk.curves.push_back(c);
   }
+  if (thinned_to > 1)
+    all.caption += "; 1 bin in " + std::to_string(thinned_to) + " shown, and the highest";
   a.figures.push_back(all);
   if (!sk.curves.empty())
     a.figures.push_back(sk);

@@ -162,7 +162,7 @@ strain = 1.5
 discard_strain = 0.5
 [structure]
 r_min = 0.999
-r_max = 1.001
+r_max = 1.01
 dr = 1e-5
 every = 1
 [grid]
@@ -191,6 +191,18 @@ phi_J = 0.639
   EXPECT_NE(findings.find("against the counted Z on "), std::string::npos) << findings;
   EXPECT_LT(st["values"]["Z_from_g_max_z"].get<double>(), 5.0) << findings;  // the compared points agree
   EXPECT_FALSE(fs::exists(dir + "/report/sk_all.png"));
+  // 1100 bins per curve: the figure shows 1 in 3 (and the highest), the caption says so.
+  std::ifstream dat(dir + "/report/gr_ga.dat");
+  std::size_t rows = 0, most = 0;
+  for (std::string line; std::getline(dat, line);) {
+    if (line.rfind("# gdot", 0) == 0) rows = 0;
+    if (!line.empty() && line[0] != '#') most = std::max(most, ++rows);
+  }
+  EXPECT_GE(most, 367u);
+  EXPECT_LE(most, 368u);
+  std::ifstream md(dir + "/report.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), {});
+  EXPECT_NE(text.find("1 bin in 3 shown, and the highest"), std::string::npos);
 }
 
 TEST(Pipeline, CollectionRunsEachSceneThenYGammaAgainstDelta) {
