@@ -178,9 +178,15 @@ double parse_duration(const std::string& s) {
 // sets how far finite-size effects reach. Returns the changes made, one per
 // line.
 std::string fit_budget(Scene& s, double budget, int jobs, bool keep_rates) {
-  const RunParams mid = s.point(s.points() / 2);
-  const Throughput t = measure_throughput(mid, 500 * mid.gdot * mid.dt, std::clamp<long>(3'000'000 / mid.n, 200, 20000));
-  const double ns0 = t.ns_per_particle_step;
+  // The speed at the scene's middle point, measured again whenever N changes:
+  // smaller systems cost less per particle (caches), by 1.5 to 2 times from
+  // N = 4000 to 500 in 3D.
+  const auto speed = [&] {
+    const RunParams mid = s.point(s.points() / 2);
+    return measure_throughput(mid, 500 * mid.gdot * mid.dt, std::clamp<long>(3'000'000 / mid.n, 200, 20000)).ns_per_particle_step;
+  };
+  double ns0 = speed();
+  const double ns_start = ns0;
   auto cost = [&] {
     double c = 0, longest = 0;
     for (std::size_t k = 0; k < s.points(); ++k) {
@@ -213,8 +219,10 @@ std::string fit_budget(Scene& s, double budget, int jobs, bool keep_rates) {
     RunParams q = p;
     q.n = p.n / 2 - (p.n / 2) % static_cast<int>(species_diameters(p.dispersion).size());
     if (!check_box(q).empty() || q.n < 250) return false;
-    changes << "system.n " << p.n << " -> " << q.n << "\n";
+    const int old_n = p.n;
     p.n = q.n;
+    ns0 = speed();
+    changes << "system.n " << old_n << " -> " << q.n << " (" << format_number(std::round(ns0 * 10) / 10) << " ns/particle-step there)\n";
     return true;
   };
   const auto thin_phi = [&] {
@@ -236,8 +244,8 @@ std::string fit_budget(Scene& s, double budget, int jobs, bool keep_rates) {
   }
   if (changes.tellp() == 0) return "";
   std::ostringstream head;
-  head << "--budget " << format_number(budget) << " s: estimated " << format_number(std::round(start)) << " s -> "
-       << format_number(std::round(cost())) << " s at " << format_number(std::round(ns0 * 10) / 10) << " ns/particle-step\n";
+  head << "--budget " << format_number(budget) << " s: estimated " << format_number(std::round(start)) << " s at "
+       << format_number(std::round(ns_start * 10) / 10) << " ns/particle-step -> " << format_number(std::round(cost())) << " s\n";
   return head.str() + changes.str();
 }
 

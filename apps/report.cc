@@ -169,17 +169,30 @@ std::string write_report(const std::string& dir) {
         if (Phi < 0 && x < ux) ux = x, uy = y;
         if (Phi > 0 && x < jx) jx = x, jy = y;
       }
-      const double A = value("A", 1.0), r = value("rate_scale", 1.0);
+      // The critical guide: the fitted amplitude where the fit has one, else
+      // through the point of scaled rate nearest 1, where the branches meet.
+      double crit_amplitude = NAN;
+      if (std::isfinite(value("A", NAN))) {
+        crit_amplitude = value("A", NAN) * std::pow(value("rate_scale", 1.0), b);
+      } else {
+        double best = INFINITY;
+        for (std::size_t i = 0; i < d.size(); ++i) {
+          const double Phi = std::abs(d.phi[i] - phi_J);
+          if (!(Phi > 0)) continue;
+          const double x = d.gdot[i] / std::pow(Phi, a / b), y = d.value[i] / std::pow(Phi, a);
+          if (std::abs(std::log(x)) < best) best = std::abs(std::log(x)), crit_amplitude = y / std::pow(x, b);
+        }
+      }
       const Asymptotes as = asymptotes(obs);
       std::ofstream gp(fig_dir + "/" + name + ".gp");
       gp << header(name, "gdot / |Phi|^{" + num(a / b) + "}", obs_name + " / |Phi|^{" + num(a) + "}", true, true)
+         // Two lines: one is wider than the plot beside an outside key.
          << "set title 'phi\\_J = " << num(phi_J, 6) << ", " << esc(nm.phi) << " = " << num(a) << ", " << esc(nm.gamma)
-         << " = " << num(b) << (mode == "free" ? " (free fit)" : " (mean-field exponents, phi\\_J fitted)") << "'\n"
-         << "crit(x) = " << exact(A * std::pow(r, b)) << " * x**" << exact(b) << "\n"
+         << " = " << num(b) << "'.\"\\n\".'" << (mode == "free" ? "(free fit)" : "(mean-field exponents, phi\\_J fitted)") << "'\n"
+         << "crit(x) = " << exact(crit_amplitude) << " * x**" << exact(b) << "\n"
          << "plot '" << name << ".dat' index 0 using 1:2:3 with yerrorbars pt 7 title 'jammed (phi > phi_J)', \\\n"
          << "     '" << name << ".dat' index 1 using 1:2:3 with yerrorbars pt 6 title 'unjammed (phi < phi_J)', \\\n"
-         << "     crit(x) with lines lw 2 title 'gdot^{" << num(b) << "} (critical)', \\\n"
-         << "     crit(x) with lines lw 2 lc 'black' notitle";
+         << "     crit(x) with lines lw 2 lc 'black' title 'gdot^{" << num(b) << "} (critical)'";
       if (std::isfinite(ux))
         gp << ", \\\n     " << exact(uy) << " * (x / " << exact(ux) << ")**" << exact(as.c_unjammed)
            << " with lines dt 3 lw 2 title 'gdot^{" << num(as.c_unjammed) << "} (unjammed)'";
