@@ -249,11 +249,14 @@ std::string fit_budget(Scene& s, double budget, int jobs, bool keep_rates) {
   return head.str() + changes.str();
 }
 
+// --jobs, or every core when 0.
+int jobs_or_cores(int jobs) { return jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
 // pipeline --dry-run: what --budget would change and what the scan would
 // cost, with nothing run or written.
 void pipeline_dry_run(const PipelineOptions& o) {
   Scene sc = o.scene.empty() ? parse_scene_text(kDemoScene, "the embedded default scene") : load_scene(o.scene);
-  const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = jobs_or_cores(o.jobs);
   if (!o.budget.empty()) {
     const std::string changes = fit_budget(sc, parse_duration(o.budget), jobs, o.budget_keep == "rates");
     std::printf("jamscale pipeline --dry-run: %s", changes.empty() ? "the scene fits the budget as it is\n" : changes.c_str());
@@ -296,7 +299,7 @@ void pipeline(PipelineOptions o) {
       reused = true;
       if (!o.quiet) std::printf("jamscale pipeline: --budget %s: reusing the scaled scene %s\n", o.budget.c_str(), scaled.c_str());
     }
-    const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int jobs = jobs_or_cores(o.jobs);
     const std::string changes = reused ? std::string() : fit_budget(sc, budget, jobs, keep_rates);
     if (!changes.empty()) {
       std::printf("jamscale pipeline: %s", changes.c_str());
@@ -316,7 +319,7 @@ void pipeline(PipelineOptions o) {
   generate_scan(o.scene, o.out, o.jobs, o.quiet);
   if (farm_rank() != 0) return;
   const Scene scene = load_scene(o.out + "/scene.toml");
-  const int threads = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = jobs_or_cores(o.jobs);
   if (!o.quiet) std::printf("jamscale pipeline: fitting (free, mean-field, Hatano, joint; %d bootstrap replicas)\n", o.bootstrap);
   const nlohmann::json an = analyse(o.out, scene, o.bootstrap, threads);
   write_file_atomically(o.out + "/analysis.json", an.dump(2) + "\n");

@@ -182,6 +182,7 @@ void run(const SimulateOptions& o) {
   j["steps"] = r.steps;
   j["discarded_strain"] = r.discarded_strain;
   j["samples_used"] = r.samples_used;
+  j["series_block"] = r.series_block;  // measurements per stored series row (sim/series_blocks.h)
   j["target_reached"] = r.target_reached;
   j["wall_seconds"] = r.wall_seconds;
   j["production_wall_seconds"] = r.production_wall_seconds;
