@@ -1,6 +1,8 @@
 // The pipeline end to end on a small scan, and its report in a real browser:
 // every figure loads, and the numbers in the table are the fit's.
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
@@ -46,6 +48,24 @@ gdot_log = { from = 3e-3, to = 3e-2, per_decade = 4 }
   for (const char* f : {"/report.html", "/report.md", "/analysis.json", "/report/collapse_S.png", "/report/collapse_S.gp",
                         "/report/collapse_S.dat", "/report/raw_T.png", "/report/scan_S.png", "/report/local_S.png"})
     EXPECT_TRUE(fs::exists(dir + f)) << f;
+  // Each collapse draws one critical guide, with a finite positive amplitude
+  // (the fitted one, or through the data where the fit has none).
+  int collapses = 0;
+  for (const auto& e : fs::directory_iterator(dir + "/report")) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("collapse_", 0) != 0 || e.path().extension() != ".gp") continue;
+    std::ifstream gp(e.path());
+    const std::string text((std::istreambuf_iterator<char>(gp)), {});
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(text, m, std::regex("crit\\(x\\) = ([^ ]+) \\* x\\*\\*"))) << name;
+    const double amplitude = std::stod(m[1]);
+    EXPECT_TRUE(std::isfinite(amplitude) && amplitude > 0) << name << ": " << m[1];
+    std::size_t lines = 0;
+    for (std::size_t at = text.find("crit(x) with lines"); at != std::string::npos; at = text.find("crit(x) with lines", at + 1)) ++lines;
+    EXPECT_EQ(lines, 1u) << name;
+    ++collapses;
+  }
+  EXPECT_GE(collapses, 2) << "free and mean-field collapses of S at least";
 
   if (run("command -v chromium", &status), status != 0) GTEST_SKIP() << "chromium not installed";
   const std::string dom = run("timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-background-networking "
