@@ -170,18 +170,22 @@ std::string write_report(const std::string& dir) {
         if (Phi > 0 && x < jx) jx = x, jy = y;
       }
       // The critical guide: the fitted amplitude where the fit has one, else
-      // through the point of scaled rate nearest 1, where the branches meet.
+      // between the branches where they meet: through the log-midpoint of
+      // each branch's point of scaled rate nearest 1.
       double crit_amplitude = NAN;
       if (std::isfinite(value("A", NAN))) {
         crit_amplitude = value("A", NAN) * std::pow(value("rate_scale", 1.0), b);
       } else {
-        double best = INFINITY;
+        double best[2] = {INFINITY, INFINITY}, log_c[2] = {NAN, NAN};  // [jammed, unjammed]
         for (std::size_t i = 0; i < d.size(); ++i) {
-          const double Phi = std::abs(d.phi[i] - phi_J);
-          if (!(Phi > 0)) continue;
-          const double x = d.gdot[i] / std::pow(Phi, a / b), y = d.value[i] / std::pow(Phi, a);
-          if (std::abs(std::log(x)) < best) best = std::abs(std::log(x)), crit_amplitude = y / std::pow(x, b);
+          const double Phi = d.phi[i] - phi_J;
+          if (Phi == 0) continue;
+          const double x = d.gdot[i] / std::pow(std::abs(Phi), a / b), y = d.value[i] / std::pow(std::abs(Phi), a);
+          const int k = Phi > 0 ? 0 : 1;
+          if (std::abs(std::log(x)) < best[k]) best[k] = std::abs(std::log(x)), log_c[k] = std::log(y) - b * std::log(x);
         }
+        const bool both = std::isfinite(log_c[0]) && std::isfinite(log_c[1]);
+        crit_amplitude = std::exp(both ? 0.5 * (log_c[0] + log_c[1]) : std::isfinite(log_c[0]) ? log_c[0] : log_c[1]);
       }
       const Asymptotes as = asymptotes(obs);
       std::ofstream gp(fig_dir + "/" + name + ".gp");
