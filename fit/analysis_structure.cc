@@ -101,6 +101,7 @@ Analysis g0_analysis(const Table& t, const AnalysisSettings& s) {
   std::vector<double> jx, jy, je, ux, uy, ue;
   for (double g : rates(g0)) {
     Curve cj{rate_label(g)}, cu{rate_label(g)};
+    std::vector<double> rx, ry, re;  // this rate's jammed zero-shear points
     const double scale = std::pow(g, 2.0 / D);
     for (std::size_t i = 0; i < g0.size(); ++i) {
       if (g0.gdot[i] != g) continue;
@@ -108,12 +109,19 @@ Analysis g0_analysis(const Table& t, const AnalysisSettings& s) {
       const bool zero = in_zero_shear_regime(g0.phi[i], g, s);
       if (Phi > 0) {
         cj.x.push_back(Phi), cj.y.push_back(g0.value[i]), cj.err.push_back(g0.err[i]);
-        if (zero) jx.push_back(Phi), jy.push_back(g0.value[i]), je.push_back(g0.err[i]);
+        if (zero) {
+          jx.push_back(Phi), jy.push_back(g0.value[i]), je.push_back(g0.err[i]);
+          rx.push_back(Phi), ry.push_back(g0.value[i]), re.push_back(g0.err[i]);
+        }
       } else if (Phi < 0) {
         cu.x.push_back(-Phi), cu.y.push_back(g0.value[i] * scale), cu.err.push_back(g0.err[i] * scale);
         if (zero) ux.push_back(-Phi), uy.push_back(cu.y.back()), ue.push_back(cu.err.back());
       }
     }
+    // Per rate too: Eq. (g_0:jammed) is the limit gdot -> 0, which the
+    // exponents of successive rates approach (or not).
+    if (rx.size() >= 3)
+      add_check(a, "g0 ~ |Phi|^e, jammed zero-shear points at gdot = " + fmt(g), rx, ry, re, -1.0, "g_0:jammed");
     if (!cj.x.empty()) jam.curves.push_back(cj);
     if (!cu.x.empty()) unj.curves.push_back(cu);
   }

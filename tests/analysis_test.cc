@@ -173,7 +173,13 @@ TEST(Analysis, G0FollowsEqsG0UnjammedJammedAndCritical) {
     }
   const Analysis a = g0_analysis(m.table(), s);
   EXPECT_NEAR(check(a, "g0 ~ gdot^e at phi = 0.639").fit.exponent, -0.4, 1e-9);
-  EXPECT_NEAR(check(a, "g0 ~ |Phi|^e, jammed").fit.exponent, -1.0, 1e-9);
+  EXPECT_NEAR(check(a, "g0 ~ |Phi|^e, jammed zero-shear points, all rates").fit.exponent, -1.0, 1e-9);
+  EXPECT_EQ(check(a, "g0 ~ |Phi|^e, jammed zero-shear points, all rates").fit.n, 9u);
+  for (const char* g : {"1e-07", "1e-06", "1e-05"}) {  // and rate by rate, 3 points each
+    const ExponentCheck& c = check(a, std::string("g0 ~ |Phi|^e, jammed zero-shear points at gdot = ") + g);
+    EXPECT_NEAR(c.fit.exponent, -1.0, 1e-9) << g;
+    EXPECT_EQ(c.fit.n, 3u) << g;
+  }
   EXPECT_NEAR(check(a, "g0 gdot^(2/Delta)").fit.exponent, 4.0, 1e-9);
   EXPECT_NEAR(check(a, "g0 gdot^(2/Delta)").predicted, 4.0, 1e-12);
   EXPECT_EQ(a.figures.size(), 3u);
