@@ -160,30 +160,24 @@ std::string write_report(const std::string& dir) {
         dat << "\n\n";
       }
       dat.close();
-      // Guides for the zero-shear limits pass through the branch's point of
-      // smallest scaled rate.
+      // Guides for the zero-shear limits pass through each branch's point of
+      // smallest scaled rate. The critical guide takes the fitted amplitude
+      // where the fit has one, else passes between the branches where they
+      // meet: through the log-midpoint of each branch's point of scaled rate
+      // nearest 1.
       double ux = INFINITY, uy = 0, jx = INFINITY, jy = 0;
+      double near1[2] = {INFINITY, INFINITY}, log_c[2] = {NAN, NAN};  // [jammed, unjammed]
       for (std::size_t i = 0; i < d.size(); ++i) {
         const double Phi = d.phi[i] - phi_J;
+        if (Phi == 0) continue;
         const double x = d.gdot[i] / std::pow(std::abs(Phi), a / b), y = d.value[i] / std::pow(std::abs(Phi), a);
         if (Phi < 0 && x < ux) ux = x, uy = y;
         if (Phi > 0 && x < jx) jx = x, jy = y;
+        const int k = Phi > 0 ? 0 : 1;
+        if (std::abs(std::log(x)) < near1[k]) near1[k] = std::abs(std::log(x)), log_c[k] = std::log(y) - b * std::log(x);
       }
-      // The critical guide: the fitted amplitude where the fit has one, else
-      // between the branches where they meet: through the log-midpoint of
-      // each branch's point of scaled rate nearest 1.
-      double crit_amplitude = NAN;
-      if (std::isfinite(value("A", NAN))) {
-        crit_amplitude = value("A", NAN) * std::pow(value("rate_scale", 1.0), b);
-      } else {
-        double best[2] = {INFINITY, INFINITY}, log_c[2] = {NAN, NAN};  // [jammed, unjammed]
-        for (std::size_t i = 0; i < d.size(); ++i) {
-          const double Phi = d.phi[i] - phi_J;
-          if (Phi == 0) continue;
-          const double x = d.gdot[i] / std::pow(std::abs(Phi), a / b), y = d.value[i] / std::pow(std::abs(Phi), a);
-          const int k = Phi > 0 ? 0 : 1;
-          if (std::abs(std::log(x)) < best[k]) best[k] = std::abs(std::log(x)), log_c[k] = std::log(y) - b * std::log(x);
-        }
+      double crit_amplitude = value("A", NAN) * std::pow(value("rate_scale", 1.0), b);
+      if (!std::isfinite(crit_amplitude)) {
         const bool both = std::isfinite(log_c[0]) && std::isfinite(log_c[1]);
         crit_amplitude = std::exp(both ? 0.5 * (log_c[0] + log_c[1]) : std::isfinite(log_c[0]) ? log_c[0] : log_c[1]);
       }

@@ -121,7 +121,7 @@ Analysis structure_analysis(const std::string& dir, const Scene& scene, double p
       cut += (cut.empty() ? "" : ", ") + std::string("(phi ") + fmt(r.params.phi) + ", gdot " + fmt(r.params.gdot) + ")";
       continue;
     }
-    const double z = (contact_number_from_g(*r.result.pair_correlation, 1.0) - r.result.Z.value) / r.result.Z.err;
+    const double z = (contact_number_from_g(g, 1.0) - r.result.Z.value) / r.result.Z.err;
     worst = std::max(worst, std::abs(z));
     ++compared;
   }

@@ -166,6 +166,13 @@ class PairCorrelation {
   double n_ = 0, density_ = 0;
 };
 
+// Whether the histogram may have missed pairs below r_min: r_min > 0 and
+// pairs in the first bin (overlaps beyond sigma_0 - r_min). The first peak
+// is unknown then, and Z and P from g(r) are low.
+inline bool misses_pairs_below_r_min(const PairCorrelationResult& g) {
+  return g.r_min > 0.0 && !g.g.empty() && g.g[0].value > 0.0;
+}
+
 // The first peak: its height g0 (the largest bin) and h0, the width of the
 // region around it where g exceeds g0 / 2 (edges by linear interpolation).
 // Errors: g0's is its bin's; h0's propagates the errors of the bins either
@@ -175,13 +182,6 @@ class PairCorrelation {
 // sharper than a bin (jammed states): compare g0 at one dr. With r_min > 0
 // and pairs in the first bin the peak may extend below r_min: every field is
 // NaN then (not a number that looks measured).
-// Whether the histogram may have missed pairs below r_min: r_min > 0 and
-// pairs in the first bin (overlaps beyond sigma_0 - r_min). The first peak
-// is unknown then, and Z and P from g(r) are low.
-inline bool misses_pairs_below_r_min(const PairCorrelationResult& g) {
-  return g.r_min > 0.0 && !g.g.empty() && g.g[0].value > 0.0;
-}
-
 struct FirstPeak {
   double r0 = 0, g0 = 0, h0 = 0;
   double g0_err = 0, h0_err = 0;

@@ -318,7 +318,7 @@ void write_checkpoint(const std::string& path, const PointCheckpoint& c, const s
     w.num("builds", static_cast<double>(c.builds));
     w.num("relax_iterations", c.relax_iterations);
     w.num("wall_seconds", c.wall_seconds);
-    w.array("series_wall", c.series_wall);
+    w.array("series_wall", c.series.walls);
     w.num("target_reached", c.target_reached ? 1.0 : 0.0);
     w.num("finished", c.finished ? 1.0 : 0.0);
     w.array("gr_chunks", c.gr_chunks);
@@ -328,12 +328,15 @@ void write_checkpoint(const std::string& path, const PointCheckpoint& c, const s
     w.num("gr_n", c.gr_n);
     w.num("gr_density", c.gr_density);
     w.num("gr_chunk", static_cast<double>(c.gr_chunk));
-    w.num("series_block", static_cast<double>(c.series_block));
-    w.array("series_partial", c.series_partial);
-    w.num("series_partial_count", static_cast<double>(c.series_partial_count));
-    w.num("series_partial_wall", c.series_partial_wall);
-    w.num("series_measurements", static_cast<double>(c.series_measurements));
-    write_series({f.createGroup("/series"), &sum}, c.series);
+    const SeriesBlocks::State& sb = c.series;
+    const SeriesRow& q = sb.partial_sum;  // strain, then the sums of the other fields; empty: no partial block
+    w.num("series_block", static_cast<double>(sb.block));
+    w.array("series_partial", sb.partial_count > 0 ? std::vector<double>{q.strain, q.T, q.S, q.P, q.Z, q.S_kinetic, q.P_kinetic}
+                                                   : std::vector<double>{});
+    w.num("series_partial_count", static_cast<double>(sb.partial_count));
+    w.num("series_partial_wall", sb.partial_wall);
+    w.num("series_measurements", static_cast<double>(sb.measurements));
+    write_series({f.createGroup("/series"), &sum}, sb.rows);
   });
 }
 
@@ -354,7 +357,8 @@ PointCheckpoint read_checkpoint(const std::string& path, const std::string& scen
     c.builds = static_cast<long>(r.num("builds"));
     c.relax_iterations = static_cast<int>(r.num("relax_iterations"));
     c.wall_seconds = r.num("wall_seconds");
-    c.series_wall = r.array("series_wall");
+    SeriesBlocks::State& sb = c.series;
+    sb.walls = r.array("series_wall");
     c.target_reached = r.num("target_reached") != 0.0;
     c.finished = r.num("finished") != 0.0;
     c.gr_chunks = r.array("gr_chunks");
@@ -364,14 +368,20 @@ PointCheckpoint read_checkpoint(const std::string& path, const std::string& scen
     c.gr_n = r.num("gr_n");
     c.gr_density = r.num("gr_density");
     c.gr_chunk = static_cast<long>(r.num("gr_chunk"));
-    if (r.g.attrExists("series_block")) {  // checkpoints before series blocks kept every measurement
-      c.series_block = static_cast<long>(r.num("series_block"));
-      c.series_partial = r.array("series_partial");
-      c.series_partial_count = static_cast<long>(r.num("series_partial_count"));
-      c.series_partial_wall = r.num("series_partial_wall");
-      c.series_measurements = static_cast<long>(r.num("series_measurements"));
+    const bool blocked = r.g.attrExists("series_block");  // checkpoints before series blocks kept every measurement
+    if (blocked) {
+      sb.block = static_cast<long>(r.num("series_block"));
+      const std::vector<double> q = r.array("series_partial");
+      sb.partial_count = static_cast<long>(r.num("series_partial_count"));
+      if (sb.partial_count > 0) {
+        if (q.size() != 7) throw PointFileError(path + ": the partial series block is not 7 numbers");
+        sb.partial_sum = {q[0], q[1], q[2], q[3], q[4], q[5], q[6]};
+      }
+      sb.partial_wall = r.num("series_partial_wall");
+      sb.measurements = static_cast<long>(r.num("series_measurements"));
     }
-    c.series = read_series({f.openGroup("/series"), &sum});
+    sb.rows = read_series({f.openGroup("/series"), &sum});
+    if (!blocked) sb.measurements = static_cast<long>(sb.rows.size());
     return c;
   });
 }

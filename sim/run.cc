@@ -8,7 +8,6 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "series_blocks.h"
 #include "simulation.h"
 #include "stability.h"
 
@@ -193,17 +192,7 @@ class PointRunImpl final : public PointRun {
     c.builds = st.list.builds;
     c.relax_iterations = relax_iterations_;
     c.wall_seconds = wall();
-    const SeriesBlocks::State sb = series_.state();
-    c.series = sb.rows;
-    c.series_wall = sb.walls;
-    c.series_block = sb.block;
-    c.series_partial_count = sb.partial_count;
-    if (sb.partial_count > 0) {
-      const SeriesRow& q = sb.partial_sum;
-      c.series_partial = {q.strain, q.T, q.S, q.P, q.Z, q.S_kinetic, q.P_kinetic};
-      c.series_partial_wall = sb.partial_wall;
-    }
-    c.series_measurements = sb.measurements;
+    c.series = series_.state();
     c.target_reached = target_reached_;
     c.finished = finished_;
     return c;
@@ -285,19 +274,7 @@ class PointRunImpl final : public PointRun {
     sim_.restore(st);
     relax_iterations_ = c.relax_iterations;
     wall_offset_ = c.wall_seconds;
-    SeriesBlocks::State sb;
-    sb.rows = c.series;
-    sb.walls = c.series_wall;
-    sb.block = c.series_block;
-    sb.partial_count = c.series_partial_count;
-    if (c.series_partial_count > 0) {
-      const auto& q = c.series_partial;
-      if (q.size() != 7) throw std::invalid_argument("checkpoint: the partial series block is not 7 numbers");
-      sb.partial_sum = {q[0], q[1], q[2], q[3], q[4], q[5], q[6]};
-      sb.partial_wall = c.series_partial_wall;
-    }
-    sb.measurements = c.series_measurements >= 0 ? c.series_measurements : static_cast<long>(c.series.size());
-    series_.restore(std::move(sb));
+    series_.restore(c.series);
     target_reached_ = c.target_reached;
     finished_ = c.finished;
     if (gr_) {

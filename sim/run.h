@@ -11,12 +11,10 @@
 #include "contact.h"
 #include "dispersion.h"
 #include "pair_correlation.h"
+#include "series_blocks.h"
 #include "statistics.h"
 
 namespace jamscale {
-
-// Rows of the stored time series at most (series_blocks.h).
-constexpr std::size_t kDefaultSeriesRows = 65536;
 
 struct RunParams {
   int dim = 2;
@@ -45,12 +43,6 @@ struct RunParams {
   double gr_dr = 0.01;
   double gr_r_min = 0.0;  // bins from here on (sim/pair_correlation.h)
   int gr_every = 10;
-};
-
-// One measurement, or the mean of a block of consecutive ones with the
-// strain of its first (series_blocks.h), as stored in the time series.
-struct SeriesRow {
-  double strain, T, S, P, Z, S_kinetic, P_kinetic;
 };
 
 struct RunResult {
@@ -99,15 +91,7 @@ struct PointCheckpoint {
   long steps = 0, builds = 0;
   int relax_iterations = 0;
   double wall_seconds = 0;  // spent before the checkpoint
-  std::vector<SeriesRow> series;
-  std::vector<double> series_wall;
-  // SeriesBlocks::State beyond the rows (files before it: block 1, no
-  // partial block, measurements = rows).
-  long series_block = 1;
-  std::vector<double> series_partial;  // strain, then the sums of the other fields; empty: none
-  long series_partial_count = 0;
-  double series_partial_wall = 0;
-  long series_measurements = -1;  // -1: the number of rows
+  SeriesBlocks::State series;
   bool target_reached = false;
   bool finished = false;
   // g(r) so far (RunParams::gr_r_max > 0): PairCorrelation<D>::State.

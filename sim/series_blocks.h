@@ -13,9 +13,16 @@
 #include <cstddef>
 #include <vector>
 
-#include "run.h"
-
 namespace jamscale {
+
+// Rows of the stored time series at most.
+constexpr std::size_t kDefaultSeriesRows = 65536;
+
+// One measurement, or the mean of a block of consecutive ones with the
+// strain of its first (SeriesBlocks), as stored in the time series.
+struct SeriesRow {
+  double strain, T, S, P, Z, S_kinetic, P_kinetic;
+};
 
 class SeriesBlocks {
  public:
@@ -34,7 +41,9 @@ class SeriesBlocks {
   // Measurements pushed, those still in the partial last block included.
   long measurements() const { return measurements_; }
 
-  // Everything needed to continue bit for bit (checkpoints).
+  // Everything needed to continue bit for bit (checkpoints). A checkpoint
+  // from before the blocks reads as block 1, no partial block and
+  // measurements = rows.
   struct State {
     std::vector<SeriesRow> rows;
     std::vector<double> walls;

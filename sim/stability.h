@@ -13,15 +13,11 @@ namespace jamscale {
 inline constexpr double kReferenceOverlap = 0.1;
 
 inline double reference_stiffness(const LinearSpring& e) { return e.k; }
-inline double reference_stiffness(const PowerLaw& e) {
-  // For Delta < 1 the stiffness diverges at contact; take a smaller overlap.
-  const double xi = e.delta >= 1.0 ? kReferenceOverlap : 0.1 * kReferenceOverlap;
-  return e.stiffness(xi);
-}
+// For Delta < 1 the stiffness diverges at contact; take a smaller overlap.
+inline double reference_overlap(double delta) { return delta >= 1.0 ? kReferenceOverlap : 0.1 * kReferenceOverlap; }
+inline double reference_stiffness(const PowerLaw& e) { return e.stiffness(reference_overlap(e.delta)); }
 inline double reference_stiffness(const HertzSpring& e) { return e.stiffness(kReferenceOverlap); }
-inline double reference_stiffness(const HalfIntegerPowerLaw& e) {  // as PowerLaw's
-  return e.stiffness(e.delta() >= 1.0 ? kReferenceOverlap : 0.1 * kReferenceOverlap);
-}
+inline double reference_stiffness(const HalfIntegerPowerLaw& e) { return e.stiffness(reference_overlap(e.delta())); }
 inline double reference_stiffness(const RepulsiveLJ& e) { return e.stiffness_at_contact(1.0); }
 
 // Soft-start target: the largest overlap (fraction of the smaller diameter)

@@ -402,9 +402,9 @@ TEST(Generate, DryRunEstimatesCostAndRunsNothing) {
 }
 
 // The cost estimate (dry runs, --budget) times g(r) where a point takes it.
-// Here g(r) out to 4 diameters at every step, about 20 pairs per particle
-// binned against the step's 3: the estimate must grow by far more than the
-// machine's noise.
+// Here g(r) out to 4 diameters at every step: a neighbour search over about
+// 20 pairs per particle, and their binning, against the step's 3 listed
+// pairs. The estimate must grow by far more than the machine's noise (25 %).
 TEST(Generate, TheCostEstimateIncludesGOfR) {
   RunParams p;
   p.phi = 0.84;

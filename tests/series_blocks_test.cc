@@ -127,8 +127,8 @@ TEST(SeriesBlocks, PointFilesAndCheckpointsKeepTheBlocks) {
   run->advance(2357);
   write_checkpoint(dir + "/blocks.ckpt.h5", run->checkpoint(), "h");
   const PointCheckpoint c = read_checkpoint(dir + "/blocks.ckpt.h5", "h");
-  EXPECT_GT(c.series_block, 1);
-  EXPECT_EQ(c.series_measurements, 236);
+  EXPECT_GT(c.series.block, 1);
+  EXPECT_EQ(c.series.measurements, 236);
   auto resumed = PointRun::resume(p, &c);
   while (!resumed->advance(1000)) {
   }
