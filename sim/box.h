@@ -10,6 +10,7 @@
 #include <array>
 #include <cassert>
 #include <cmath>
+#include <type_traits>
 
 namespace jamscale {
 
@@ -22,6 +23,17 @@ struct PairSeparation {
   Vec<D> dr;   // r_i - (image of r_j) nearest to r_i
   int image_y; // how many periods up in y the image of j lies (ny)
 };
+
+// Whether s, the separation of r_i and r_j, is r_i - r_j as it stands: no
+// period folded, so the nearest image of j is j itself. The pair loop takes
+// such pairs without the minimum-image arithmetic (neighbour_list.h).
+template <int D>
+bool is_unfolded(const PairSeparation<D>& s, const std::type_identity_t<Vec<D>>& ri,
+                 const std::type_identity_t<Vec<D>>& rj) {
+  for (int d = 0; d < D; ++d)
+    if (s.dr[d] != ri[d] - rj[d]) return false;
+  return true;
+}
 
 template <int D>
 class LeesEdwardsBox {
@@ -69,11 +81,9 @@ class LeesEdwardsBox {
     return s;
   }
 
-  // v_i - v_j for the pair whose separation was computed with image_y: the
-  // image of j moves faster in x by image_y * gdot * L_y.
-  double relative_velocity_x(double vix, double vjx, int image_y) const {
-    return vix - vjx - image_y * image_velocity();
-  }
+  // How much faster in x the image of j that is image_y periods up moves than
+  // j itself: the pair loop subtracts it from v_i - v_j.
+  double image_velocity(int image_y) const { return image_y * image_velocity(); }
 
   // Bring a particle back into the primary box [0, L)^D. Crossing y shifts x
   // by the offset and v_x by gdot * L_y, so that the particle stays on the

@@ -3,9 +3,18 @@
 // A half Verlet list in compressed-row form: the pairs (i, j), j > i, whose
 // separation was below sigma_ij + skin when the list was built. The fast
 // builder bins particles into cells; its slow, obviously correct twin checks
-// all N(N-1)/2 pairs (STYLE.md, 3). Both use the box's sheared minimum image,
-// and the pair loop recomputes the image of every listed pair at every step,
-// so a list never goes stale because the offset moved.
+// all N(N-1)/2 pairs (STYLE.md, 3). Both use the box's sheared minimum image.
+//
+// Each row lists first the pairs whose nearest image at the build was j
+// itself (interior pairs, most of them), then those across a boundary. The
+// pair loop takes r_i - r_j of an interior pair as it stands, which is exact
+// while the list is valid: positions are not wrapped between builds, an
+// interior pair's y separation stays far below L_y / 2, so the moving offset
+// never enters, and only one image of j can lie within sigma_ij + skin of i
+// (every side exceeds 2 (sigma_max + skin)). Skipping the image arithmetic
+// made the pair loop about a third faster (docs/benchmarks.md). Boundary pairs
+// get the full sheared minimum image at every step, so they never go stale
+// because the offset moved.
 #pragma once
 
 #include <algorithm>
@@ -22,7 +31,24 @@ namespace jamscale {
 struct NeighbourList {
   std::vector<std::uint32_t> start;  // pairs of i are nbr[start[i] .. start[i+1])
   std::vector<std::uint32_t> nbr;
+  // nbr[start[i] .. folded[i]) are i's interior pairs, nbr[folded[i] ..
+  // start[i+1]) those whose nearest image was folded across a boundary; each
+  // part in ascending j, so the list does not depend on the cell layout.
+  std::vector<std::uint32_t> folded;
   std::size_t pairs() const { return nbr.size(); }
+
+  // Appends the row of the next i from its neighbours j, interior and folded
+  // (both reordered).
+  void append_row(std::vector<std::uint32_t>& interior, std::vector<std::uint32_t>& across) {
+    std::sort(interior.begin(), interior.end());
+    std::sort(across.begin(), across.end());
+    start.push_back(static_cast<std::uint32_t>(nbr.size()));
+    nbr.insert(nbr.end(), interior.begin(), interior.end());
+    folded.push_back(static_cast<std::uint32_t>(nbr.size()));
+    nbr.insert(nbr.end(), across.begin(), across.end());
+  }
+  // Closes the list after the last row.
+  void finish() { start.push_back(static_cast<std::uint32_t>(nbr.size())); }
 };
 
 // Reference: every pair j > i within sigma_ij + skin, by brute force.
@@ -30,18 +56,21 @@ template <int D>
 NeighbourList build_all_pairs(const Particles<D>& p, const LeesEdwardsBox<D>& box, double skin) {
   const std::size_t n = p.size();
   NeighbourList nl;
-  nl.start.assign(n + 1, 0);
+  std::vector<std::uint32_t> interior, across;
   for (std::size_t i = 0; i < n; ++i) {
-    nl.start[i] = static_cast<std::uint32_t>(nl.nbr.size());
+    interior.clear();
+    across.clear();
     for (std::size_t j = i + 1; j < n; ++j) {
       const auto s = box.separation(p.position(i), p.position(j));
       double r2 = 0.0;
       for (int d = 0; d < D; ++d) r2 += s.dr[d] * s.dr[d];
       const double rc = 0.5 * (p.sigma[i] + p.sigma[j]) + skin;
-      if (r2 < rc * rc) nl.nbr.push_back(static_cast<std::uint32_t>(j));
+      if (r2 < rc * rc)
+        (is_unfolded(s, p.position(i), p.position(j)) ? interior : across).push_back(static_cast<std::uint32_t>(j));
     }
+    nl.append_row(interior, across);
   }
-  nl.start[n] = static_cast<std::uint32_t>(nl.nbr.size());
+  nl.finish();
   return nl;
 }
 
@@ -180,31 +209,31 @@ NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& bo
   }
 
   NeighbourList nl;
-  nl.start.assign(n + 1, 0);
+  nl.start.reserve(n + 1);
+  nl.folded.reserve(n);
   nl.nbr.reserve(n * 4);
-  std::vector<std::uint32_t> found;
+  std::vector<std::uint32_t> interior, across;
   for (std::size_t i = 0; i < n; ++i) {
-    nl.start[i] = static_cast<std::uint32_t>(nl.nbr.size());
     const Vec<D> ri = p.position(i);
     const std::uint32_t ci = cell_of[i];
-    found.clear();
+    interior.clear();
+    across.clear();
     for (std::uint32_t s = stencil_start[ci]; s < stencil_start[ci + 1]; ++s) {
       const std::uint32_t cj = stencil[s];
       for (std::uint32_t m = cell_start[cj]; m < cell_start[cj + 1]; ++m) {
         const std::uint32_t j = members[m];
         if (j <= i) continue;
-        const auto sep = box.separation(ri, p.position(j));
+        const Vec<D> rj = p.position(j);
+        const auto sep = box.separation(ri, rj);
         double r2 = 0.0;
         for (int d = 0; d < D; ++d) r2 += sep.dr[d] * sep.dr[d];
         const double rcij = 0.5 * (p.sigma[i] + p.sigma[j]) + skin;
-        if (r2 < rcij * rcij) found.push_back(j);
+        if (r2 < rcij * rcij) (is_unfolded(sep, ri, rj) ? interior : across).push_back(j);
       }
     }
-    // Ascending j: the list is then independent of the cell layout.
-    std::sort(found.begin(), found.end());
-    nl.nbr.insert(nl.nbr.end(), found.begin(), found.end());
+    nl.append_row(interior, across);
   }
-  nl.start[n] = static_cast<std::uint32_t>(nl.nbr.size());
+  nl.finish();
   return nl;
 }
 

@@ -40,6 +40,7 @@ void accumulate_forces(const Particles<D>& p, const LeesEdwardsBox<D>& box, cons
                        std::type_identity_t<std::array<double*, D>> f,
                        std::type_identity_t<ContactSums<D>>* sums) {
   const std::uint32_t* start = nl.start.data();
+  const std::uint32_t* folded = nl.folded.data();
   const std::uint32_t* nbr = nl.nbr.data();
   const double* sigma = p.sigma.data();
   std::array<const double*, D> x, v;
@@ -47,6 +48,8 @@ void accumulate_forces(const Particles<D>& p, const LeesEdwardsBox<D>& box, cons
     x[d] = p.x[d].data();
     v[d] = p.v[d].data();
   }
+  // A local copy: the stores to f cannot then force reloads of its constants.
+  const Law local_law = law;
 
   for (std::size_t i = i_begin; i < i_end; ++i) {
     Vec<D> ri, vi, fi{};
@@ -55,29 +58,26 @@ void accumulate_forces(const Particles<D>& p, const LeesEdwardsBox<D>& box, cons
       vi[d] = v[d][i];
     }
     const double si = sigma[i];
-    for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
-      const std::uint32_t j = nbr[k];
-      Vec<D> rj;
-      for (int d = 0; d < D; ++d) rj[d] = x[d][j];
-      const auto sep = box.separation(ri, rj);
+    // The pair (i, j) with dr = r_i - (nearest image of r_j), that image
+    // moving faster in x by v_image (image_y * gdot * L_y).
+    const auto pair = [&](std::uint32_t j, const Vec<D>& dr, double v_image) __attribute__((always_inline)) {
       double r2 = 0.0;
-      for (int d = 0; d < D; ++d) r2 += sep.dr[d] * sep.dr[d];
+      for (int d = 0; d < D; ++d) r2 += dr[d] * dr[d];
       const double sij = 0.5 * (si + sigma[j]);
-      if (r2 >= sij * sij) continue;
+      if (r2 >= sij * sij) return;
 
       const double r = std::sqrt(r2);
       const double inv_r = 1.0 / r;
       const double xi = sij - r;
-      // Normal relative velocity v_ij,n = (v_i - v_j) . r_ij / r_ij, with the
-      // image of j moving faster by image_y * gdot * L_y along x.
-      double v_n = box.relative_velocity_x(vi[0], v[0][j], sep.image_y) * sep.dr[0];
-      for (int d = 1; d < D; ++d) v_n += (vi[d] - v[d][j]) * sep.dr[d];
+      // Normal relative velocity v_ij,n = (v_i - v_j) . r_ij / r_ij.
+      double v_n = (vi[0] - v[0][j] - v_image) * dr[0];
+      for (int d = 1; d < D; ++d) v_n += (vi[d] - v[d][j]) * dr[d];
       v_n *= inv_r;
 
-      const ContactForce fc = law(xi, sij, v_n);
+      const ContactForce fc = local_law(xi, sij, v_n);
       const double f_over_r = fc.total() * inv_r;
       for (int d = 0; d < D; ++d) {
-        const double fd = f_over_r * sep.dr[d];
+        const double fd = f_over_r * dr[d];
         fi[d] += fd;
         f[d][j] -= fd;
       }
@@ -85,10 +85,10 @@ void accumulate_forces(const Particles<D>& p, const LeesEdwardsBox<D>& box, cons
         const double fel_over_r = fc.elastic * inv_r;
         for (int a = 0; a < D; ++a)
           for (int b = 0; b < D; ++b) {
-            sums->virial[a * D + b] += sep.dr[a] * (f_over_r * sep.dr[b]);
-            sums->virial_elastic[a * D + b] += sep.dr[a] * (fel_over_r * sep.dr[b]);
+            sums->virial[a * D + b] += dr[a] * (f_over_r * dr[b]);
+            sums->virial_elastic[a * D + b] += dr[a] * (fel_over_r * dr[b]);
           }
-        sums->potential_energy += law.energy(xi, sij);
+        sums->potential_energy += local_law.energy(xi, sij);
         ++sums->contacts;
         const double ratio = xi / std::min(si, sigma[j]);
         if (ratio > sums->worst_overlap_ratio) {
@@ -97,6 +97,23 @@ void accumulate_forces(const Particles<D>& p, const LeesEdwardsBox<D>& box, cons
           sums->worst_j = j;
         }
       }
+    };
+    // Interior pairs: r_i - r_j as it stands (see neighbour_list.h). x - 0.0
+    // is x, so the velocity is exactly v_i - v_j.
+    for (std::uint32_t k = start[i]; k < folded[i]; ++k) {
+      const std::uint32_t j = nbr[k];
+      Vec<D> dr;
+      for (int d = 0; d < D; ++d) dr[d] = ri[d] - x[d][j];
+      pair(j, dr, 0.0);
+    }
+    // Pairs across a boundary: the sheared minimum image, recomputed at every
+    // step because the offset moves.
+    for (std::uint32_t k = folded[i]; k < start[i + 1]; ++k) {
+      const std::uint32_t j = nbr[k];
+      Vec<D> rj;
+      for (int d = 0; d < D; ++d) rj[d] = x[d][j];
+      const auto sep = box.separation(ri, rj);
+      pair(j, sep.dr, box.image_velocity(sep.image_y));
     }
     for (int d = 0; d < D; ++d) f[d][i] += fi[d];
   }

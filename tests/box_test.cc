@@ -102,7 +102,7 @@ TEST(LeesEdwardsBox, RelativeVelocityAcrossTheBoundaryIncludesTheImageVelocity) 
   const auto s = box.separation(ri, rj);
   EXPECT_EQ(s.image_y, 1);
   EXPECT_NEAR(s.dr[1], -0.2, 1e-12);
-  EXPECT_NEAR(box.relative_velocity_x(vi, vj, s.image_y), 0.05 * s.dr[1], 1e-12);
+  EXPECT_NEAR(vi - vj - box.image_velocity(s.image_y), 0.05 * s.dr[1], 1e-12);
 }
 
 TEST(LeesEdwardsBox, OffsetStaysInRangeAfterManyWraps) {

@@ -33,7 +33,14 @@ void check_cell_list_equals_all_pairs(int n, double phi) {
     const auto slow = build_all_pairs(p, box, 0.3);
     ASSERT_GT(slow.pairs(), 0u);
     ASSERT_EQ(as_set(fast), as_set(slow)) << "offset " << box.offset();
-    ASSERT_EQ(fast.nbr, slow.nbr);  // same order too: j ascending
+    ASSERT_EQ(fast.nbr, slow.nbr);  // same order too: j ascending in each part
+    ASSERT_EQ(fast.folded, slow.folded);
+    // A pair is interior exactly when its nearest image is j itself.
+    for (std::uint32_t i = 0; i + 1 < fast.start.size(); ++i)
+      for (std::uint32_t k = fast.start[i]; k < fast.start[i + 1]; ++k) {
+        const auto ri = p.position(i), rj = p.position(fast.nbr[k]);
+        ASSERT_EQ(k < fast.folded[i], is_unfolded(box.separation(ri, rj), ri, rj)) << "pair " << i << "," << fast.nbr[k];
+      }
   }
 }
 

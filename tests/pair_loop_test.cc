@@ -82,6 +82,44 @@ TEST(PairLoop, ForcesSumToZeroAndMatchTheAllPairsKernel2D) { check_momentum_and_
 TEST(PairLoop, ForcesSumToZeroAndMatchTheAllPairsKernel3D) { check_momentum_and_twin<3>(300, 0.64); }
 TEST(PairLoop, ForcesSumToZeroAndMatchTheAllPairsKernel4D) { check_momentum_and_twin<4>(500, 0.46); }
 
+// The list's interior pairs skip the minimum image (neighbour_list.h). Its
+// obviously correct twin sends every listed pair through the box's sheared
+// minimum image. At every step of a fast shear, through list builds and many
+// wraps of the offset, both must give the same forces and sums to the bit.
+template <int D>
+void check_interior_pairs_skip_the_image_exactly(int n, double phi) {
+  auto box = testing::cubic_box<D>(n, phi, 0.05);
+  auto p = testing::random_particles<D>(n, box, 21, 0.05);
+  Simulation<D, Linear> sim(std::move(p), box, Linear{{1.0}, {1.0}}, 0.1, 0.3, {1, true});
+  sim.relax(5000, 0.2, 0.2, 0.02);
+  std::size_t interior = 0, across = 0;
+  for (int s = 0; s < 1500; ++s) {
+    sim.step();
+    const NeighbourList& nl = sim.verlet().list();
+    NeighbourList all_imaged = nl;
+    all_imaged.folded.assign(nl.start.begin(), nl.start.end() - 1);
+    for (std::size_t i = 0; i + 1 < nl.start.size(); ++i) {
+      interior += nl.folded[i] - nl.start[i];
+      across += nl.start[i + 1] - nl.folded[i];
+    }
+    auto fast = sim.particles(), slow = sim.particles();
+    ContactSums<D> sf, ss;
+    compute_forces<true>(fast, sim.box(), nl, sim.law(), &sf);
+    compute_forces<true>(slow, sim.box(), all_imaged, sim.law(), &ss);
+    for (int d = 0; d < D; ++d) ASSERT_EQ(fast.f[d], slow.f[d]) << "step " << s << " axis " << d;
+    ASSERT_EQ(sf.virial, ss.virial) << "step " << s;
+    ASSERT_EQ(sf.contacts, ss.contacts);
+    ASSERT_GT(sf.contacts, 0);
+  }
+  EXPECT_GT(sim.strain(), 5.0) << "the offset should wrap several times";
+  EXPECT_GT(sim.verlet().builds(), 5);
+  EXPECT_GT(across, 0u) << "some pairs must cross the boundary";
+  EXPECT_GT(interior, 0u) << "and some not";
+}
+
+TEST(PairLoop, InteriorPairsSkipTheImageExactly2D) { check_interior_pairs_skip_the_image_exactly<2>(300, 0.86); }
+TEST(PairLoop, InteriorPairsSkipTheImageExactly3D) { check_interior_pairs_skip_the_image_exactly<3>(300, 0.66); }
+
 TEST(Stress, TensorIsSymmetricAndSAndPArePositiveInADenseShearedSystem) {
   auto box = testing::cubic_box<2>(400, 0.86, 1e-3);
   auto p = testing::random_particles<2>(400, box, 9, 0.0);
