@@ -1,26 +1,29 @@
 // Neighbour search under Lees-Edwards shear.
 //
-// A half Verlet list in compressed-row form: the pairs (i, j), j > i, whose
-// separation was below sigma_ij + skin when the list was built. The fast
+// A half Verlet list: the pairs (i, j), j > i, whose separation was below
+// sigma_ij + skin when the list was built. The fast
 // builder bins particles into cells; its slow, obviously correct twin checks
 // all N(N-1)/2 pairs (STYLE.md, 3). Both use the box's sheared minimum image.
 //
-// Each row lists first the pairs whose nearest image at the build was j
-// itself (interior pairs, most of them), then those across a boundary. The
-// pair loop takes r_i - r_j of an interior pair as it stands, which is exact
+// It keeps apart the pairs whose nearest image at the build was j itself
+// (interior pairs, 97 % of them in 2D at N = 2000), in compressed rows, and
+// those across a boundary, as a plain list of (i, j). The pair loop takes
+// r_i - r_j of an interior pair as it stands, which is exact
 // while the list is valid: positions are not wrapped between builds, an
 // interior pair's y separation stays far below L_y / 2, so the moving offset
 // never enters, and only one image of j can lie within sigma_ij + skin of i
 // (every side exceeds 2 (sigma_max + skin)). Skipping the image arithmetic
-// made the pair loop about a third faster (docs/benchmarks.md). Boundary pairs
-// get the full sheared minimum image at every step, so they never go stale
-// because the offset moved.
+// made the pair loop about a third faster, and a loop of their own for the
+// boundary pairs a further fifth (docs/benchmarks.md). Boundary pairs get the
+// full sheared minimum image at every step, so they never go stale because
+// the offset moved.
 #pragma once
 
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "box.h"
@@ -29,26 +32,46 @@
 namespace jamscale {
 
 struct NeighbourList {
-  std::vector<std::uint32_t> start;  // pairs of i are nbr[start[i] .. start[i+1])
+  // Interior pairs of i: nbr[start[i] .. start[i+1]), ascending j.
+  std::vector<std::uint32_t> start;
   std::vector<std::uint32_t> nbr;
-  // nbr[start[i] .. folded[i]) are i's interior pairs, nbr[folded[i] ..
-  // start[i+1]) those whose nearest image was folded across a boundary; each
-  // part in ascending j, so the list does not depend on the cell layout.
-  std::vector<std::uint32_t> folded;
-  std::size_t pairs() const { return nbr.size(); }
+  // Pairs across a boundary: (across_i[q], across_j[q]), ascending in (i, j).
+  std::vector<std::uint32_t> across_i, across_j;
+  // Ascending orders: the list does not depend on the cell layout.
 
-  // Appends the row of the next i from its neighbours j, interior and folded
-  // (both reordered).
+  std::size_t pairs() const { return nbr.size() + across_i.size(); }
+  std::size_t rows() const { return start.empty() ? 0 : start.size() - 1; }
+
+  // The pairs across a boundary whose i lies in [i_begin, i_end): [q_begin, q_end).
+  std::pair<std::size_t, std::size_t> across_of(std::size_t i_begin, std::size_t i_end) const {
+    const auto lo = std::lower_bound(across_i.begin(), across_i.end(), i_begin);
+    const auto hi = std::lower_bound(lo, across_i.end(), i_end);
+    return {static_cast<std::size_t>(lo - across_i.begin()), static_cast<std::size_t>(hi - across_i.begin())};
+  }
+  // f(i, j) for every pair, interior and across.
+  template <class F>
+  void for_each_pair(F&& f) const {
+    for (std::size_t i = 0; i < rows(); ++i)
+      for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) f(static_cast<std::uint32_t>(i), nbr[k]);
+    for (std::size_t q = 0; q < across_i.size(); ++q) f(across_i[q], across_j[q]);
+  }
+
+  // Appends the next i's neighbours j, interior and across a boundary (both
+  // reordered).
   void append_row(std::vector<std::uint32_t>& interior, std::vector<std::uint32_t>& across) {
     std::sort(interior.begin(), interior.end());
     std::sort(across.begin(), across.end());
+    const auto i = static_cast<std::uint32_t>(rows_appended_++);
     start.push_back(static_cast<std::uint32_t>(nbr.size()));
     nbr.insert(nbr.end(), interior.begin(), interior.end());
-    folded.push_back(static_cast<std::uint32_t>(nbr.size()));
-    nbr.insert(nbr.end(), across.begin(), across.end());
+    across_i.insert(across_i.end(), across.size(), i);
+    across_j.insert(across_j.end(), across.begin(), across.end());
   }
   // Closes the list after the last row.
   void finish() { start.push_back(static_cast<std::uint32_t>(nbr.size())); }
+
+ private:
+  std::size_t rows_appended_ = 0;
 };
 
 // Reference: every pair j > i within sigma_ij + skin, by brute force.
@@ -210,7 +233,6 @@ NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& bo
 
   NeighbourList nl;
   nl.start.reserve(n + 1);
-  nl.folded.reserve(n);
   nl.nbr.reserve(n * 4);
   std::vector<std::uint32_t> interior, across;
   for (std::size_t i = 0; i < n; ++i) {

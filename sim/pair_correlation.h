@@ -100,15 +100,14 @@ class PairCorrelation {
     // and cost 1.5 (2D) to 1.8 (3D) times as much at r_max = 4.)
     const double sigma_min = *std::min_element(p.sigma.begin(), p.sigma.end());
     const NeighbourList nl = build_cell_list(q, box, std::max(0.0, r_max_ - sigma_min));
-    for (std::size_t i = 0; i < q.size(); ++i)
-      for (std::uint32_t k = nl.start[i]; k < nl.start[i + 1]; ++k) {
-        const auto s = box.separation(q.position(i), q.position(nl.nbr[k]));
-        double r2 = 0.0;
-        for (int d = 0; d < D; ++d) r2 += s.dr[d] * s.dr[d];
-        const double r = std::sqrt(r2);
-        if (r < r_max_ && r >= r_min_)  // (i, j) and (j, i)
-          current_[std::min(bins_ - 1, static_cast<std::size_t>((r - r_min_) / dr_))] += 2.0;
-      }
+    nl.for_each_pair([&](std::uint32_t i, std::uint32_t j) {
+      const auto s = box.separation(q.position(i), q.position(j));
+      double r2 = 0.0;
+      for (int d = 0; d < D; ++d) r2 += s.dr[d] * s.dr[d];
+      const double r = std::sqrt(r2);
+      if (r < r_max_ && r >= r_min_)  // (i, j) and (j, i)
+        current_[std::min(bins_ - 1, static_cast<std::size_t>((r - r_min_) / dr_))] += 2.0;
+    });
     n_ = static_cast<double>(q.size());
     density_ = n_ / box.volume();
     ++in_current_;

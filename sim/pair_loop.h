@@ -40,7 +40,6 @@ void accumulate_forces(const Particles<D>& p, const LeesEdwardsBox<D>& box, cons
                        std::type_identity_t<std::array<double*, D>> f,
                        std::type_identity_t<ContactSums<D>>* sums) {
   const std::uint32_t* start = nl.start.data();
-  const std::uint32_t* folded = nl.folded.data();
   const std::uint32_t* nbr = nl.nbr.data();
   const double* sigma = p.sigma.data();
   std::array<const double*, D> x, v;
@@ -51,6 +50,51 @@ void accumulate_forces(const Particles<D>& p, const LeesEdwardsBox<D>& box, cons
   // A local copy: the stores to f cannot then force reloads of its constants.
   const Law local_law = law;
 
+  // The pair (i, j) with dr = r_i - (nearest image of r_j), that image moving
+  // faster in x by v_image (image_y gdot L_y): adds the force on i to fi and
+  // its opposite to f[.][j].
+  const auto pair = [&](std::size_t i, std::uint32_t j, const Vec<D>& dr, const Vec<D>& vi, double si,
+                        double v_image, Vec<D>& fi) __attribute__((always_inline)) {
+    double r2 = 0.0;
+    for (int d = 0; d < D; ++d) r2 += dr[d] * dr[d];
+    const double sij = 0.5 * (si + sigma[j]);
+    if (r2 >= sij * sij) return;
+
+    const double r = std::sqrt(r2);
+    const double inv_r = 1.0 / r;
+    const double xi = sij - r;
+    // Normal relative velocity v_ij,n = (v_i - v_j) . r_ij / r_ij.
+    double v_n = (vi[0] - v[0][j] - v_image) * dr[0];
+    for (int d = 1; d < D; ++d) v_n += (vi[d] - v[d][j]) * dr[d];
+    v_n *= inv_r;
+
+    const ContactForce fc = local_law(xi, sij, v_n);
+    const double f_over_r = fc.total() * inv_r;
+    for (int d = 0; d < D; ++d) {
+      const double fd = f_over_r * dr[d];
+      fi[d] += fd;
+      f[d][j] -= fd;
+    }
+    if constexpr (Measure) {
+      const double fel_over_r = fc.elastic * inv_r;
+      for (int a = 0; a < D; ++a)
+        for (int b = 0; b < D; ++b) {
+          sums->virial[a * D + b] += dr[a] * (f_over_r * dr[b]);
+          sums->virial_elastic[a * D + b] += dr[a] * (fel_over_r * dr[b]);
+        }
+      sums->potential_energy += local_law.energy(xi, sij);
+      ++sums->contacts;
+      const double ratio = xi / std::min(si, sigma[j]);
+      if (ratio > sums->worst_overlap_ratio) {
+        sums->worst_overlap_ratio = ratio;
+        sums->worst_i = static_cast<std::uint32_t>(i);
+        sums->worst_j = j;
+      }
+    }
+  };
+
+  // Interior pairs: r_i - r_j as it stands (see neighbour_list.h), and the
+  // velocity exactly v_i - v_j (x - 0.0 is x).
   for (std::size_t i = i_begin; i < i_end; ++i) {
     Vec<D> ri, vi, fi{};
     for (int d = 0; d < D; ++d) {
@@ -58,63 +102,28 @@ void accumulate_forces(const Particles<D>& p, const LeesEdwardsBox<D>& box, cons
       vi[d] = v[d][i];
     }
     const double si = sigma[i];
-    // The pair (i, j) with dr = r_i - (nearest image of r_j), that image
-    // moving faster in x by v_image (image_y * gdot * L_y).
-    const auto pair = [&](std::uint32_t j, const Vec<D>& dr, double v_image) __attribute__((always_inline)) {
-      double r2 = 0.0;
-      for (int d = 0; d < D; ++d) r2 += dr[d] * dr[d];
-      const double sij = 0.5 * (si + sigma[j]);
-      if (r2 >= sij * sij) return;
-
-      const double r = std::sqrt(r2);
-      const double inv_r = 1.0 / r;
-      const double xi = sij - r;
-      // Normal relative velocity v_ij,n = (v_i - v_j) . r_ij / r_ij.
-      double v_n = (vi[0] - v[0][j] - v_image) * dr[0];
-      for (int d = 1; d < D; ++d) v_n += (vi[d] - v[d][j]) * dr[d];
-      v_n *= inv_r;
-
-      const ContactForce fc = local_law(xi, sij, v_n);
-      const double f_over_r = fc.total() * inv_r;
-      for (int d = 0; d < D; ++d) {
-        const double fd = f_over_r * dr[d];
-        fi[d] += fd;
-        f[d][j] -= fd;
-      }
-      if constexpr (Measure) {
-        const double fel_over_r = fc.elastic * inv_r;
-        for (int a = 0; a < D; ++a)
-          for (int b = 0; b < D; ++b) {
-            sums->virial[a * D + b] += dr[a] * (f_over_r * dr[b]);
-            sums->virial_elastic[a * D + b] += dr[a] * (fel_over_r * dr[b]);
-          }
-        sums->potential_energy += local_law.energy(xi, sij);
-        ++sums->contacts;
-        const double ratio = xi / std::min(si, sigma[j]);
-        if (ratio > sums->worst_overlap_ratio) {
-          sums->worst_overlap_ratio = ratio;
-          sums->worst_i = static_cast<std::uint32_t>(i);
-          sums->worst_j = j;
-        }
-      }
-    };
-    // Interior pairs: r_i - r_j as it stands (see neighbour_list.h). x - 0.0
-    // is x, so the velocity is exactly v_i - v_j.
-    for (std::uint32_t k = start[i]; k < folded[i]; ++k) {
+    for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
       const std::uint32_t j = nbr[k];
       Vec<D> dr;
       for (int d = 0; d < D; ++d) dr[d] = ri[d] - x[d][j];
-      pair(j, dr, 0.0);
+      pair(i, j, dr, vi, si, 0.0, fi);
     }
-    // Pairs across a boundary: the sheared minimum image, recomputed at every
-    // step because the offset moves.
-    for (std::uint32_t k = folded[i]; k < start[i + 1]; ++k) {
-      const std::uint32_t j = nbr[k];
-      Vec<D> rj;
-      for (int d = 0; d < D; ++d) rj[d] = x[d][j];
-      const auto sep = box.separation(ri, rj);
-      pair(j, sep.dr, box.image_velocity(sep.image_y));
+    for (int d = 0; d < D; ++d) f[d][i] += fi[d];
+  }
+  // Pairs across a boundary, in a loop of their own (a second inner loop per
+  // i cost a fifth of the time): the sheared minimum image, recomputed at
+  // every step because the offset moves.
+  const auto [q_begin, q_end] = nl.across_of(i_begin, i_end);
+  for (std::size_t q = q_begin; q < q_end; ++q) {
+    const std::uint32_t i = nl.across_i[q], j = nl.across_j[q];
+    Vec<D> ri, rj, vi, fi{};
+    for (int d = 0; d < D; ++d) {
+      ri[d] = x[d][i];
+      rj[d] = x[d][j];
+      vi[d] = v[d][i];
     }
+    const auto sep = box.separation(ri, rj);
+    pair(i, j, sep.dr, vi, sigma[i], box.image_velocity(sep.image_y), fi);
     for (int d = 0; d < D; ++d) f[d][i] += fi[d];
   }
 }

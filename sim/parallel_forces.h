@@ -2,9 +2,10 @@
 // compute_forces (pair_loop.h) and held to it by tests/parallel_test.cc.
 //
 // The half list is cut into contiguous slices of i with equal numbers of
-// listed pairs. Thread t runs the one generic loop on its slice into arrays of
-// its own: thread 0 into p.f, the others into private buffers that are
-// non-zero only from their slice's first i on (every listed j exceeds i).
+// listed interior pairs; the pairs across a boundary go with their i. Thread t
+// runs the one generic loop on its slice into arrays of its own: thread 0
+// into p.f, the others into private buffers that are non-zero only from their
+// slice's first i on (every listed j exceeds i).
 // The buffers are then added into p.f in thread order, each thread adding a
 // share of the particles. No atomics, no races, and for a given thread count
 // the result does not depend on scheduling (it differs from the serial loop
@@ -70,7 +71,7 @@ class ParallelForces {
   void split(const NeighbourList& nl, std::size_t n) {
     bounds_.assign(threads_ + 1, n);
     bounds_[0] = 0;
-    const std::size_t pairs = nl.pairs();
+    const std::size_t pairs = nl.nbr.size();  // interior pairs: nearly all
     for (int t = 1; t < threads_; ++t) {
       const auto target = static_cast<std::uint32_t>(pairs * t / threads_);
       const auto it = std::lower_bound(nl.start.begin(), nl.start.begin() + n, target);

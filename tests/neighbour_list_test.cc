@@ -1,6 +1,7 @@
 // The cell-built Verlet list against its all-pairs twin, under shear.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 #include <utility>
 
@@ -16,8 +17,7 @@ using PairSet = std::set<std::pair<std::uint32_t, std::uint32_t>>;
 
 PairSet as_set(const NeighbourList& nl) {
   PairSet s;
-  for (std::uint32_t i = 0; i + 1 < nl.start.size(); ++i)
-    for (std::uint32_t k = nl.start[i]; k < nl.start[i + 1]; ++k) s.insert({i, nl.nbr[k]});
+  nl.for_each_pair([&](std::uint32_t i, std::uint32_t j) { s.insert({i, j}); });
   return s;
 }
 
@@ -33,14 +33,21 @@ void check_cell_list_equals_all_pairs(int n, double phi) {
     const auto slow = build_all_pairs(p, box, 0.3);
     ASSERT_GT(slow.pairs(), 0u);
     ASSERT_EQ(as_set(fast), as_set(slow)) << "offset " << box.offset();
-    ASSERT_EQ(fast.nbr, slow.nbr);  // same order too: j ascending in each part
-    ASSERT_EQ(fast.folded, slow.folded);
+    // The same order too: ascending j in each row, ascending (i, j) across.
+    ASSERT_EQ(fast.start, slow.start);
+    ASSERT_EQ(fast.nbr, slow.nbr);
+    ASSERT_EQ(fast.across_i, slow.across_i);
+    ASSERT_EQ(fast.across_j, slow.across_j);
     // A pair is interior exactly when its nearest image is j itself.
-    for (std::uint32_t i = 0; i + 1 < fast.start.size(); ++i)
-      for (std::uint32_t k = fast.start[i]; k < fast.start[i + 1]; ++k) {
-        const auto ri = p.position(i), rj = p.position(fast.nbr[k]);
-        ASSERT_EQ(k < fast.folded[i], is_unfolded(box.separation(ri, rj), ri, rj)) << "pair " << i << "," << fast.nbr[k];
-      }
+    std::size_t interior = 0;
+    fast.for_each_pair([&](std::uint32_t i, std::uint32_t j) {
+      const auto ri = p.position(i), rj = p.position(j);
+      const bool in_rows = std::find(fast.nbr.begin() + fast.start[i], fast.nbr.begin() + fast.start[i + 1], j) !=
+                           fast.nbr.begin() + fast.start[i + 1];
+      EXPECT_EQ(in_rows, is_unfolded(box.separation(ri, rj), ri, rj)) << "pair " << i << "," << j;
+      interior += in_rows;
+    });
+    EXPECT_EQ(interior, fast.nbr.size());
   }
 }
 

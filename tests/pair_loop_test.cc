@@ -2,6 +2,7 @@
 // and the fast list against the all-pairs reference kernel.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "contact.h"
@@ -84,8 +85,24 @@ TEST(PairLoop, ForcesSumToZeroAndMatchTheAllPairsKernel4D) { check_momentum_and_
 
 // The list's interior pairs skip the minimum image (neighbour_list.h). Its
 // obviously correct twin sends every listed pair through the box's sheared
-// minimum image. At every step of a fast shear, through list builds and many
-// wraps of the offset, both must give the same forces and sums to the bit.
+// minimum image, as a list with every pair across a boundary. At every step
+// of a fast shear, through list builds and many wraps of the offset, both
+// must give the same contacts and the same forces and virial to round-off
+// (the order of the additions differs).
+template <int D>
+NeighbourList all_across(const NeighbourList& nl) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  nl.for_each_pair([&](std::uint32_t i, std::uint32_t j) { pairs.push_back({i, j}); });
+  std::sort(pairs.begin(), pairs.end());
+  NeighbourList all;
+  all.start.assign(nl.start.size(), 0);
+  for (const auto& [i, j] : pairs) {
+    all.across_i.push_back(i);
+    all.across_j.push_back(j);
+  }
+  return all;
+}
+
 template <int D>
 void check_interior_pairs_skip_the_image_exactly(int n, double phi) {
   auto box = testing::cubic_box<D>(n, phi, 0.05);
@@ -96,20 +113,19 @@ void check_interior_pairs_skip_the_image_exactly(int n, double phi) {
   for (int s = 0; s < 1500; ++s) {
     sim.step();
     const NeighbourList& nl = sim.verlet().list();
-    NeighbourList all_imaged = nl;
-    all_imaged.folded.assign(nl.start.begin(), nl.start.end() - 1);
-    for (std::size_t i = 0; i + 1 < nl.start.size(); ++i) {
-      interior += nl.folded[i] - nl.start[i];
-      across += nl.start[i + 1] - nl.folded[i];
-    }
+    interior += nl.nbr.size();
+    across += nl.across_i.size();
     auto fast = sim.particles(), slow = sim.particles();
     ContactSums<D> sf, ss;
     compute_forces<true>(fast, sim.box(), nl, sim.law(), &sf);
-    compute_forces<true>(slow, sim.box(), all_imaged, sim.law(), &ss);
-    for (int d = 0; d < D; ++d) ASSERT_EQ(fast.f[d], slow.f[d]) << "step " << s << " axis " << d;
-    ASSERT_EQ(sf.virial, ss.virial) << "step " << s;
-    ASSERT_EQ(sf.contacts, ss.contacts);
+    compute_forces<true>(slow, sim.box(), all_across<D>(nl), sim.law(), &ss);
+    ASSERT_EQ(sf.contacts, ss.contacts) << "step " << s;
     ASSERT_GT(sf.contacts, 0);
+    for (int d = 0; d < D; ++d)
+      for (int i = 0; i < n; ++i)
+        ASSERT_NEAR(fast.f[d][i], slow.f[d][i], 1e-13 * (1e-3 + std::abs(slow.f[d][i]))) << "step " << s;
+    for (int k = 0; k < D * D; ++k)
+      ASSERT_NEAR(sf.virial[k], ss.virial[k], 1e-12 * std::abs(ss.virial[0])) << "step " << s;
   }
   EXPECT_GT(sim.strain(), 5.0) << "the offset should wrap several times";
   EXPECT_GT(sim.verlet().builds(), 5);
