@@ -111,7 +111,12 @@ TEST(SeriesBlocks, ARunsResultsDoNotDependOnTheStoredLength) {
     EXPECT_LT(std::abs(a.value - b.value), 0.3 * a.err) << a.value << " " << b.value << " +- " << a.err;
     EXPECT_NEAR(b.err / a.err, 1.0, 0.4) << a.err << " " << b.err;
   }
-  EXPECT_NEAR(static_cast<double>(blocked.samples_used), static_cast<double>(full.samples_used), 2.0 * blocked.series_block);
+  // detect_transient tries 41 cuts between the discarded strain (250
+  // measurements) and half the series (2500), 56 measurements apart, and keeps
+  // the one with the most effective samples; on block means that choice can
+  // move by a few candidates.
+  const double spacing = (0.5 * static_cast<double>(full.series.size()) - 250.0) / 40.0;
+  EXPECT_NEAR(static_cast<double>(blocked.samples_used), static_cast<double>(full.samples_used), 4.0 * spacing);
 }
 
 TEST(SeriesBlocks, PointFilesAndCheckpointsKeepTheBlocks) {
