@@ -323,35 +323,50 @@ class VerletList {
     sigma_max_ = *std::max_element(p.sigma.begin(), p.sigma.end());
   }
 
-  // |u_i|^2, the displacement relative to the affine flow since the build,
-  // dgamma = gdot (t - t0). The integrator calls it as it moves each particle
-  // (one pass instead of two); needs_rebuild is the separate pass.
-  double affine_displacement2(const Particles<D>& p, std::size_t i, double dgamma) const {
-    const double ux = p.x[0][i] - state_.x0[0][i] - dgamma * state_.x0[1][i];
-    double u2 = ux * ux;
-    for (int d = 1; d < D; ++d) {
-      const double ud = p.x[d][i] - state_.x0[d][i];
-      u2 += ud * ud;
-    }
-    return u2;
-  }
   double dgamma(double gdot, double time_now) const { return gdot * (time_now - state_.time0); }
 
-  // The criterion above, given max_i |u_i|^2.
-  bool needs_rebuild(double u2max, double gdot, double time_now) const {
-    if (list_.start.empty()) return true;
-    const double umax = std::sqrt(u2max);
-    return 2.0 * umax + std::abs(dgamma(gdot, time_now)) * (sigma_max_ + 2.0 * umax) >= skin_;
+  // The criterion above as a bound on each |u_i|^2: a rebuild is due at
+  // time_now once some |u_i|^2 >= the value returned (negative: whatever the
+  // displacements). Solving 2 u + |dgamma| (sigma_max + 2 u) >= skin for u,
+  // rounded down by a relative 1e-12 so that round-off can only rebuild early.
+  double rebuild_u2(double gdot, double time_now) const {
+    const double g = std::abs(dgamma(gdot, time_now));
+    const double u = (skin_ - g * sigma_max_) / (2.0 * (1.0 + g));
+    return u > 0.0 ? u * u * (1.0 - 1e-12) : -1.0;
   }
-  double max_affine_displacement2(const Particles<D>& p, double gdot, double time_now) const {
-    if (list_.start.empty()) return 0.0;
-    const double dg = dgamma(gdot, time_now);
-    double u2max = 0.0;
-    for (std::size_t i = 0; i < p.size(); ++i) u2max = std::max(u2max, affine_displacement2(p, i, dg));
-    return u2max;
+
+  // How many of the particles [lo, hi) have |u_i|^2 >= u2_rebuild, where
+  //   u_i = r_i(t) - r_i(t0) - dgamma y_i(t0) e_x
+  // is the displacement relative to the affine flow since the build. Plain
+  // loops over the arrays, which GCC vectorises; u2 is scratch of p.size().
+  long displaced(const Particles<D>& p, std::size_t lo, std::size_t hi, double dgamma, double u2_rebuild,
+                 double* __restrict u2) const {
+    {
+      const double* __restrict x = p.x[0].data();
+      const double* __restrict x0 = state_.x0[0].data();
+      const double* __restrict y0 = state_.x0[1].data();
+      for (std::size_t i = lo; i < hi; ++i) {
+        const double ux = x[i] - x0[i] - dgamma * y0[i];
+        u2[i] = ux * ux;
+      }
+    }
+    for (int d = 1; d < D; ++d) {
+      const double* __restrict x = p.x[d].data();
+      const double* __restrict x0 = state_.x0[d].data();
+      for (std::size_t i = lo; i < hi; ++i) {
+        const double ud = x[i] - x0[i];
+        u2[i] += ud * ud;
+      }
+    }
+    long count = 0;
+    for (std::size_t i = lo; i < hi; ++i) count += u2[i] >= u2_rebuild;
+    return count;
   }
+
   bool needs_rebuild(const Particles<D>& p, double gdot, double time_now) const {
-    return needs_rebuild(max_affine_displacement2(p, gdot, time_now), gdot, time_now);
+    if (list_.start.empty()) return true;
+    std::vector<double> u2(p.size());
+    return displaced(p, 0, p.size(), dgamma(gdot, time_now), rebuild_u2(gdot, time_now), u2.data()) > 0;
   }
 
  private:

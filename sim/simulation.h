@@ -14,6 +14,9 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
+
+#include <omp.h>
 
 #include "blow_up.h"
 #include "box.h"
@@ -88,7 +91,7 @@ class Simulation {
         for (int d = 0; d < D; ++d) p_.x[d][i] += scale * p_.f[d][i];
       }
     }
-    u2max_known_ = false;
+    due_known_ = false;
     // Velocities back on the shear profile at the relaxed positions.
     for (std::size_t i = 0; i < n; ++i) {
       for (int d = 0; d < D; ++d) p_.v[d][i] = 0.0;
@@ -111,7 +114,7 @@ class Simulation {
     steps_ = s.steps;
     box_.set_time(time_);
     list_.restore(s.list, p_, box_);
-    u2max_known_ = false;
+    due_known_ = false;
   }
 
  private:
@@ -122,8 +125,8 @@ class Simulation {
         if (!std::isfinite(p_.x[d][i]) || !std::isfinite(p_.v[d][i]))
           fail("a position or velocity is not finite", i, i);
     list_.build(p_, box_, time_, options_.spatial_sort);
-    u2max_ = 0.0;
-    u2max_known_ = true;
+    rebuild_due_ = list_.rebuild_u2(box_.gdot(), time_) < 0.0;
+    due_known_ = true;
   }
 
   [[noreturn]] void fail(const std::string& what, std::size_t i, std::size_t j) const {
@@ -135,8 +138,7 @@ class Simulation {
 
   template <bool Measure>
   void advance(Sample* out) {
-    const bool due = u2max_known_ ? list_.needs_rebuild(u2max_, box_.gdot(), time_)
-                                  : list_.needs_rebuild(p_, box_.gdot(), time_);
+    const bool due = due_known_ ? rebuild_due_ : list_.needs_rebuild(p_, box_.gdot(), time_);
     if (due) rebuild();
     if constexpr (Measure) csum_ = ContactSums<D>{};
     if (parallel_.threads() > 1)
@@ -185,27 +187,38 @@ class Simulation {
         fail(os.str(), fastest, fastest);
       }
     }
-    // Update, and the displacement since the list was built for the next
-    // step's rebuild test, in one pass.
+    // Kick and drift, then the rebuild test of the next step, slice by slice
+    // (one slice per thread): plain loops over the arrays, which GCC
+    // vectorises (a fused scalar loop took a tenth of the step).
     const double t_new = time_ + dt_;
     const double dgamma = list_.dgamma(box_.gdot(), t_new);
-    const auto update = [&](std::size_t i) {
+    const double u2_rebuild = list_.rebuild_u2(box_.gdot(), t_new);
+    u2_.resize(n);
+    const auto kick_drift = [&](std::size_t lo, std::size_t hi) {
       for (int d = 0; d < D; ++d) {
-        p_.v[d][i] += h * p_.f[d][i];
-        p_.x[d][i] += dt_ * p_.v[d][i];
+        double* __restrict x = p_.x[d].data();
+        double* __restrict v = p_.v[d].data();
+        const double* __restrict f = p_.f[d].data();
+        for (std::size_t i = lo; i < hi; ++i) {
+          v[i] += h * f[i];
+          x[i] += dt_ * v[i];
+        }
       }
-      return list_.affine_displacement2(p_, i, dgamma);
+      return list_.displaced(p_, lo, hi, dgamma, u2_rebuild, u2_.data());
     };
-    double u2max = 0.0;
-    if (parallel_.threads() > 1) {
-      const long nl = static_cast<long>(n);
-#pragma omp parallel for num_threads(parallel_.threads()) schedule(static) reduction(max : u2max)
-      for (long i = 0; i < nl; ++i) u2max = std::max(u2max, update(static_cast<std::size_t>(i)));
+    long displaced = 0;
+    const int threads = parallel_.threads();
+    if (threads > 1) {
+#pragma omp parallel num_threads(threads) reduction(+ : displaced)
+      {
+        const std::size_t t = static_cast<std::size_t>(omp_get_thread_num()), T = static_cast<std::size_t>(threads);
+        displaced += kick_drift(n * t / T, n * (t + 1) / T);
+      }
     } else {
-      for (std::size_t i = 0; i < n; ++i) u2max = std::max(u2max, update(i));
+      displaced = kick_drift(0, n);
     }
-    u2max_ = u2max;
-    u2max_known_ = true;
+    rebuild_due_ = displaced > 0;
+    due_known_ = true;
     time_ = t_new;
     ++steps_;
     box_.set_time(time_);
@@ -218,8 +231,9 @@ class Simulation {
   VerletList<D> list_;
   SimOptions options_;
   ParallelForces<D> parallel_;
-  double u2max_ = 0.0;  // max |u_i|^2 at the current positions, if known
-  bool u2max_known_ = false;
+  bool rebuild_due_ = false;  // the rebuild test at the current positions, if known
+  bool due_known_ = false;
+  std::vector<double> u2_;    // scratch for the rebuild test
   ContactSums<D> csum_;
   double sigma_min_ = 1.0;
   double time_ = 0.0;

@@ -56,6 +56,39 @@ TEST(CellList, EqualsAllPairsUnderShear3D) { check_cell_list_equals_all_pairs<3>
 TEST(CellList, EqualsAllPairsUnderShear4D) { check_cell_list_equals_all_pairs<4>(800, 0.46); }
 TEST(CellList, EqualsAllPairsInASmallBox) { check_cell_list_equals_all_pairs<2>(24, 0.5); }
 
+// The rebuild test counts particles past a bound on |u_i|^2 (rebuild_u2).
+// It must agree with the criterion of the VerletList comment,
+// 2 u_max + |dgamma| (sigma_max + 2 u_max) >= skin, on either side of it.
+TEST(VerletList, TheDisplacementBoundIsTheRebuildCriterion) {
+  const double gdot = 1e-2, skin = 0.3;
+  auto box = testing::cubic_box<2>(200, 0.84, gdot);
+  auto p = testing::random_particles<2>(200, box, 3);
+  VerletList<2> list(skin);
+  list.build(p, box, 0.0);
+  const double sigma_max = *std::max_element(p.sigma.begin(), p.sigma.end());
+  const auto x0 = list.state().x0;
+  std::vector<double> u2(p.size());
+  for (double t : {0.0, 1.0, 5.0, 20.0}) {
+    const double g = gdot * t;
+    const double u_edge = (skin - g * sigma_max) / (2.0 + 2.0 * g);  // where the criterion flips
+    for (double rel : {-1e-6, 1e-6, -0.3, 0.3}) {
+      const double u = u_edge * (1.0 + rel);
+      // Everyone on the affine flow; particle 7 moved by u along y.
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        p.x[0][i] = x0[0][i] + g * x0[1][i];
+        p.x[1][i] = x0[1][i] + (i == 7 ? u : 0.0);
+      }
+      const bool criterion = 2.0 * u + g * (sigma_max + 2.0 * u) >= skin;
+      EXPECT_EQ(criterion, rel > 0.0);
+      EXPECT_EQ(list.displaced(p, 0, p.size(), g, list.rebuild_u2(gdot, t), u2.data()), criterion ? 1 : 0)
+          << "t " << t << " u " << u;
+      EXPECT_EQ(list.needs_rebuild(p, gdot, t), criterion);
+    }
+  }
+  // Sheared so far that the skin is used up by the flow alone: always due.
+  EXPECT_LT(list.rebuild_u2(gdot, skin / (gdot * sigma_max)), 0.0);
+}
+
 // During a sheared run the kept list must contain every pair in contact at
 // every step, however far the offset has travelled.
 template <int D>
