@@ -259,6 +259,48 @@ NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& bo
   return nl;
 }
 
+// The pairs of `outer` within sigma_ij + skin at the particles' present
+// positions, in the same order, each where it was (interior or across).
+// Valid only while `outer` is: interior pairs take r_i - r_j as it stands.
+template <int D>
+NeighbourList filter_list(const NeighbourList& outer, const Particles<D>& p, const LeesEdwardsBox<D>& box,
+                          double skin) {
+  NeighbourList nl;
+  const std::size_t n = outer.rows();
+  const auto near = [&](std::uint32_t i, std::uint32_t j, const Vec<D>& dr) {
+    double r2 = 0.0;
+    for (int d = 0; d < D; ++d) r2 += dr[d] * dr[d];
+    const double rc = 0.5 * (p.sigma[i] + p.sigma[j]) + skin;
+    return r2 < rc * rc;
+  };
+  // Every pair is written and the end moves on only for the near ones: no
+  // branch to mispredict for the fifth of the pairs dropped.
+  nl.start.resize(n + 1);
+  nl.nbr.resize(outer.nbr.size());
+  std::uint32_t m = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    nl.start[i] = m;
+    const Vec<D> ri = p.position(i);
+    for (std::uint32_t k = outer.start[i]; k < outer.start[i + 1]; ++k) {
+      const std::uint32_t j = outer.nbr[k];
+      Vec<D> dr;
+      for (int d = 0; d < D; ++d) dr[d] = ri[d] - p.x[d][j];
+      nl.nbr[m] = j;
+      m += near(static_cast<std::uint32_t>(i), j, dr);
+    }
+  }
+  nl.start[n] = m;
+  nl.nbr.resize(m);
+  for (std::size_t q = 0; q < outer.across_i.size(); ++q) {
+    const std::uint32_t i = outer.across_i[q], j = outer.across_j[q];
+    if (near(i, j, box.separation(p.position(i), p.position(j)).dr)) {
+      nl.across_i.push_back(i);
+      nl.across_j.push_back(j);
+    }
+  }
+  return nl;
+}
+
 // Keeps a cell-built Verlet list valid under shear. Between builds it tracks
 // each particle's displacement relative to the affine flow,
 //   u_i = r_i(t) - r_i(t0) - gdot (t - t0) y_i(t0) e_x,
@@ -266,29 +308,47 @@ NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& bo
 // than sigma_ij + skin apart can have come into contact only if
 //   2 u_max + dgamma (sigma_max + 2 u_max) >= skin,
 // because its separation changed by (u_i - u_j) + dgamma dy_ij(t0) e_x and
-// |dy_ij(t0)| < sigma_max + 2 u_max for any pair now in contact. The list is
-// rebuilt when that bound reaches the skin, never on a lab-frame criterion
+// |dy_ij(t0)| < sigma_max + 2 u_max for any pair now in contact. A list is
+// renewed when that bound reaches its skin, never on a lab-frame criterion
 // alone (which would fail for pairs far apart in y).
+//
+// Two levels. The outer list, with the user's skin, comes from the cells; the
+// pair loop runs over an inner list with a thinner skin, the outer list's
+// pairs still within sigma_ij + inner_skin, filtered again whenever the
+// criterion with the inner skin says so. Fewer listed pairs out of contact
+// made the pair loop about a tenth faster (docs/benchmarks.md). The inner list
+// holds every pair in contact as long as the outer list held, at the inner
+// filtering, every pair within sigma_ij + inner_skin: that is the criterion
+// for the outer list with skin - inner_skin, checked at each filtering; when
+// it fails, the cells are searched afresh. With inner_skin = skin the two
+// levels are one list.
 template <int D>
 class VerletList {
  public:
-  // What a checkpoint needs to continue bit for bit: the wrapped positions
-  // and the time of the last build (the list itself is rebuilt from them).
+  // What a checkpoint needs to continue bit for bit: the positions and time
+  // of the last filtering of the inner list and of the last cell build (the
+  // lists themselves are rebuilt from them).
   struct State {
-    std::array<std::vector<double>, D> x0;
+    std::array<std::vector<double>, D> x0;        // at the last inner filtering
     double time0 = 0.0;
-    long builds = 0;
+    std::array<std::vector<double>, D> outer_x0;  // at the last cell build (wrapped)
+    double outer_time0 = 0.0;
+    long builds = 0;                               // cell builds
   };
 
-  explicit VerletList(double skin = 0.3) : skin_(skin) {}
+  explicit VerletList(double skin = 0.3) : VerletList(skin, skin) {}
+  VerletList(double skin, double inner_skin) : skin_(skin), inner_skin_(std::min(skin, inner_skin)) {}
 
   double skin() const { return skin_; }
-  const NeighbourList& list() const { return list_; }
+  double inner_skin() const { return inner_skin_; }
+  const NeighbourList& list() const { return list_; }    // the inner list: what the pair loop runs over
+  const NeighbourList& outer() const { return outer_; }
   long builds() const { return state_.builds; }
+  long filterings() const { return filterings_; }
   const State& state() const { return state_; }
 
   // Wraps every particle into the primary box, optionally reorders the
-  // particles in space, then builds. box must be at time_now.
+  // particles in space, then builds both lists. box must be at time_now.
   void build(Particles<D>& p, const LeesEdwardsBox<D>& box, double time_now, bool sort = false) {
     const std::size_t n = p.size();
     for (std::size_t i = 0; i < n; ++i) {
@@ -305,21 +365,35 @@ class VerletList {
       p.permute(cells.members);
       cells = cells.after_permutation();
     }
-    list_ = build_cell_list(p, box, skin_, &cells);
-    for (int d = 0; d < D; ++d) state_.x0[d] = p.x[d];
-    state_.time0 = time_now;
+    outer_ = build_cell_list(p, box, skin_, &cells);
+    for (int d = 0; d < D; ++d) state_.outer_x0[d] = p.x[d];
+    state_.outer_time0 = time_now;
     sigma_max_ = *std::max_element(p.sigma.begin(), p.sigma.end());
     ++state_.builds;
+    filter(p, box, time_now);
   }
 
-  // Rebuilds the list exactly as it was built at s.time0 (the particles are
-  // already in the order of that build).
+  // Renews the inner list at the present positions: from the outer list if
+  // that still holds every pair within sigma_ij + inner_skin, else from the
+  // cells (build). box must be at time_now.
+  void renew(Particles<D>& p, const LeesEdwardsBox<D>& box, double time_now, bool sort = false) {
+    if (outer_.start.empty() || inner_skin_ >= skin_ || outer_displaced(p, box.gdot(), time_now))
+      build(p, box, time_now, sort);
+    else
+      filter(p, box, time_now);
+  }
+
+  // Rebuilds both lists exactly as they were at s.outer_time0 and s.time0
+  // (the particles are already in the order of that build).
   void restore(const State& s, const Particles<D>& p, LeesEdwardsBox<D> box) {
     state_ = s;
-    Particles<D> at_build = p;
-    for (int d = 0; d < D; ++d) at_build.x[d] = s.x0[d];
+    Particles<D> at = p;
+    for (int d = 0; d < D; ++d) at.x[d] = s.outer_x0[d];
+    box.set_time(s.outer_time0);
+    outer_ = build_cell_list(at, box, skin_);
+    for (int d = 0; d < D; ++d) at.x[d] = s.x0[d];
     box.set_time(s.time0);
-    list_ = build_cell_list(at_build, box, skin_);
+    list_ = inner_skin_ >= skin_ ? outer_ : filter_list(outer_, at, box, inner_skin_);
     sigma_max_ = *std::max_element(p.sigma.begin(), p.sigma.end());
   }
 
@@ -330,9 +404,7 @@ class VerletList {
   // displacements). Solving 2 u + |dgamma| (sigma_max + 2 u) >= skin for u,
   // rounded down by a relative 1e-12 so that round-off can only rebuild early.
   double rebuild_u2(double gdot, double time_now) const {
-    const double g = std::abs(dgamma(gdot, time_now));
-    const double u = (skin_ - g * sigma_max_) / (2.0 * (1.0 + g));
-    return u > 0.0 ? u * u * (1.0 - 1e-12) : -1.0;
+    return bound_u2(inner_skin_, sigma_max_, dgamma(gdot, time_now));
   }
 
   // How many of the particles [lo, hi) have |u_i|^2 >= u2_rebuild, where
@@ -341,10 +413,47 @@ class VerletList {
   // loops over the arrays, which GCC vectorises; u2 is scratch of p.size().
   long displaced(const Particles<D>& p, std::size_t lo, std::size_t hi, double dgamma, double u2_rebuild,
                  double* __restrict u2) const {
+    return displaced_from(state_.x0, p, lo, hi, dgamma, u2_rebuild, u2);
+  }
+
+  bool needs_rebuild(const Particles<D>& p, double gdot, double time_now) const {
+    if (list_.start.empty()) return true;
+    std::vector<double> u2(p.size());
+    return displaced(p, 0, p.size(), dgamma(gdot, time_now), rebuild_u2(gdot, time_now), u2.data()) > 0;
+  }
+
+ private:
+  // 2 u + |dgamma| (reach + 2 u) >= skin as a bound on |u_i|^2 (see
+  // rebuild_u2); reach bounds |dy| of the pairs that must stay listed.
+  static double bound_u2(double skin, double reach, double dgamma) {
+    const double g = std::abs(dgamma);
+    const double u = (skin - g * reach) / (2.0 * (1.0 + g));
+    return u > 0.0 ? u * u * (1.0 - 1e-12) : -1.0;
+  }
+
+  // Whether the outer list may miss a pair now within sigma_ij + inner_skin:
+  // the criterion with the outer skin less the inner one, and reach
+  // sigma_max + inner_skin, as such a pair has |dy| < sigma_max + inner_skin.
+  bool outer_displaced(const Particles<D>& p, double gdot, double time_now) const {
+    const double g = gdot * (time_now - state_.outer_time0);
+    const double bound = bound_u2(skin_ - inner_skin_, sigma_max_ + inner_skin_, g);
+    std::vector<double> u2(p.size());
+    return displaced_from(state_.outer_x0, p, 0, p.size(), g, bound, u2.data()) > 0;
+  }
+
+  void filter(const Particles<D>& p, const LeesEdwardsBox<D>& box, double time_now) {
+    list_ = inner_skin_ >= skin_ ? outer_ : filter_list(outer_, p, box, inner_skin_);
+    for (int d = 0; d < D; ++d) state_.x0[d] = p.x[d];
+    state_.time0 = time_now;
+    ++filterings_;
+  }
+
+  static long displaced_from(const std::array<std::vector<double>, D>& r0, const Particles<D>& p, std::size_t lo,
+                             std::size_t hi, double dgamma, double u2_rebuild, double* __restrict u2) {
     {
       const double* __restrict x = p.x[0].data();
-      const double* __restrict x0 = state_.x0[0].data();
-      const double* __restrict y0 = state_.x0[1].data();
+      const double* __restrict x0 = r0[0].data();
+      const double* __restrict y0 = r0[1].data();
       for (std::size_t i = lo; i < hi; ++i) {
         const double ux = x[i] - x0[i] - dgamma * y0[i];
         u2[i] = ux * ux;
@@ -352,7 +461,7 @@ class VerletList {
     }
     for (int d = 1; d < D; ++d) {
       const double* __restrict x = p.x[d].data();
-      const double* __restrict x0 = state_.x0[d].data();
+      const double* __restrict x0 = r0[d].data();
       for (std::size_t i = lo; i < hi; ++i) {
         const double ud = x[i] - x0[i];
         u2[i] += ud * ud;
@@ -363,16 +472,10 @@ class VerletList {
     return count;
   }
 
-  bool needs_rebuild(const Particles<D>& p, double gdot, double time_now) const {
-    if (list_.start.empty()) return true;
-    std::vector<double> u2(p.size());
-    return displaced(p, 0, p.size(), dgamma(gdot, time_now), rebuild_u2(gdot, time_now), u2.data()) > 0;
-  }
-
- private:
-  double skin_;
-  NeighbourList list_;
+  double skin_, inner_skin_;
+  NeighbourList outer_, list_;
   State state_;
+  long filterings_ = 0;
   double sigma_max_ = 1.0;
 };
 

@@ -336,6 +336,8 @@ void write_checkpoint(const std::string& path, const PointCheckpoint& c, const s
     w.num("series_partial_count", static_cast<double>(sb.partial_count));
     w.num("series_partial_wall", sb.partial_wall);
     w.num("series_measurements", static_cast<double>(sb.measurements));
+    w.array("outer_x0", c.outer_x0);
+    w.num("outer_time0", c.outer_time0);
     write_series({f.createGroup("/series"), &sum}, sb.rows);
   });
 }
@@ -379,6 +381,10 @@ PointCheckpoint read_checkpoint(const std::string& path, const std::string& scen
       }
       sb.partial_wall = r.num("series_partial_wall");
       sb.measurements = static_cast<long>(r.num("series_measurements"));
+    }
+    if (r.g.nameExists("outer_x0")) {  // checkpoints before the two-level list lack both
+      c.outer_x0 = r.array("outer_x0");
+      c.outer_time0 = r.num("outer_time0");
     }
     sb.rows = read_series({f.openGroup("/series"), &sum});
     if (!blocked) sb.measurements = static_cast<long>(sb.rows.size());

@@ -184,11 +184,13 @@ class PointRunImpl final : public PointRun {
       c.x.insert(c.x.end(), st.particles.x[d].begin(), st.particles.x[d].end());
       c.v.insert(c.v.end(), st.particles.v[d].begin(), st.particles.v[d].end());
       c.x0.insert(c.x0.end(), st.list.x0[d].begin(), st.list.x0[d].end());
+      c.outer_x0.insert(c.outer_x0.end(), st.list.outer_x0[d].begin(), st.list.outer_x0[d].end());
     }
     c.sigma = st.particles.sigma;
     c.time = st.time;
     c.steps = st.steps;
     c.time0 = st.list.time0;
+    c.outer_time0 = st.list.outer_time0;
     c.builds = st.list.builds;
     c.relax_iterations = relax_iterations_;
     c.wall_seconds = wall();
@@ -259,17 +261,21 @@ class PointRunImpl final : public PointRun {
     st.particles = sim_.particles();
     const std::size_t n = st.particles.size();
     if (c.dim != D || static_cast<std::size_t>(c.n) != n || c.x.size() != D * n || c.v.size() != D * n ||
-        c.x0.size() != D * n || c.sigma.size() != n)
+        c.x0.size() != D * n || c.sigma.size() != n || (!c.outer_x0.empty() && c.outer_x0.size() != D * n))
       throw std::invalid_argument("checkpoint does not match the state point");
+    // Checkpoints before the two-level list had one list, built at x0.
+    const std::vector<double>& outer_x0 = c.outer_x0.empty() ? c.x0 : c.outer_x0;
     for (int d = 0; d < D; ++d) {
       st.particles.x[d].assign(c.x.begin() + d * n, c.x.begin() + (d + 1) * n);
       st.particles.v[d].assign(c.v.begin() + d * n, c.v.begin() + (d + 1) * n);
       st.list.x0[d].assign(c.x0.begin() + d * n, c.x0.begin() + (d + 1) * n);
+      st.list.outer_x0[d].assign(outer_x0.begin() + d * n, outer_x0.begin() + (d + 1) * n);
     }
     st.particles.sigma = c.sigma;
     st.time = c.time;
     st.steps = c.steps;
     st.list.time0 = c.time0;
+    st.list.outer_time0 = c.outer_x0.empty() ? c.time0 : c.outer_time0;
     st.list.builds = c.builds;
     sim_.restore(st);
     relax_iterations_ = c.relax_iterations;

@@ -85,9 +85,10 @@ RunResult run_state_point(const RunParams& params, const Progress& progress = {}
 struct PointCheckpoint {
   int dim = 0;
   long n = 0;
-  std::vector<double> x, v, x0;  // axis-major, D * N each
+  std::vector<double> x, v, x0;  // axis-major, D * N each; x0 at the last inner list filtering
+  std::vector<double> outer_x0;  // at the last cell build; empty in checkpoints before the two-level list
   std::vector<double> sigma;     // N: the particles are reordered in space at list builds
-  double time = 0, time0 = 0;
+  double time = 0, time0 = 0, outer_time0 = 0;
   long steps = 0, builds = 0;
   int relax_iterations = 0;
   double wall_seconds = 0;  // spent before the checkpoint

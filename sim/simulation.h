@@ -34,15 +34,27 @@ namespace jamscale {
 struct SimOptions {
   int threads = 1;            // OpenMP threads for the pair loop and the update
   bool spatial_sort = false;  // reorder the particles in space at list builds
+  bool inner_list = true;     // a thinner inner list where it pays (inner_skin_for)
 };
+
+// The inner skin of the two-level list (neighbour_list.h): a sixth of the
+// skin, which in 2D at N = 2000 near phi_J cut the listed pairs from 2.9 to
+// 2.3 per grain. The inner list is filtered afresh each time the grains have
+// moved about inner_skin / 2; where the shear alone would use that up in
+// fewer than 20 steps, the filtering would cost more than it saves, and the
+// list stays one level.
+inline double inner_skin_for(double skin, double gdot, double dt, double sigma_max) {
+  const double inner = skin / 6.0;
+  return std::abs(gdot) * dt * sigma_max * 20.0 > inner ? skin : inner;
+}
 
 template <int D, class Law>
 class Simulation {
  public:
   Simulation(Particles<D> particles, LeesEdwardsBox<D> box, Law law, double dt, double skin,
              SimOptions options = {})
-      : p_(std::move(particles)), box_(box), law_(law), dt_(dt), list_(skin), options_(options),
-        parallel_(options.threads) {
+      : p_(std::move(particles)), box_(box), law_(law), dt_(dt), list_(skin, inner_skin(skin, options)),
+        options_(options), parallel_(options.threads) {
     sigma_min_ = p_.size() ? *std::min_element(p_.sigma.begin(), p_.sigma.end()) : 1.0;
   }
 
@@ -118,13 +130,18 @@ class Simulation {
   }
 
  private:
+  double inner_skin(double skin, const SimOptions& o) const {
+    if (!o.inner_list || p_.size() == 0) return skin;
+    return inner_skin_for(skin, box_.gdot(), dt_, *std::max_element(p_.sigma.begin(), p_.sigma.end()));
+  }
+
   void rebuild() {
     const std::size_t n = p_.size();
     for (int d = 0; d < D; ++d)
       for (std::size_t i = 0; i < n; ++i)
         if (!std::isfinite(p_.x[d][i]) || !std::isfinite(p_.v[d][i]))
           fail("a position or velocity is not finite", i, i);
-    list_.build(p_, box_, time_, options_.spatial_sort);
+    list_.renew(p_, box_, time_, options_.spatial_sort);
     rebuild_due_ = list_.rebuild_u2(box_.gdot(), time_) < 0.0;
     due_known_ = true;
   }
