@@ -56,6 +56,36 @@ TEST(CellList, EqualsAllPairsUnderShear3D) { check_cell_list_equals_all_pairs<3>
 TEST(CellList, EqualsAllPairsUnderShear4D) { check_cell_list_equals_all_pairs<4>(800, 0.46); }
 TEST(CellList, EqualsAllPairsInASmallBox) { check_cell_list_equals_all_pairs<2>(24, 0.5); }
 
+// The pair loop runs over the inner list. Its twin is the outer list from
+// the cells: at every step of a fast shear, through filterings and cell
+// builds, both must give the same forces to the bit (the same contacts in the
+// same order), with fewer pairs listed.
+template <int D>
+void check_inner_list_gives_the_outer_lists_forces(int n, double phi) {
+  auto box = testing::cubic_box<D>(n, phi, 0.01);
+  auto p = testing::random_particles<D>(n, box, 8, 0.05);
+  using Law = Contact<LinearSpring, LinearDashpot>;
+  Simulation<D, Law> sim(std::move(p), box, Law{{1.0}, {1.0}}, 0.1, 0.3, {1, true});
+  ASSERT_LT(sim.verlet().inner_skin(), sim.verlet().skin());
+  sim.relax(5000, 0.2, 0.2, 0.02);
+  std::size_t inner = 0, outer = 0;
+  for (int s = 0; s < 3000; ++s) {
+    sim.step();
+    auto a = sim.particles(), b = sim.particles();
+    compute_forces<false>(a, sim.box(), sim.verlet().list(), sim.law(), nullptr);
+    compute_forces<false>(b, sim.box(), sim.verlet().outer(), sim.law(), nullptr);
+    for (int d = 0; d < D; ++d) ASSERT_EQ(a.f[d], b.f[d]) << "step " << s;
+    inner += sim.verlet().list().pairs();
+    outer += sim.verlet().outer().pairs();
+  }
+  EXPECT_LT(inner, outer);
+  EXPECT_GT(sim.verlet().builds(), 2);
+  EXPECT_GT(sim.verlet().filterings(), 2 * sim.verlet().builds());
+}
+
+TEST(VerletList, TheInnerListGivesTheOuterListsForcesToTheBit2D) { check_inner_list_gives_the_outer_lists_forces<2>(300, 0.86); }
+TEST(VerletList, TheInnerListGivesTheOuterListsForcesToTheBit3D) { check_inner_list_gives_the_outer_lists_forces<3>(400, 0.66); }
+
 // The rebuild test counts particles past a bound on |u_i|^2 (rebuild_u2).
 // It must agree with the criterion of the VerletList comment,
 // 2 u_max + |dgamma| (sigma_max + 2 u_max) >= skin, on either side of it.

@@ -104,8 +104,12 @@ TEST(Checkpoint, ResumedRunIsIdenticalToTheBitToAnUninterruptedOne) {
     p.strain = 4.0;
     const RunResult whole = run_state_point(p);
     auto first = PointRun::start(p);
-    first->advance(7777);  // not a multiple of the sampling interval
+    first->advance(777);  // strain 1.55 of 4, not a multiple of the sampling interval
+    ASSERT_FALSE(first->finished());
     const PointCheckpoint c = first->checkpoint();
+    // The inner list was filtered after the last cell build: both are kept.
+    EXPECT_GT(c.time0, c.outer_time0) << "D = " << dim;
+    EXPECT_NE(c.x0, c.outer_x0);
     first.reset();
     auto second = PointRun::resume(p, &c);
     while (!second->advance(3001)) {
@@ -120,6 +124,33 @@ TEST(Checkpoint, ResumedRunIsIdenticalToTheBitToAnUninterruptedOne) {
     EXPECT_EQ(resumed.list_builds, whole.list_builds);
     ASSERT_EQ(resumed.series.size(), whole.series.size());
     EXPECT_EQ(resumed.series.back().S, whole.series.back().S);
+  }
+}
+
+// A checkpoint from before the two-level list has one list, built at x0
+// and time0: it resumes as if the cells had been searched then.
+TEST(Checkpoint, ACheckpointWithoutTheOuterListResumes) {
+  RunParams p = paper_point(9);
+  p.phi = 0.84;
+  p.n = 256;
+  p.gdot = 1e-2;
+  p.strain = 4.0;
+  const RunResult whole = run_state_point(p);
+  auto first = PointRun::start(p);
+  first->advance(777);
+  ASSERT_FALSE(first->finished());
+  PointCheckpoint c = first->checkpoint();
+  c.outer_x0.clear();
+  c.outer_time0 = 0.0;
+  auto second = PointRun::resume(p, &c);
+  while (!second->advance(3001)) {
+  }
+  const RunResult resumed = second->result();
+  EXPECT_EQ(resumed.steps, whole.steps);
+  // Another trajectory after the resume (other cell builds), the same state.
+  for (auto f : {&RunResult::S, &RunResult::P, &RunResult::T}) {
+    const Estimate &a = whole.*f, &b = resumed.*f;
+    EXPECT_LT(std::abs(a.value - b.value), 4.0 * std::hypot(a.err, b.err)) << a.value << " " << b.value;
   }
 }
 
