@@ -60,8 +60,11 @@ void accumulate_forces(const Particles<D>& p, const LeesEdwardsBox<D>& box, cons
     const double sij = 0.5 * (si + sigma[j]);
     if (r2 >= sij * sij) return;
 
+    // 1 / r as r / r^2: the divide then runs beside the sqrt, not after it,
+    // which shortens each contact's chain of dependent operations (the loop
+    // is bound by how many contacts are in flight).
     const double r = std::sqrt(r2);
-    const double inv_r = 1.0 / r;
+    const double inv_r = r * (1.0 / r2);
     const double xi = sij - r;
     // Normal relative velocity v_ij,n = (v_i - v_j) . r_ij / r_ij.
     double v_n = (vi[0] - v[0][j] - v_image) * dr[0];
