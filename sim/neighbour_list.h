@@ -193,6 +193,11 @@ NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& bo
   std::vector<std::uint32_t> stencil_start(ncells + 1, 0);
   std::vector<std::uint32_t> stencil;
   std::vector<std::uint32_t> local;
+  // Whether a cell's stencil reaches across a boundary. If not, and every
+  // axis has 4 cells or more, any two of its grains are less than half a box
+  // apart along every axis, so r_i - r_j is their separation as it stands.
+  const bool roomy = *std::min_element(nc.begin(), nc.end()) >= 4;
+  std::vector<char> folds(ncells, 1);
   for (std::size_t cflat = 0; cflat < ncells; ++cflat) {
     std::array<int, D> c;
     std::size_t rest = cflat;
@@ -201,11 +206,13 @@ NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& bo
       rest /= nc[d];
     }
     local.clear();
+    bool fold = !roomy;
     // Iterate over the cells of the other axes (y and beyond) in {-1,0,1}.
     std::array<int, D> o;
     o.fill(-1);
     while (true) {
       std::array<int, D> cc;
+      for (int d = 1; d < D; ++d) fold |= c[d] + o[d] < 0 || c[d] + o[d] >= nc[d];
       int x_lo = c[0] - 1, x_hi = c[0] + 1;
       const int cy = c[1] + o[1];
       if (cy < 0) {  // image one period down: displaced by -offset in x
@@ -216,6 +223,7 @@ NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& bo
         x_hi = static_cast<int>(std::floor(c[0] + 2 - shift));
       }
       for (int d = 1; d < D; ++d) cc[d] = wrap_index(c[d] + o[d], nc[d]);
+      fold |= x_lo < 0 || x_hi >= nc[0];
       for (int cx = x_lo; cx <= x_hi; ++cx) {
         cc[0] = wrap_index(cx, nc[0]);
         local.push_back(static_cast<std::uint32_t>(flat(cc)));
@@ -229,6 +237,7 @@ NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& bo
     local.erase(std::unique(local.begin(), local.end()), local.end());
     stencil.insert(stencil.end(), local.begin(), local.end());
     stencil_start[cflat + 1] = static_cast<std::uint32_t>(stencil.size());
+    folds[cflat] = fold;
   }
 
   NeighbourList nl;
@@ -240,17 +249,24 @@ NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& bo
     const std::uint32_t ci = cell_of[i];
     interior.clear();
     across.clear();
+    const bool fold = folds[ci];
     for (std::uint32_t s = stencil_start[ci]; s < stencil_start[ci + 1]; ++s) {
       const std::uint32_t cj = stencil[s];
-      for (std::uint32_t m = cell_start[cj]; m < cell_start[cj + 1]; ++m) {
-        const std::uint32_t j = members[m];
-        if (j <= i) continue;
+      // A cell's members ascend (a stable sort): only those past i.
+      const std::uint32_t* const last = members.data() + cell_start[cj + 1];
+      for (const std::uint32_t* m = std::upper_bound(members.data() + cell_start[cj], last, i); m < last; ++m) {
+        const std::uint32_t j = *m;
         const Vec<D> rj = p.position(j);
-        const auto sep = box.separation(ri, rj);
+        PairSeparation<D> sep;
+        if (fold) {
+          sep = box.separation(ri, rj);
+        } else {
+          for (int d = 0; d < D; ++d) sep.dr[d] = ri[d] - rj[d];
+        }
         double r2 = 0.0;
         for (int d = 0; d < D; ++d) r2 += sep.dr[d] * sep.dr[d];
         const double rcij = 0.5 * (p.sigma[i] + p.sigma[j]) + skin;
-        if (r2 < rcij * rcij) (is_unfolded(sep, ri, rj) ? interior : across).push_back(j);
+        if (r2 < rcij * rcij) (!fold || is_unfolded(sep, ri, rj) ? interior : across).push_back(j);
       }
     }
     nl.append_row(interior, across);
