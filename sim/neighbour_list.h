@@ -56,12 +56,11 @@ struct NeighbourList {
     for (std::size_t q = 0; q < across_i.size(); ++q) f(across_i[q], across_j[q]);
   }
 
-  // Appends the next i's neighbours j, interior and across a boundary (both
-  // reordered).
-  void append_row(std::vector<std::uint32_t>& interior, std::vector<std::uint32_t>& across) {
+  // Appends the row of i, the next one, from its neighbours j, interior and
+  // across a boundary (both reordered).
+  void append_row(std::uint32_t i, std::vector<std::uint32_t>& interior, std::vector<std::uint32_t>& across) {
     std::sort(interior.begin(), interior.end());
     std::sort(across.begin(), across.end());
-    const auto i = static_cast<std::uint32_t>(rows_appended_++);
     start.push_back(static_cast<std::uint32_t>(nbr.size()));
     nbr.insert(nbr.end(), interior.begin(), interior.end());
     across_i.insert(across_i.end(), across.size(), i);
@@ -69,10 +68,28 @@ struct NeighbourList {
   }
   // Closes the list after the last row.
   void finish() { start.push_back(static_cast<std::uint32_t>(nbr.size())); }
-
- private:
-  std::size_t rows_appended_ = 0;
 };
+
+// The list of rows [0, n) made by make(lo, hi, part) on `threads` contiguous
+// slices [lo, hi), each appending its rows (unfinished) to its own part, and
+// joined in order: the same list for any number of threads.
+template <class Make>
+NeighbourList build_in_slices(std::size_t n, int threads, Make&& make) {
+  const int T = std::max(1, threads);
+  std::vector<NeighbourList> parts(T);
+#pragma omp parallel for num_threads(T) schedule(static, 1) if (T > 1)
+  for (int t = 0; t < T; ++t) make(n * t / T, n * (t + 1) / T, parts[t]);
+  NeighbourList nl = std::move(parts[0]);
+  for (int t = 1; t < T; ++t) {
+    const auto offset = static_cast<std::uint32_t>(nl.nbr.size());
+    for (const std::uint32_t s : parts[t].start) nl.start.push_back(s + offset);
+    nl.nbr.insert(nl.nbr.end(), parts[t].nbr.begin(), parts[t].nbr.end());
+    nl.across_i.insert(nl.across_i.end(), parts[t].across_i.begin(), parts[t].across_i.end());
+    nl.across_j.insert(nl.across_j.end(), parts[t].across_j.begin(), parts[t].across_j.end());
+  }
+  nl.finish();
+  return nl;
+}
 
 // Reference: every pair j > i within sigma_ij + skin, by brute force.
 template <int D>
@@ -91,7 +108,7 @@ NeighbourList build_all_pairs(const Particles<D>& p, const LeesEdwardsBox<D>& bo
       if (r2 < rc * rc)
         (is_unfolded(s, p.position(i), p.position(j)) ? interior : across).push_back(static_cast<std::uint32_t>(j));
     }
-    nl.append_row(interior, across);
+    nl.append_row(static_cast<std::uint32_t>(i), interior, across);
   }
   nl.finish();
   return nl;
@@ -168,12 +185,13 @@ CellGrid<D> list_grid(const Particles<D>& p, const LeesEdwardsBox<D>& box, doubl
 
 // Fast builder on list_grid. Rows of cells that meet across the y boundary
 // are shifted in x by the current offset. cells: the particles sorted into
-// list_grid's cells, if the caller has them (VerletList::build does).
+// list_grid's cells, if the caller has them (VerletList::build does). The
+// rows are searched on `threads` threads, with the same result.
 // Precondition: positions wrapped into the primary box; every box side
 // exceeds 2 (sigma_max + skin) (checked at the edge).
 template <int D>
 NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& box, double skin,
-                              const CellSort* sorted = nullptr) {
+                              const CellSort* sorted = nullptr, int threads = 1) {
   const std::size_t n = p.size();
   const CellGrid<D> grid = list_grid(p, box, skin);
   const auto& nc = grid.nc;
@@ -240,39 +258,38 @@ NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& bo
     folds[cflat] = fold;
   }
 
-  NeighbourList nl;
-  nl.start.reserve(n + 1);
-  nl.nbr.reserve(n * 4);
-  std::vector<std::uint32_t> interior, across;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec<D> ri = p.position(i);
-    const std::uint32_t ci = cell_of[i];
-    interior.clear();
-    across.clear();
-    const bool fold = folds[ci];
-    for (std::uint32_t s = stencil_start[ci]; s < stencil_start[ci + 1]; ++s) {
-      const std::uint32_t cj = stencil[s];
-      // A cell's members ascend (a stable sort): only those past i.
-      const std::uint32_t* const last = members.data() + cell_start[cj + 1];
-      for (const std::uint32_t* m = std::upper_bound(members.data() + cell_start[cj], last, i); m < last; ++m) {
-        const std::uint32_t j = *m;
-        const Vec<D> rj = p.position(j);
-        PairSeparation<D> sep;
-        if (fold) {
-          sep = box.separation(ri, rj);
-        } else {
-          for (int d = 0; d < D; ++d) sep.dr[d] = ri[d] - rj[d];
+  return build_in_slices(n, threads, [&](std::size_t lo, std::size_t hi, NeighbourList& nl) {
+    nl.start.reserve(hi - lo);
+    nl.nbr.reserve((hi - lo) * 4);
+    std::vector<std::uint32_t> interior, across;
+    for (std::size_t i = lo; i < hi; ++i) {
+      const Vec<D> ri = p.position(i);
+      const std::uint32_t ci = cell_of[i];
+      interior.clear();
+      across.clear();
+      const bool fold = folds[ci];
+      for (std::uint32_t s = stencil_start[ci]; s < stencil_start[ci + 1]; ++s) {
+        const std::uint32_t cj = stencil[s];
+        // A cell's members ascend (a stable sort): only those past i.
+        const std::uint32_t* const last = members.data() + cell_start[cj + 1];
+        for (const std::uint32_t* m = std::upper_bound(members.data() + cell_start[cj], last, i); m < last; ++m) {
+          const std::uint32_t j = *m;
+          const Vec<D> rj = p.position(j);
+          PairSeparation<D> sep;
+          if (fold) {
+            sep = box.separation(ri, rj);
+          } else {
+            for (int d = 0; d < D; ++d) sep.dr[d] = ri[d] - rj[d];
+          }
+          double r2 = 0.0;
+          for (int d = 0; d < D; ++d) r2 += sep.dr[d] * sep.dr[d];
+          const double rcij = 0.5 * (p.sigma[i] + p.sigma[j]) + skin;
+          if (r2 < rcij * rcij) (!fold || is_unfolded(sep, ri, rj) ? interior : across).push_back(j);
         }
-        double r2 = 0.0;
-        for (int d = 0; d < D; ++d) r2 += sep.dr[d] * sep.dr[d];
-        const double rcij = 0.5 * (p.sigma[i] + p.sigma[j]) + skin;
-        if (r2 < rcij * rcij) (!fold || is_unfolded(sep, ri, rj) ? interior : across).push_back(j);
       }
+      nl.append_row(static_cast<std::uint32_t>(i), interior, across);
     }
-    nl.append_row(interior, across);
-  }
-  nl.finish();
-  return nl;
+  });
 }
 
 // The pairs of `outer` within sigma_ij + skin at the particles' present
@@ -280,41 +297,40 @@ NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& bo
 // Valid only while `outer` is: interior pairs take r_i - r_j as it stands.
 template <int D>
 NeighbourList filter_list(const NeighbourList& outer, const Particles<D>& p, const LeesEdwardsBox<D>& box,
-                          double skin) {
-  NeighbourList nl;
-  const std::size_t n = outer.rows();
+                          double skin, int threads = 1) {
   const auto near = [&](std::uint32_t i, std::uint32_t j, const Vec<D>& dr) {
     double r2 = 0.0;
     for (int d = 0; d < D; ++d) r2 += dr[d] * dr[d];
     const double rc = 0.5 * (p.sigma[i] + p.sigma[j]) + skin;
     return r2 < rc * rc;
   };
-  // Every pair is written and the end moves on only for the near ones: no
-  // branch to mispredict for the fifth of the pairs dropped.
-  nl.start.resize(n + 1);
-  nl.nbr.resize(outer.nbr.size());
-  std::uint32_t m = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    nl.start[i] = m;
-    const Vec<D> ri = p.position(i);
-    for (std::uint32_t k = outer.start[i]; k < outer.start[i + 1]; ++k) {
-      const std::uint32_t j = outer.nbr[k];
-      Vec<D> dr;
-      for (int d = 0; d < D; ++d) dr[d] = ri[d] - p.x[d][j];
-      nl.nbr[m] = j;
-      m += near(static_cast<std::uint32_t>(i), j, dr);
+  return build_in_slices(outer.rows(), threads, [&](std::size_t lo, std::size_t hi, NeighbourList& nl) {
+    // Every pair is written and the end moves on only for the near ones: no
+    // branch to mispredict for the fifth of the pairs dropped.
+    nl.start.resize(hi - lo);
+    nl.nbr.resize(outer.start[hi] - outer.start[lo]);
+    std::uint32_t m = 0;
+    for (std::size_t i = lo; i < hi; ++i) {
+      nl.start[i - lo] = m;
+      const Vec<D> ri = p.position(i);
+      for (std::uint32_t k = outer.start[i]; k < outer.start[i + 1]; ++k) {
+        const std::uint32_t j = outer.nbr[k];
+        Vec<D> dr;
+        for (int d = 0; d < D; ++d) dr[d] = ri[d] - p.x[d][j];
+        nl.nbr[m] = j;
+        m += near(static_cast<std::uint32_t>(i), j, dr);
+      }
     }
-  }
-  nl.start[n] = m;
-  nl.nbr.resize(m);
-  for (std::size_t q = 0; q < outer.across_i.size(); ++q) {
-    const std::uint32_t i = outer.across_i[q], j = outer.across_j[q];
-    if (near(i, j, box.separation(p.position(i), p.position(j)).dr)) {
-      nl.across_i.push_back(i);
-      nl.across_j.push_back(j);
+    nl.nbr.resize(m);
+    const auto [q_lo, q_hi] = outer.across_of(lo, hi);
+    for (std::size_t q = q_lo; q < q_hi; ++q) {
+      const std::uint32_t i = outer.across_i[q], j = outer.across_j[q];
+      if (near(i, j, box.separation(p.position(i), p.position(j)).dr)) {
+        nl.across_i.push_back(i);
+        nl.across_j.push_back(j);
+      }
     }
-  }
-  return nl;
+  });
 }
 
 // Keeps a cell-built Verlet list valid under shear. Between builds it tracks
@@ -353,7 +369,9 @@ class VerletList {
   };
 
   explicit VerletList(double skin = 0.3) : VerletList(skin, skin) {}
-  VerletList(double skin, double inner_skin) : skin_(skin), inner_skin_(std::min(skin, inner_skin)) {}
+  // threads: for the cell search and the filtering (the same lists).
+  VerletList(double skin, double inner_skin, int threads = 1)
+      : skin_(skin), inner_skin_(std::min(skin, inner_skin)), threads_(threads) {}
 
   double skin() const { return skin_; }
   double inner_skin() const { return inner_skin_; }
@@ -381,7 +399,7 @@ class VerletList {
       p.permute(cells.members);
       cells = cells.after_permutation();
     }
-    outer_ = build_cell_list(p, box, skin_, &cells);
+    outer_ = build_cell_list(p, box, skin_, &cells, threads_);
     for (int d = 0; d < D; ++d) state_.outer_x0[d] = p.x[d];
     state_.outer_time0 = time_now;
     sigma_max_ = *std::max_element(p.sigma.begin(), p.sigma.end());
@@ -406,10 +424,10 @@ class VerletList {
     Particles<D> at = p;
     for (int d = 0; d < D; ++d) at.x[d] = s.outer_x0[d];
     box.set_time(s.outer_time0);
-    outer_ = build_cell_list(at, box, skin_);
+    outer_ = build_cell_list(at, box, skin_, nullptr, threads_);
     for (int d = 0; d < D; ++d) at.x[d] = s.x0[d];
     box.set_time(s.time0);
-    list_ = inner_skin_ >= skin_ ? outer_ : filter_list(outer_, at, box, inner_skin_);
+    list_ = inner_skin_ >= skin_ ? outer_ : filter_list(outer_, at, box, inner_skin_, threads_);
     sigma_max_ = *std::max_element(p.sigma.begin(), p.sigma.end());
   }
 
@@ -458,7 +476,7 @@ class VerletList {
   }
 
   void filter(const Particles<D>& p, const LeesEdwardsBox<D>& box, double time_now) {
-    list_ = inner_skin_ >= skin_ ? outer_ : filter_list(outer_, p, box, inner_skin_);
+    list_ = inner_skin_ >= skin_ ? outer_ : filter_list(outer_, p, box, inner_skin_, threads_);
     for (int d = 0; d < D; ++d) state_.x0[d] = p.x[d];
     state_.time0 = time_now;
     ++filterings_;
@@ -489,6 +507,7 @@ class VerletList {
   }
 
   double skin_, inner_skin_;
+  int threads_ = 1;
   NeighbourList outer_, list_;
   State state_;
   long filterings_ = 0;

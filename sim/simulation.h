@@ -53,7 +53,7 @@ class Simulation {
  public:
   Simulation(Particles<D> particles, LeesEdwardsBox<D> box, Law law, double dt, double skin,
              SimOptions options = {})
-      : p_(std::move(particles)), box_(box), law_(law), dt_(dt), list_(skin, inner_skin(skin, options)),
+      : p_(std::move(particles)), box_(box), law_(law), dt_(dt), list_(skin, inner_skin(skin, options), options.threads),
         options_(options), parallel_(options.threads) {
     sigma_min_ = p_.size() ? *std::min_element(p_.sigma.begin(), p_.sigma.end()) : 1.0;
   }

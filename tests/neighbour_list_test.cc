@@ -38,6 +38,20 @@ void check_cell_list_equals_all_pairs(int n, double phi) {
     ASSERT_EQ(fast.nbr, slow.nbr);
     ASSERT_EQ(fast.across_i, slow.across_i);
     ASSERT_EQ(fast.across_j, slow.across_j);
+    // Searched on three threads: the same list.
+    const auto threaded = build_cell_list(p, box, 0.3, nullptr, 3);
+    ASSERT_EQ(threaded.start, fast.start);
+    ASSERT_EQ(threaded.nbr, fast.nbr);
+    ASSERT_EQ(threaded.across_i, fast.across_i);
+    ASSERT_EQ(threaded.across_j, fast.across_j);
+    // The inner filtering, serial and on three threads: the same list, and
+    // exactly the pairs within sigma_ij + 0.1.
+    const auto inner = filter_list(fast, p, box, 0.1), inner3 = filter_list(fast, p, box, 0.1, 3);
+    ASSERT_EQ(inner3.start, inner.start);
+    ASSERT_EQ(inner3.nbr, inner.nbr);
+    ASSERT_EQ(inner3.across_i, inner.across_i);
+    ASSERT_EQ(inner3.across_j, inner.across_j);
+    ASSERT_EQ(as_set(inner), as_set(build_all_pairs(p, box, 0.1)));
     // A pair is interior exactly when its nearest image is j itself.
     std::size_t interior = 0;
     fast.for_each_pair([&](std::uint32_t i, std::uint32_t j) {
