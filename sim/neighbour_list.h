@@ -384,8 +384,9 @@ class VerletList {
   // Wraps every particle into the primary box, optionally reorders the
   // particles in space, then builds both lists. box must be at time_now.
   void build(Particles<D>& p, const LeesEdwardsBox<D>& box, double time_now, bool sort = false) {
-    const std::size_t n = p.size();
-    for (std::size_t i = 0; i < n; ++i) {
+    const long n = static_cast<long>(p.size());
+#pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
+    for (long i = 0; i < n; ++i) {
       Vec<D> r = p.position(i);
       box.wrap(r, p.v[0][i]);
       p.set_position(i, r);
@@ -396,7 +397,7 @@ class VerletList {
     // reads of x[j] hit the cache. The sort is then reused for the list.
     CellSort cells = sort_into_cells(p, list_grid(p, box, skin_));
     if (sort) {
-      p.permute(cells.members);
+      p.permute(cells.members, threads_);
       cells = cells.after_permutation();
     }
     outer_ = build_cell_list(p, box, skin_, &cells, threads_);

@@ -41,19 +41,22 @@ struct Particles {
   void set_position(std::size_t i, const Vec<D>& r) {
     for (int d = 0; d < D; ++d) x[d][i] = r[d];
   }
-  // Reorders: new particle k is old particle order[k] (a permutation).
-  void permute(const std::vector<std::uint32_t>& order) {
-    std::vector<double> tmp(order.size());
-    auto apply = [&](std::vector<double>& a) {
-      for (std::size_t k = 0; k < order.size(); ++k) tmp[k] = a[order[k]];
-      a.swap(tmp);
-    };
+  // Reorders: new particle k is old particle order[k] (a permutation), the
+  // 3 D + 1 arrays shared out among `threads` threads.
+  void permute(const std::vector<std::uint32_t>& order, int threads = 1) {
+    std::array<std::vector<double>*, 3 * D + 1> arrays;
     for (int d = 0; d < D; ++d) {
-      apply(x[d]);
-      apply(v[d]);
-      apply(f[d]);
+      arrays[3 * d] = &x[d];
+      arrays[3 * d + 1] = &v[d];
+      arrays[3 * d + 2] = &f[d];
     }
-    apply(sigma);
+    arrays[3 * D] = &sigma;
+#pragma omp parallel for num_threads(threads) schedule(static, 1) if (threads > 1)
+    for (int a = 0; a < 3 * D + 1; ++a) {
+      std::vector<double> tmp(order.size());
+      for (std::size_t k = 0; k < order.size(); ++k) tmp[k] = (*arrays[a])[order[k]];
+      arrays[a]->swap(tmp);
+    }
   }
   void set_velocity(std::size_t i, const Vec<D>& u) {
     for (int d = 0; d < D; ++d) v[d][i] = u[d];

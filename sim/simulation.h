@@ -171,26 +171,50 @@ class Simulation {
         os << "overlap " << csum_.worst_overlap_ratio << " of the smaller diameter";
         fail(os.str(), csum_.worst_i, csum_.worst_j);
       }
-      KineticSums<D> ks;
+      // The kinetic sums over slices of the particles (one per thread),
+      // added in slice order: the same for a given thread count.
+      struct Kinetic {
+        KineticSums<D> ks;
+        double pec2_max = 0.0;
+        std::size_t fastest = 0;
+      };
       const double m = p_.mass;
-      double pec2_max = 0.0;
-      std::size_t fastest = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        Vec<D> vt, pec;
-        for (int d = 0; d < D; ++d) vt[d] = p_.v[d][i] + 0.5 * h * p_.f[d][i];
-        pec = vt;
-        pec[0] -= box_.streaming_velocity(p_.x[1][i]);
-        double pec2 = 0.0;
-        for (int a = 0; a < D; ++a) {
-          ks.lab_kinetic_energy += 0.5 * m * vt[a] * vt[a];
-          pec2 += pec[a] * pec[a];
-          for (int b = 0; b < D; ++b) ks.pp_over_m[a * D + b] += m * pec[a] * pec[b];
+      const auto kinetic = [&](std::size_t lo, std::size_t hi) {
+        Kinetic k;
+        for (std::size_t i = lo; i < hi; ++i) {
+          Vec<D> vt, pec;
+          for (int d = 0; d < D; ++d) vt[d] = p_.v[d][i] + 0.5 * h * p_.f[d][i];
+          pec = vt;
+          pec[0] -= box_.streaming_velocity(p_.x[1][i]);
+          double pec2 = 0.0;
+          for (int a = 0; a < D; ++a) {
+            k.ks.lab_kinetic_energy += 0.5 * m * vt[a] * vt[a];
+            pec2 += pec[a] * pec[a];
+            for (int b = 0; b < D; ++b) k.ks.pp_over_m[a * D + b] += m * pec[a] * pec[b];
+          }
+          if (pec2 > k.pec2_max) {
+            k.pec2_max = pec2;
+            k.fastest = i;
+          }
         }
-        if (pec2 > pec2_max) {
-          pec2_max = pec2;
-          fastest = i;
+        return k;
+      };
+      const int T = parallel_.threads();
+      std::vector<Kinetic> slices(T);
+#pragma omp parallel for num_threads(T) schedule(static, 1) if (T > 1)
+      for (int t = 0; t < T; ++t) slices[t] = kinetic(n * t / T, n * (t + 1) / T);
+      Kinetic all = slices[0];
+      for (int t = 1; t < T; ++t) {
+        for (int k = 0; k < D * D; ++k) all.ks.pp_over_m[k] += slices[t].ks.pp_over_m[k];
+        all.ks.lab_kinetic_energy += slices[t].ks.lab_kinetic_energy;
+        if (slices[t].pec2_max > all.pec2_max) {
+          all.pec2_max = slices[t].pec2_max;
+          all.fastest = slices[t].fastest;
         }
       }
+      const KineticSums<D>& ks = all.ks;
+      const double pec2_max = all.pec2_max;
+      const std::size_t fastest = all.fastest;
       *out = make_sample(csum_, ks, n, box_.volume());
       if (!std::isfinite(out->T) || !std::isfinite(out->P) || !std::isfinite(out->S))
         fail("T, S or P is not finite", 0, 0);
