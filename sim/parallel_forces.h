@@ -49,7 +49,12 @@ class ParallelForces {
         f[d] = t == 0 ? p.f[d].data() : buffers_[t - 1][d].data();
         std::fill(f[d] + lo, f[d] + n, 0.0);
       }
-      accumulate_forces<Measure>(p, box, nl, law, lo, bounds_[t + 1], f, &partial_[t]);
+      // Sums on this thread's stack, copied out once: the loop adds to them at
+      // every contact, and neighbours in partial_ share cache lines, which
+      // made a measuring step cost 4.4 plain ones on two threads.
+      ContactSums<D> sums_here;
+      accumulate_forces<Measure>(p, box, nl, law, lo, bounds_[t + 1], f, &sums_here);
+      partial_[t] = sums_here;
 #pragma omp barrier
       // Thread t adds particles [n t / T, n (t+1) / T) of every buffer.
       const std::size_t a = n * t / T, b = n * (t + 1) / T;
