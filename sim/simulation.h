@@ -16,8 +16,6 @@
 #include <string>
 #include <vector>
 
-#include <omp.h>
-
 #include "blow_up.h"
 #include "box.h"
 #include "contact.h"
@@ -53,8 +51,8 @@ class Simulation {
  public:
   Simulation(Particles<D> particles, LeesEdwardsBox<D> box, Law law, double dt, double skin,
              SimOptions options = {})
-      : p_(std::move(particles)), box_(box), law_(law), dt_(dt), list_(skin, inner_skin(skin, options), options.threads),
-        options_(options), parallel_(options.threads) {
+      : p_(std::move(particles)), box_(box), law_(law), dt_(dt),
+        list_(skin, inner_skin(skin, options), options.threads), options_(options), parallel_(options.threads) {
     sigma_min_ = p_.size() ? *std::min_element(p_.sigma.begin(), p_.sigma.end()) : 1.0;
   }
 
@@ -247,14 +245,11 @@ class Simulation {
       }
       return list_.displaced(p_, lo, hi, dgamma, u2_rebuild, u2_.data());
     };
+    const int T = parallel_.threads();
     long displaced = 0;
-    const int threads = parallel_.threads();
-    if (threads > 1) {
-#pragma omp parallel num_threads(threads) reduction(+ : displaced)
-      {
-        const std::size_t t = static_cast<std::size_t>(omp_get_thread_num()), T = static_cast<std::size_t>(threads);
-        displaced += kick_drift(n * t / T, n * (t + 1) / T);
-      }
+    if (T > 1) {  // (one thread: no OpenMP region at every step)
+#pragma omp parallel for num_threads(T) schedule(static, 1) reduction(+ : displaced)
+      for (int t = 0; t < T; ++t) displaced += kick_drift(n * t / T, n * (t + 1) / T);
     } else {
       displaced = kick_drift(0, n);
     }
