@@ -375,7 +375,10 @@ class VerletList {
 
   double skin() const { return skin_; }
   double inner_skin() const { return inner_skin_; }
-  const NeighbourList& list() const { return list_; }    // the inner list: what the pair loop runs over
+  // The inner list: what the pair loop runs over (the outer one itself when
+  // the two levels are one).
+  const NeighbourList& list() const { return two_level() ? list_ : outer_; }
+  bool two_level() const { return inner_skin_ < skin_; }
   const NeighbourList& outer() const { return outer_; }
   long builds() const { return state_.builds; }
   long filterings() const { return filterings_; }
@@ -412,7 +415,7 @@ class VerletList {
   // that still holds every pair within sigma_ij + inner_skin, else from the
   // cells (build). box must be at time_now.
   void renew(Particles<D>& p, const LeesEdwardsBox<D>& box, double time_now, bool sort = false) {
-    if (outer_.start.empty() || inner_skin_ >= skin_ || outer_displaced(p, box.gdot(), time_now))
+    if (outer_.start.empty() || !two_level() || outer_displaced(p, box.gdot(), time_now))
       build(p, box, time_now, sort);
     else
       filter(p, box, time_now);
@@ -428,7 +431,7 @@ class VerletList {
     outer_ = build_cell_list(at, box, skin_, nullptr, threads_);
     for (int d = 0; d < D; ++d) at.x[d] = s.x0[d];
     box.set_time(s.time0);
-    list_ = inner_skin_ >= skin_ ? outer_ : filter_list(outer_, at, box, inner_skin_, threads_);
+    if (two_level()) list_ = filter_list(outer_, at, box, inner_skin_, threads_);
     sigma_max_ = *std::max_element(p.sigma.begin(), p.sigma.end());
   }
 
@@ -452,7 +455,7 @@ class VerletList {
   }
 
   bool needs_rebuild(const Particles<D>& p, double gdot, double time_now) const {
-    if (list_.start.empty()) return true;
+    if (list().start.empty()) return true;
     std::vector<double> u2(p.size());
     return displaced(p, 0, p.size(), dgamma(gdot, time_now), rebuild_u2(gdot, time_now), u2.data()) > 0;
   }
@@ -477,7 +480,7 @@ class VerletList {
   }
 
   void filter(const Particles<D>& p, const LeesEdwardsBox<D>& box, double time_now) {
-    list_ = inner_skin_ >= skin_ ? outer_ : filter_list(outer_, p, box, inner_skin_, threads_);
+    if (two_level()) list_ = filter_list(outer_, p, box, inner_skin_, threads_);
     for (int d = 0; d < D; ++d) state_.x0[d] = p.x[d];
     state_.time0 = time_now;
     ++filterings_;
