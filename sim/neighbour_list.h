@@ -431,7 +431,7 @@ class VerletList {
     outer_ = build_cell_list(at, box, skin_, nullptr, threads_);
     for (int d = 0; d < D; ++d) at.x[d] = s.x0[d];
     box.set_time(s.time0);
-    if (two_level()) list_ = filter_list(outer_, at, box, inner_skin_, threads_);
+    make_inner(at, box);
     sigma_max_ = *std::max_element(p.sigma.begin(), p.sigma.end());
   }
 
@@ -479,8 +479,14 @@ class VerletList {
     return displaced_from(state_.outer_x0, p, 0, p.size(), g, bound, u2.data()) > 0;
   }
 
-  void filter(const Particles<D>& p, const LeesEdwardsBox<D>& box, double time_now) {
+  // The inner list from the outer one at p's positions (nothing to make for
+  // one level: list() is then the outer list).
+  void make_inner(const Particles<D>& p, const LeesEdwardsBox<D>& box) {
     if (two_level()) list_ = filter_list(outer_, p, box, inner_skin_, threads_);
+  }
+
+  void filter(const Particles<D>& p, const LeesEdwardsBox<D>& box, double time_now) {
+    make_inner(p, box);
     for (int d = 0; d < D; ++d) state_.x0[d] = p.x[d];
     state_.time0 = time_now;
     ++filterings_;

@@ -32,7 +32,6 @@ namespace jamscale {
 struct SimOptions {
   int threads = 1;            // OpenMP threads for the pair loop and the update
   bool spatial_sort = false;  // reorder the particles in space at list builds
-  bool inner_list = true;     // a thinner inner list where it pays (inner_skin_for)
 };
 
 // The inner skin of the two-level list (neighbour_list.h): a sixth of the
@@ -52,7 +51,7 @@ class Simulation {
   Simulation(Particles<D> particles, LeesEdwardsBox<D> box, Law law, double dt, double skin,
              SimOptions options = {})
       : p_(std::move(particles)), box_(box), law_(law), dt_(dt),
-        list_(skin, inner_skin(skin, options), options.threads), options_(options), parallel_(options.threads) {
+        list_(skin, inner_skin(skin), options.threads), options_(options), parallel_(options.threads) {
     sigma_min_ = p_.size() ? *std::min_element(p_.sigma.begin(), p_.sigma.end()) : 1.0;
   }
 
@@ -128,8 +127,8 @@ class Simulation {
   }
 
  private:
-  double inner_skin(double skin, const SimOptions& o) const {
-    if (!o.inner_list || p_.size() == 0) return skin;
+  double inner_skin(double skin) const {
+    if (p_.size() == 0) return skin;
     return inner_skin_for(skin, box_.gdot(), dt_, *std::max_element(p_.sigma.begin(), p_.sigma.end()));
   }
 

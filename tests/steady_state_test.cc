@@ -94,14 +94,21 @@ TEST(SteadyState, UnjammedStressFollowsBagnoldScalingInGdot) {
 namespace jamscale {
 namespace {
 
+// A short, fast shear (2000 steps) with many list filterings and cell builds.
+RunParams short_fast_shear() {
+  RunParams p = paper_point(9);
+  p.phi = 0.84;
+  p.n = 256;
+  p.gdot = 1e-2;
+  p.strain = 4.0;
+  return p;
+}
+
 TEST(Checkpoint, ResumedRunIsIdenticalToTheBitToAnUninterruptedOne) {
   for (int dim : {2, 3}) {
-    RunParams p = paper_point(9);
+    RunParams p = short_fast_shear();
     p.dim = dim;
     p.phi = dim == 2 ? 0.84 : 0.64;
-    p.n = 256;
-    p.gdot = 1e-2;
-    p.strain = 4.0;
     const RunResult whole = run_state_point(p);
     auto first = PointRun::start(p);
     first->advance(777);  // strain 1.55 of 4, not a multiple of the sampling interval
@@ -130,11 +137,7 @@ TEST(Checkpoint, ResumedRunIsIdenticalToTheBitToAnUninterruptedOne) {
 // A checkpoint from before the two-level list has one list, built at x0
 // and time0: it resumes as if the cells had been searched then.
 TEST(Checkpoint, ACheckpointWithoutTheOuterListResumes) {
-  RunParams p = paper_point(9);
-  p.phi = 0.84;
-  p.n = 256;
-  p.gdot = 1e-2;
-  p.strain = 4.0;
+  RunParams p = short_fast_shear();
   const RunResult whole = run_state_point(p);
   auto first = PointRun::start(p);
   first->advance(777);
@@ -155,11 +158,7 @@ TEST(Checkpoint, ACheckpointWithoutTheOuterListResumes) {
 }
 
 TEST(Checkpoint, GOfRSurvivesACheckpointFileBitForBit) {
-  RunParams p = paper_point(9);
-  p.phi = 0.84;
-  p.n = 256;
-  p.gdot = 1e-2;
-  p.strain = 4.0;
+  RunParams p = short_fast_shear();
   p.gr_r_max = 2.0;
   p.gr_dr = 0.05;
   p.gr_every = 2;
