@@ -5,11 +5,13 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <thread>
 
+#include "campaign.h"
 #include "cli_common.h"
 #include "commands.h"
 #include "grid.h"
@@ -33,6 +35,8 @@ struct GenerateOptions {
   bool dry_run = false;
   double checkpoint_every = 0;
   bool quiet = false;
+  std::string from;
+  bool cheap_first = false;
 };
 
 Provenance provenance_map() {
@@ -149,7 +153,7 @@ void generate(const GenerateOptions& o) {
   const int jobs = o.jobs > 0 ? o.jobs : (farm.active() ? 1 : hw);
   if (o.threads < 1 || o.threads > 256) reject("--threads", std::to_string(o.threads), "1 to 256");
   if (o.checkpoint_every < 0) reject("--checkpoint-every", str(o.checkpoint_every), "> 0 seconds");
-  const auto mine = shard_points(scene, shard_index, shard_count);
+  const auto mine = shard_points(scene, shard_index, shard_count, o.cheap_first);
   if (mine.empty()) reject("--shard", o.shard, "a shard with at least one of the " + std::to_string(scene.points()) + " points");
   if (o.dry_run) {
     if (farm.rank() == 0) dry_run(scene, mine, jobs * farm.size());
@@ -167,6 +171,18 @@ void generate(const GenerateOptions& o) {
       lock = std::make_unique<DirLock>(o.out, shard_count > 1, tag);
     } catch (const GridError& e) {
       verdict = e.what();
+    }
+  }
+  if (farm.rank() == 0 && verdict.empty() && !o.from.empty()) {
+    if (!std::filesystem::is_directory(o.from + "/points"))
+      verdict = "--from " + o.from + ": no points/ folder there (a folder written by jamscale pack)";
+    else {
+      const SeedSummary seeded = seed_points(o.out, o.from, scene);
+      for (const auto& r : seeded.refused) std::printf("  not taken from %s: %s\n", o.from.c_str(), r.c_str());
+      if (!o.quiet)
+        std::printf("jamscale generate: %zu finished point%s and %zu checkpoint%s taken from %s\n", seeded.points,
+                    seeded.points == 1 ? "" : "s", seeded.checkpoints, seeded.checkpoints == 1 ? "" : "s",
+                    o.from.c_str());
     }
   }
   verdict = farm.broadcast(verdict);
@@ -187,6 +203,7 @@ void generate(const GenerateOptions& o) {
   g.threads = o.threads;
   g.shard_index = shard_index;
   g.shard_count = shard_count;
+  g.cheap_first = o.cheap_first;
   g.provenance = provenance_map();
   g.checkpoint_seconds = o.checkpoint_every;
   if (farm.active()) {
@@ -227,6 +244,29 @@ void generate(const GenerateOptions& o) {
     throw InvalidValue(std::to_string(report.failures.size()) + " point(s) failed (see above); the table holds the others");
   if (shard_count == 1 && m.present < m.total)
     throw InvalidValue("table incomplete: " + std::to_string(m.total - m.present) + " point(s) missing");
+}
+
+struct PackOptions {
+  std::string dir, dest;
+  int rows = 256;
+  bool checkpoints = false;
+};
+
+void pack(const PackOptions& o) {
+  const Scene scene = load(o.dir + "/scene.toml");
+  if (o.rows < 16 || o.rows > 65536) reject("--rows", std::to_string(o.rows), "16 to 65536");
+  if (std::filesystem::exists(o.dest + "/scene.toml")) {
+    const Scene there = load(o.dest + "/scene.toml");
+    if (simulation_identity(there) != simulation_identity(scene))
+      reject("DEST", o.dest, "a folder packed from the same scene (its scene.toml differs in more than [analysis])");
+  }
+  std::filesystem::create_directories(o.dest);
+  write_file_atomically(o.dest + "/scene.toml", scene.text);
+  const PackSummary s = pack_points(o.dir, o.dest, scene, static_cast<std::size_t>(o.rows), o.checkpoints);
+  const MergeSummary m = merge_directory(o.dest, scene, provenance_map());
+  std::printf("jamscale pack: %zu new of %zu finished points packed into %s/points, %zu checkpoint%s; "
+              "table of %zu of %zu points\n",
+              s.packed, s.points, o.dest.c_str(), s.checkpoints, s.checkpoints == 1 ? "" : "s", m.present, m.total);
 }
 
 void merge(const std::string& dir) {
@@ -277,12 +317,31 @@ void add_generate(CLI::App& root) {
   sub->add_option("--checkpoint-every", o->checkpoint_every,
                   "Seconds between checkpoints of a running point (default: the scene's run.checkpoint_seconds, 300)");
   sub->add_flag("--quiet", o->quiet, "No progress or log lines");
+  sub->add_option("--from", o->from,
+                  "Take the finished points (and checkpoints) of this packed folder (jamscale pack) as done: "
+                  "a campaign resumed in a fresh clone");
+  sub->add_flag("--cheap-first", o->cheap_first,
+                "Run the shortest points first (a usable table early; default: the longest first, so that the "
+                "jobs end together)");
   sub->callback([o] { generate(*o); });
 
   auto dir = std::make_shared<std::string>();
   CLI::App* m = root.add_subcommand("merge", "Merge the point files of DIR (from generate, e.g. its shards) into DIR/table.h5 and DIR/table.csv.");
   m->add_option("dir", *dir, "Directory written by jamscale generate")->required();
   m->callback([dir] { merge(*dir); });
+
+  auto po = std::make_shared<PackOptions>();
+  CLI::App* p = root.add_subcommand(
+      "pack",
+      "Pack the finished points of scan DIR into DEST (a folder to commit): DEST/points holds each point's inputs,\n"
+      "results and provenance with its time series averaged down to --rows rows, plus DEST/scene.toml and the\n"
+      "table (DEST/table.h5, DEST/table.csv). `generate SCENE --out DIR2 --from DEST` then resumes the campaign.");
+  p->add_option("dir", po->dir, "Scan directory written by jamscale generate")->required();
+  p->add_option("dest", po->dest, "Folder to pack into (created; points already there are kept)")->required();
+  p->add_option("--rows", po->rows, "Rows of time series kept per point (means of adjacent rows)")->capture_default_str();
+  p->add_flag("--checkpoints", po->checkpoints,
+              "Also copy the checkpoints of running points (a long point then resumes where it was)");
+  p->callback([po] { pack(*po); });
 }
 
 }  // namespace jamscale::cli

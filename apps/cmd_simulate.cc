@@ -28,7 +28,7 @@ struct SimulateOptions {
   double target_error = 0.0;
   std::string target_observable = "S";
   std::uint64_t seed = 1;
-  int sample_every = 10;
+  int sample_every = 0;
   double skin = 0.3;
   int threads = 1;
   std::string structure;  // g(r) and S(k) JSON; enables g(r)
@@ -183,6 +183,8 @@ void run(const SimulateOptions& o) {
   j["discarded_strain"] = r.discarded_strain;
   j["samples_used"] = r.samples_used;
   j["series_block"] = r.series_block;  // measurements per stored series row (sim/series_blocks.h)
+  j["sample_every_used"] = r.sample_every;  // the cadence run (sim/cadence.h resolves sample_every = 0)
+  j["correlation_steps"] = r.correlation_steps;  // shortest statistical inefficiency of T, S, P
   j["target_reached"] = r.target_reached;
   j["wall_seconds"] = r.wall_seconds;
   j["production_wall_seconds"] = r.production_wall_seconds;
@@ -264,7 +266,8 @@ void add_simulate(CLI::App& root) {
       ->capture_default_str();
   sub->add_option("--seed", o->seed, "Random seed (same inputs and seed give identical results)")
       ->capture_default_str();
-  sub->add_option("--sample-every", o->sample_every, "Steps between measurements")->capture_default_str();
+  sub->add_option("--sample-every", o->sample_every, "Steps between measurements (0: auto, from gdot: every 10 steps down to gdot = 3e-5, 110 at 1e-6)")
+      ->capture_default_str();
   sub->add_option("--skin", o->skin, "Verlet-list skin, units of sigma_0")->capture_default_str();
   sub->add_option("--threads", o->threads,
                   "Threads for the pair loop and the update (same physics to round-off; pays from N ~ 10^4)")

@@ -1,4 +1,5 @@
 add_library(jamscale_sim
+  campaign.cc
   collide.cc
   dispersion.cc
   params_check.cc

@@ -141,11 +141,13 @@ double planned_steps(const Scene& scene, std::size_t k) {
   return std::ceil(p.strain / (p.gdot * p.dt));
 }
 
-std::vector<std::size_t> shard_points(const Scene& scene, std::size_t index, std::size_t count) {
+std::vector<std::size_t> shard_points(const Scene& scene, std::size_t index, std::size_t count, bool cheap_first) {
   std::vector<std::size_t> ks;
   for (std::size_t k = index; k < scene.points(); k += count) ks.push_back(k);
-  std::stable_sort(ks.begin(), ks.end(),
-                   [&](std::size_t a, std::size_t b) { return planned_steps(scene, a) > planned_steps(scene, b); });
+  std::stable_sort(ks.begin(), ks.end(), [&](std::size_t a, std::size_t b) {
+    return cheap_first ? planned_steps(scene, a) < planned_steps(scene, b)
+                       : planned_steps(scene, a) > planned_steps(scene, b);
+  });
   return ks;
 }
 
@@ -154,7 +156,7 @@ GridReport run_grid(const Scene& scene, const GridOptions& opt) {
   const auto t0 = clock::now();
   const std::string hash = scene_hash(simulation_identity(scene));
   const double checkpoint_seconds = opt.checkpoint_seconds > 0 ? opt.checkpoint_seconds : scene.checkpoint_seconds;
-  const std::vector<std::size_t> mine = shard_points(scene, opt.shard_index, opt.shard_count);
+  const std::vector<std::size_t> mine = shard_points(scene, opt.shard_index, opt.shard_count, opt.cheap_first);
 
   GridReport report;
   report.total = mine.size();

@@ -58,6 +58,7 @@ struct GridOptions {
   int jobs = 1;
   int threads = 1;  // OpenMP threads per point (RunParams::threads)
   std::size_t shard_index = 0, shard_count = 1;
+  bool cheap_first = false;  // shortest points first (a usable table early in a long campaign)
   Provenance provenance;
   double checkpoint_seconds = 0;  // <= 0: the scene's
   // Hands out the next point index; empty: an in-process counter. Under MPI
@@ -78,8 +79,10 @@ struct GridReport {
 // when a file cannot be written; finished points stay intact.
 GridReport run_grid(const Scene& scene, const GridOptions& opt);
 
-// Points of a shard, most expensive (smallest gdot) first.
-std::vector<std::size_t> shard_points(const Scene& scene, std::size_t index, std::size_t count);
+// Points of a shard, most expensive (smallest gdot) first, so that the jobs
+// finish together; or, with cheap_first, the cheapest first.
+std::vector<std::size_t> shard_points(const Scene& scene, std::size_t index, std::size_t count,
+                                      bool cheap_first = false);
 
 // Planned steps of point k (strain / (gdot dt), the cap for target-error runs).
 double planned_steps(const Scene& scene, std::size_t k);

@@ -73,10 +73,19 @@ void accumulate_forces(const Particles<D>& p, const LeesEdwardsBox<D>& box, cons
 
     const ContactForce fc = local_law(xi, sij, v_n);
     const double f_over_r = fc.total() * inv_r;
+    // Fused where the CPU fuses, and written out so: left to the compiler,
+    // the contraction of f_over_r dr_d into the sums differed between the
+    // plain and the measuring step (which reuses the product in the virial),
+    // and a measurement moved the grains by a rounding (tests/cadence_test.cc).
     for (int d = 0; d < D; ++d) {
+#ifdef __FMA__
+      fi[d] = std::fma(f_over_r, dr[d], fi[d]);
+      f[d][j] = std::fma(-f_over_r, dr[d], f[d][j]);
+#else
       const double fd = f_over_r * dr[d];
       fi[d] += fd;
       f[d][j] -= fd;
+#endif
     }
     if constexpr (Measure) {
       const double fel_over_r = fc.elastic * inv_r;

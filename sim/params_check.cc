@@ -77,7 +77,8 @@ std::optional<ParamError> check_run_params(RunParams& p, bool dt_given) {
   const auto& t = p.target_observable;
   if (t != "S" && t != "P" && t != "T" && t != "Z")
     return ParamError{"target_observable", t, "S, P, T or Z"};
-  if (p.sample_every < 1) return ParamError{"sample_every", std::to_string(p.sample_every), ">= 1 step"};
+  if (p.sample_every < 0)
+    return ParamError{"sample_every", std::to_string(p.sample_every), ">= 1 step, or 0 for auto (from gdot)"};
   if (p.strain / (p.gdot * p.dt) > 1e13)
     return ParamError{"strain", num(p.strain), "at most 1e13 steps (strain / (gdot dt))"};
   return std::nullopt;

@@ -231,6 +231,8 @@ void write_point_file(const std::string& path, const RunParams& p, const RunResu
     res.num("production_wall_seconds", r.production_wall_seconds);
     res.num("particle_steps_per_second", r.particle_steps_per_second);
     res.num("series_block", static_cast<double>(r.series_block));
+    res.num("sample_every", r.sample_every);
+    res.num("correlation_steps", r.correlation_steps);
     write_series({f.createGroup("/series"), &sum}, r.series);
     if (r.pair_correlation) {  // g(r) with its error bars, Eq. (barg:def)
       const PairCorrelationResult& g = *r.pair_correlation;
@@ -275,6 +277,9 @@ PointRecord read_point_file(const std::string& path) {
     r.production_wall_seconds = res.num("production_wall_seconds");
     r.particle_steps_per_second = res.num("particle_steps_per_second");
     r.series_block = static_cast<long>(res.num_or("series_block", 1));
+    // Files before the automatic cadence ran at their inputs' sample_every.
+    r.sample_every = static_cast<int>(res.num_or("sample_every", rec.params.sample_every));
+    r.correlation_steps = res.num_or("correlation_steps", 0.0);
     r.series = read_series({f.openGroup("/series"), &sum});
     if (f.nameExists("/structure")) {
       Reader st{f.openGroup("/structure"), &sum};

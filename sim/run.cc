@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "cadence.h"
 #include "simulation.h"
 #include "stability.h"
 
@@ -117,12 +118,13 @@ class PointRunImpl final : public PointRun {
 
   PointRunImpl(const RunParams& p, const Law& law, const PointCheckpoint* from)
       : p_(p), sim_(initial(p, law)), t_start_(clock::now()), series_(p.series_rows) {
+    p_.sample_every = resolved_sample_every(p.sample_every, p.gdot, p.dt);
     const auto& sigma = sim_.particles().sigma;
     const double sigma_min = *std::min_element(sigma.begin(), sigma.end());
     const double strain_per_step = p.gdot * p.dt;
     steps_cap_ = static_cast<long>(std::ceil(p.strain / strain_per_step));
     check_steps_ = std::max<long>(
-        p.sample_every, static_cast<long>(std::ceil(std::min(1.0, p.strain / 20.0) / strain_per_step)));
+        p_.sample_every, static_cast<long>(std::ceil(std::min(1.0, p.strain / 20.0) / strain_per_step)));
     progress_steps_ = std::max<long>(1, steps_cap_ / 200);
     if (p.gr_r_max > 0.0) gr_.emplace(p.gr_r_max, p.gr_dr, 10, 64, p.gr_r_min);
     if (from) {
@@ -236,6 +238,10 @@ class PointRunImpl final : public PointRun {
     for (std::size_t i = 0; i < Pc.size(); ++i) Pc[i] -= Pk[i];
     res.P_contact = blocking_mean(Pc);
     res.omega = omega_estimate(p_.gdot, res.number_density, S, T, res.S, res.T);
+    res.sample_every = p_.sample_every;
+    const double row_steps = static_cast<double>(block) * p_.sample_every;
+    res.correlation_steps = row_steps * std::min({statistical_inefficiency(T), statistical_inefficiency(S),
+                                                  statistical_inefficiency(column(rows, first, &SeriesRow::P))});
 
     res.wall_seconds = wall();
     const double wall_first = series_.walls().empty() ? 0.0 : series_.walls()[first];
@@ -321,7 +327,9 @@ std::unique_ptr<PointRun> make_point_run(const RunParams& p, const PointCheckpoi
 }
 
 template <int D, class Law>
-Throughput throughput_with(const RunParams& p, const Law& law, double warm_strain, long timed_steps) {
+Throughput throughput_with(const RunParams& given, const Law& law, double warm_strain, long timed_steps) {
+  RunParams p = given;
+  p.sample_every = resolved_sample_every(given.sample_every, given.gdot, given.dt);
   const auto sigma = make_diameters(p.dispersion, p.n);
   Vec<D> L;
   L.fill(box_side(D, sigma, p.phi));

@@ -29,7 +29,7 @@ struct RunParams {
   double target_error = 0.0;     // relative standard error to stop at (0: off)
   std::string target_observable = "S";
   std::uint64_t seed = 1;
-  int sample_every = 10;         // steps between measurements
+  int sample_every = 0;          // steps between measurements; 0: auto from gdot (cadence.h)
   double skin = 0.3;             // Verlet skin, units of sigma_0
   // How, not what: not part of a scene, same physics to round-off.
   int threads = 1;               // OpenMP threads per state point
@@ -62,6 +62,10 @@ struct RunResult {
   bool target_reached = false;
   std::vector<SeriesRow> series;
   long series_block = 1;        // measurements per row of series
+  int sample_every = 0;         // steps between measurements, as run (cadence.h resolves 0)
+  // The shortest statistical inefficiency of T, S and P in steps (twice the
+  // integrated correlation time): a run should measure many times within it.
+  double correlation_steps = 0;
   std::optional<PairCorrelationResult> pair_correlation;  // with RunParams::gr_r_max > 0
 };
 

@@ -217,7 +217,7 @@ Scene parse_scene_text(const std::string& text, const std::string& path) {
   const long seed = rd.integer(run, "run", "seed", 1);
   if (seed < 0) rd.fail("run.seed", std::to_string(seed), "range: seed >= 0");
   p.seed = static_cast<std::uint64_t>(seed);
-  p.sample_every = static_cast<int>(rd.integer(run, "run", "sample_every", 10));
+  p.sample_every = static_cast<int>(rd.integer(run, "run", "sample_every", 0));
   p.skin = rd.number(run, "run", "skin", 0.3);
   s.checkpoint_seconds = rd.number(run, "run", "checkpoint_seconds", 300.0);
   if (!(s.checkpoint_seconds > 0.0))

@@ -1,0 +1,118 @@
+#include "campaign.h"
+
+#include <filesystem>
+
+#include "grid.h"
+#include "point_file.h"
+
+namespace jamscale {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Adjacent rows averaged in pairs (an odd last row dropped) until at most
+// max_rows remain: the series is kept only to be looked at; the results were
+// computed from the full one.
+void shorten(RunResult& r, std::size_t max_rows) {
+  static constexpr double SeriesRow::*kMeans[] = {&SeriesRow::T, &SeriesRow::S, &SeriesRow::P, &SeriesRow::Z,
+                                                  &SeriesRow::S_kinetic, &SeriesRow::P_kinetic};
+  while (r.series.size() > max_rows && r.series.size() >= 2) {
+    std::vector<SeriesRow> half(r.series.size() / 2);
+    for (std::size_t i = 0; i < half.size(); ++i) {
+      half[i] = r.series[2 * i];
+      for (auto f : kMeans) half[i].*f = 0.5 * (r.series[2 * i].*f + r.series[2 * i + 1].*f);
+    }
+    r.series = std::move(half);
+    r.series_block *= 2;
+  }
+}
+
+bool same_inputs(const RunParams& a, const RunParams& b) {
+  return a.dim == b.dim && a.n == b.n && a.phi == b.phi && a.gdot == b.gdot && a.seed == b.seed && a.dt == b.dt &&
+         a.strain == b.strain && a.discard_strain == b.discard_strain && a.target_error == b.target_error &&
+         a.sample_every == b.sample_every && a.skin == b.skin && a.law.delta == b.law.delta &&
+         a.law.eta == b.law.eta && a.law.k == b.law.k && a.dispersion == b.dispersion;
+}
+
+std::string modified(const std::string& path) {
+  std::error_code ec;
+  const auto t = fs::last_write_time(path, ec);
+  return ec ? "" : std::to_string(t.time_since_epoch().count());
+}
+
+}  // namespace
+
+PackSummary pack_points(const std::string& dir, const std::string& dest, const Scene& scene,
+                        std::size_t series_rows, bool checkpoints) {
+  PackSummary s;
+  fs::create_directories(fs::path(dest) / "points");
+  if (checkpoints) fs::create_directories(fs::path(dest) / "checkpoints");
+  for (std::size_t k = 0; k < scene.points(); ++k) {
+    const std::string src = point_path(dir, k), dst = point_path(dest, k);
+    std::error_code ec;
+    if (fs::exists(src)) {
+      ++s.points;
+      if (fs::exists(dst)) {
+        fs::remove(checkpoint_path(dest, k), ec);
+        continue;  // a finished point does not change
+      }
+      PointRecord rec = read_point_file(src);
+      shorten(rec.result, series_rows);
+      rec.provenance["packed"] = "series averaged to " + std::to_string(rec.result.series.size()) +
+                                 " rows by jamscale pack (results from the full series)";
+      write_point_file(dst, rec.params, rec.result, rec.provenance);
+      fs::remove(checkpoint_path(dest, k), ec);
+      ++s.packed;
+    } else if (checkpoints && fs::exists(checkpoint_path(dir, k))) {
+      const std::string c = checkpoint_path(dir, k), cd = checkpoint_path(dest, k);
+      // Copied as they are (a checkpoint continues bit for bit); only when newer.
+      if (fs::exists(cd) && modified(cd) >= modified(c) && fs::file_size(cd) == fs::file_size(c)) continue;
+      const std::string tmp = cd + ".tmp.pack";
+      fs::copy_file(c, tmp, fs::copy_options::overwrite_existing);
+      fs::rename(tmp, cd);
+      ++s.checkpoints;
+    }
+  }
+  return s;
+}
+
+SeedSummary seed_points(const std::string& dir, const std::string& from, const Scene& scene) {
+  SeedSummary s;
+  const std::string hash = scene_hash(simulation_identity(scene));
+  for (std::size_t k = 0; k < scene.points(); ++k) {
+    const std::string src = point_path(from, k), dst = point_path(dir, k);
+    if (fs::exists(dst)) continue;
+    if (fs::exists(src)) {
+      try {
+        const PointRecord rec = read_point_file(src);
+        const auto h = rec.provenance.find("scene_hash");
+        if (h == rec.provenance.end() || h->second != hash)
+          throw PointFileError(src + ": a point of another scene");
+        if (!same_inputs(rec.params, scene.point(k)))
+          throw PointFileError(src + ": its inputs are not those of point " + std::to_string(k));
+        fs::copy_file(src, dst + ".tmp.seed", fs::copy_options::overwrite_existing);
+        fs::rename(dst + ".tmp.seed", dst);
+        fs::remove(checkpoint_path(dir, k));
+        ++s.points;
+        continue;
+      } catch (const PointFileError& e) {
+        s.refused.push_back(e.what());
+      }
+    }
+    const std::string c = checkpoint_path(from, k), cd = checkpoint_path(dir, k);
+    if (fs::exists(c) && !fs::exists(cd)) {
+      try {
+        read_checkpoint(c, hash);
+        fs::copy_file(c, cd + ".tmp.seed");
+        fs::rename(cd + ".tmp.seed", cd);
+        ++s.checkpoints;
+      } catch (const PointFileError& e) {
+        s.refused.push_back(e.what());
+      }
+    }
+  }
+  return s;
+}
+
+}  // namespace jamscale
