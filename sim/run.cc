@@ -379,6 +379,58 @@ Throughput throughput_with(const RunParams& given, const Law& law, double warm_s
   return t;
 }
 
+template <int D, class Law>
+StrainCost strain_cost_with(const RunParams& given, const Law& law, long warm_steps, long timed_steps) {
+  RunParams p = given;
+  p.sample_every = resolved_sample_every(given.sample_every, given.gdot, given.dt);
+  const auto sigma = make_diameters(p.dispersion, p.n);
+  Vec<D> L;
+  L.fill(box_side(D, sigma, p.phi));
+  LeesEdwardsBox<D> box(L, p.gdot);
+  SimOptions opt = production_options(p);
+  opt.time_parts = true;
+  Simulation<D, Law> sim(random_start<D>(p, box), box, law, p.dt, p.skin, opt);
+  const double sigma_min = *std::min_element(sigma.begin(), sigma.end());
+  sim.relax(20000, soft_start_overlap(law.elastic), 0.2 / reference_stiffness(law.elastic), 0.02 * sigma_min);
+  const auto run = [&](long steps) {
+    for (long s = 0; s < steps; ++s)
+      if (sim.steps() % p.sample_every == 0)
+        sim.step_measured();
+      else
+        sim.step();
+  };
+  run(warm_steps);
+  sim.reset_parts();
+  const long builds0 = sim.verlet().builds();
+  const auto t0 = std::chrono::steady_clock::now();
+  run(timed_steps);
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const StepParts& q = sim.parts();
+  StrainCost c;
+  c.sample_every = p.sample_every;
+  c.steps = timed_steps;
+  c.list_builds = sim.verlet().builds() - builds0;
+  c.ns_per_particle_step = 1e9 * sec / (static_cast<double>(timed_steps) * p.n);
+  c.cpu_seconds_per_strain = sec / (static_cast<double>(timed_steps) * p.gdot * p.dt);
+  const double all = q.total() > 0 ? q.total() : 1.0;
+  c.lists = q.lists / all;
+  c.forces = q.forces / all;
+  c.measured_forces = q.measured_forces / all;
+  c.measure = q.measure / all;
+  c.update = q.update / all;
+  return c;
+}
+
+template <class Fn>
+auto with_dimension(int dim, Fn&& fn) {
+  switch (dim) {
+    case 2: return fn(std::integral_constant<int, 2>{});
+    case 3: return fn(std::integral_constant<int, 3>{});
+    case 4: return fn(std::integral_constant<int, 4>{});
+  }
+  throw std::invalid_argument("dimension must be 2, 3 or 4");
+}
+
 }  // namespace
 
 std::unique_ptr<PointRun> PointRun::start(const RunParams& p) { return resume(p, nullptr); }
@@ -400,16 +452,17 @@ RunResult run_state_point(const RunParams& params, const Progress& progress) {
 }
 
 Throughput measure_throughput(const RunParams& p, double warm_strain, long timed_steps) {
-  auto go = [&](auto dim_tag) {
+  return with_dimension(p.dim, [&](auto dim_tag) {
     constexpr int D = decltype(dim_tag)::value;
     return with_contact_law(p.law, [&](auto law) { return throughput_with<D>(p, law, warm_strain, timed_steps); });
-  };
-  switch (p.dim) {
-    case 2: return go(std::integral_constant<int, 2>{});
-    case 3: return go(std::integral_constant<int, 3>{});
-    case 4: return go(std::integral_constant<int, 4>{});
-  }
-  throw std::invalid_argument("dimension must be 2, 3 or 4");
+  });
+}
+
+StrainCost measure_strain_cost(const RunParams& p, long warm_steps, long timed_steps) {
+  return with_dimension(p.dim, [&](auto dim_tag) {
+    constexpr int D = decltype(dim_tag)::value;
+    return with_contact_law(p.law, [&](auto law) { return strain_cost_with<D>(p, law, warm_steps, timed_steps); });
+  });
 }
 
 }  // namespace jamscale

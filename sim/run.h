@@ -147,4 +147,18 @@ struct Throughput {
 };
 Throughput measure_throughput(const RunParams& params, double warm_strain, long timed_steps);
 
+// What a user pays for a state point: CPU seconds per unit strain of the
+// production loop (one thread, the point's own cadence and list settings),
+// and the share of each part of the step. Soft start, warm_steps steps of
+// shear, then timed_steps steps with each part clocked (StepParts).
+struct StrainCost {
+  double cpu_seconds_per_strain = 0;
+  double ns_per_particle_step = 0;
+  int sample_every = 0;
+  long steps = 0, list_builds = 0;
+  // Fractions of the timed steps' time.
+  double lists = 0, forces = 0, measured_forces = 0, measure = 0, update = 0;
+};
+StrainCost measure_strain_cost(const RunParams& params, long warm_steps, long timed_steps);
+
 }  // namespace jamscale

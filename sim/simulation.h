@@ -10,6 +10,7 @@
 #pragma once
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -32,6 +33,19 @@ namespace jamscale {
 struct SimOptions {
   int threads = 1;            // OpenMP threads for the pair loop and the update
   bool spatial_sort = false;  // reorder the particles in space at list builds
+  bool time_parts = false;    // clock each part of the step (StepParts; jamscale bench)
+};
+
+// Wall seconds spent in each part of the step, with SimOptions::time_parts
+// (two clock reads a part: about 0.1 us a step).
+struct StepParts {
+  double lists = 0;            // cell builds and inner-list filterings
+  double forces = 0;           // the pair loop of plain steps
+  double measured_forces = 0;  // the pair loop of measuring steps (with the contact sums)
+  double measure = 0;          // the kinetic sums and checks of measuring steps
+  double update = 0;           // kick, drift and the rebuild test
+  long steps = 0, measured_steps = 0;
+  double total() const { return lists + forces + measured_forces + measure + update; }
 };
 
 // The inner skin of the two-level list (neighbour_list.h): a sixth of the
@@ -66,6 +80,8 @@ class Simulation {
   long steps() const { return steps_; }
   const ContactSums<D>& last_contact_sums() const { return csum_; }
   const SimOptions& options() const { return options_; }
+  const StepParts& parts() const { return parts_; }
+  void reset_parts() { parts_ = {}; }
 
   // One step without measurement.
   void step() { advance<false>(nullptr); }
@@ -150,15 +166,36 @@ class Simulation {
     throw BlowUp(os.str());
   }
 
+  // Adds the time since the last lap to a part (only with time_parts).
+  class Laps {
+   public:
+    explicit Laps(bool on) : on_(on) {
+      if (on_) t_ = std::chrono::steady_clock::now();
+    }
+    void lap(double& part) {
+      if (!on_) return;
+      const auto now = std::chrono::steady_clock::now();
+      part += std::chrono::duration<double>(now - t_).count();
+      t_ = now;
+    }
+
+   private:
+    bool on_;
+    std::chrono::steady_clock::time_point t_;
+  };
+
   template <bool Measure>
   void advance(Sample* out) {
+    Laps laps(options_.time_parts);
     const bool due = due_known_ ? rebuild_due_ : list_.needs_rebuild(p_, box_.gdot(), time_);
     if (due) rebuild();
+    laps.lap(parts_.lists);
     if constexpr (Measure) csum_ = ContactSums<D>{};
     if (parallel_.threads() > 1)
       parallel_.template compute<Measure>(p_, box_, list_.list(), law_, &csum_);
     else
       compute_forces<Measure>(p_, box_, list_.list(), law_, &csum_);
+    laps.lap(Measure ? parts_.measured_forces : parts_.forces);
 
     const std::size_t n = p_.size();
     const double h = dt_ / p_.mass;
@@ -224,6 +261,8 @@ class Simulation {
         os << "a grain moves " << jump << " sigma_0 per step relative to the flow";
         fail(os.str(), fastest, fastest);
       }
+      laps.lap(parts_.measure);
+      ++parts_.measured_steps;
     }
     // Kick and drift, then the rebuild test of the next step, slice by slice
     // (one slice per thread): plain loops over the arrays, which GCC
@@ -257,6 +296,8 @@ class Simulation {
     time_ = t_new;
     ++steps_;
     box_.set_time(time_);
+    laps.lap(parts_.update);
+    ++parts_.steps;
   }
 
   Particles<D> p_;
@@ -270,6 +311,7 @@ class Simulation {
   bool due_known_ = false;
   std::vector<double> u2_;    // scratch for the rebuild test
   ContactSums<D> csum_;
+  StepParts parts_;
   double sigma_min_ = 1.0;
   double time_ = 0.0;
   long steps_ = 0;

@@ -95,3 +95,23 @@ TEST(Cadence, AutoKeepsMeansAndErrorBars) {
 
 }  // namespace
 }  // namespace jamscale
+
+namespace jamscale {
+namespace {
+
+// The per-strain cost of jamscale bench: the parts add up to the clocked
+// time, the cadence is the automatic one, and the cost is the time per step
+// over the strain per step.
+TEST(StrainCost, PartsAddUpAndTheCostIsPerUnitStrain) {
+  RunParams p = small_point(1e-5, 0);
+  const StrainCost c = measure_strain_cost(p, 100, 900);
+  EXPECT_EQ(c.sample_every, 30);
+  EXPECT_NEAR(c.lists + c.forces + c.measured_forces + c.measure + c.update, 1.0, 1e-12);
+  EXPECT_GT(c.forces, c.measured_forces);  // 29 plain steps to one measuring one
+  EXPECT_GT(c.measured_forces, 0.0);
+  EXPECT_NEAR(c.cpu_seconds_per_strain, c.ns_per_particle_step * 1e-9 * p.n / (p.gdot * p.dt),
+              1e-9 * c.cpu_seconds_per_strain);
+}
+
+}  // namespace
+}  // namespace jamscale
