@@ -72,10 +72,7 @@ struct Residual {
     std::vector<T> y(K, T(0.0));
     for (int k = 0, j = 0; k < K - 1; ++k)
       if (k != zero_knot) y[k] = p[5][j++];
-    const T ln_rg = lnr + ln_gdot;
-    const T u = (phi - phi_J) * exp(-(b / a) * ln_rg);
-    const T j_plus = a * (1.0 - c_jam / b), j_minus = a * (1.0 - c_unj / b);
-    const T model = lnA + b * ln_rg + log_master_curve(u, j_plus, j_minus, *spline, y.data());
+    const T model = log_collapse_model(phi_J, a, b, lnA, lnr, phi, ln_gdot, Asymptotes{c_jam, c_unj}, *spline, y.data());
     r[0] = (ln_x - model) * inv_sigma;
     // Far from the data the scaled rate can overflow: reject that step.
     return std::isfinite(value_of(r[0]));
@@ -325,7 +322,12 @@ bool refit(const std::vector<Prepared>& data, const Core& c, State& out, double*
   return r.ok;
 }
 
-// Flattened free parameters: phi_J, then per observable a, b, lnA, lnr.
+// The headline parameters flattened, in named slots: phi_J, then per
+// observable a, b, lnA, lnr.
+enum Slot { kA = 0, kB = 1, kLnA = 2, kLnR = 3, kSlotsPerObservable = 4 };
+constexpr std::size_t kPhiJSlot = 0;
+constexpr std::size_t slot(std::size_t o, Slot k) { return 1 + kSlotsPerObservable * o + k; }
+
 std::vector<double> headline(const State& s) {
   std::vector<double> v{s.phi_J};
   for (const auto& b : s.blocks) v.insert(v.end(), {b.a, b.b, b.lnA, b.lnr});
@@ -340,21 +342,19 @@ double sd(const std::vector<double>& v) {
   return std::sqrt(s / (v.size() - 1));
 }
 
-}  // namespace
+// --- stage 1: what is fixed, and to what -----------------------------------
+struct Setup {
+  Fixed fixed;
+  std::vector<Block> given;
+  double phi_J_given = 0;
+};
 
-FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec) {
-  if (in.empty()) throw FitError("nothing to fit");
-  if (spec.knots < 4 || spec.knots > 40) throw FitError("knots: accepted range 4 to 40");
-  FitResult res;
-  res.mode = spec.mode;
-
-  // What is fixed, and to what.
-  Core c;
-  c.knots = spec.knots;
-  std::vector<Block> given(in.size());
+Setup configure(const std::vector<CollapseData>& in, const FitSpec& spec) {
+  Setup s;
+  s.given.resize(in.size());
   std::set<std::string> used_names;
   const bool joint = in.size() > 1;
-  c.fixed.obs.assign(in.size(), {false, false, false, false});
+  s.fixed.obs.assign(in.size(), {false, false, false, false});
   for (std::size_t o = 0; o < in.size(); ++o) {
     const Observable ob = in[o].observable;
     const ExponentNames nm = exponent_names(ob);
@@ -367,39 +367,304 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
                        to_string(ob) + ", Delta " + std::to_string(spec.delta) + ")");
     }
     if (values) {
-      given[o].a = values->a;
-      given[o].b = values->b;
-      c.fixed.obs[o][0] = c.fixed.obs[o][1] = true;
+      s.given[o].a = values->a;
+      s.given[o].b = values->b;
+      s.fixed.obs[o][kA] = s.fixed.obs[o][kB] = true;
     }
-    auto take = [&](const std::string& name, double* dst, int slot, bool log_scale) {
+    auto take = [&](const std::string& name, double* dst, Slot k, bool log_scale) {
       const auto it = spec.fixed.find(name);
       if (it == spec.fixed.end()) return;
       if (log_scale && !(it->second > 0)) throw FitError("--fix " + name + ": must be > 0");
       *dst = log_scale ? std::log(it->second) : it->second;
-      c.fixed.obs[o][slot] = true;
+      s.fixed.obs[o][k] = true;
       used_names.insert(name);
     };
-    take(nm.phi, &given[o].a, 0, false);
-    take(nm.gamma, &given[o].b, 1, false);
+    take(nm.phi, &s.given[o].a, kA, false);
+    take(nm.gamma, &s.given[o].b, kB, false);
     if (!joint) {
-      take("A", &given[o].lnA, 2, true);
-      take("rate_scale", &given[o].lnr, 3, true);
+      take("A", &s.given[o].lnA, kLnA, true);
+      take("rate_scale", &s.given[o].lnr, kLnR, true);
     }
   }
   if (spec.shared_alpha) {
     if (in.size() < 2) throw FitError("--shared-alpha: needs a joint fit of several observables");
-    for (const auto& f : c.fixed.obs)
-      if (f[0] || f[1]) throw FitError("--shared-alpha: the exponents must be free (mode free, no --fix of exponents)");
-    c.fixed.shared_ratio = true;
+    for (const auto& f : s.fixed.obs)
+      if (f[kA] || f[kB]) throw FitError("--shared-alpha: the exponents must be free (mode free, no --fix of exponents)");
+    s.fixed.shared_ratio = true;
   }
-  double phi_J_given = 0;
   if (auto it = spec.fixed.find("phi_J"); it != spec.fixed.end()) {
-    c.fixed.phi_J = true;
-    phi_J_given = it->second;
+    s.fixed.phi_J = true;
+    s.phi_J_given = it->second;
     used_names.insert("phi_J");
   }
   for (const auto& [k, v] : spec.fixed)
     if (!used_names.count(k)) throw FitError("--fix " + k + ": not a parameter of this fit");
+  return s;
+}
+
+// --- stage 2: covariance at the optimum (DENSE_SVD), rank deficiency --------
+struct CovarianceStage {
+  std::vector<double> err;  // per headline slot, scaled by sqrt(chi2/dof) when above 1
+  std::vector<bool> ident;
+  double var_ratio = NAN;   // var of 1/alpha (shared ratio)
+  std::vector<std::string> notes;
+};
+
+CovarianceStage covariance_stage(const Core& c, double chi2_per_dof) {
+  CovarianceStage out;
+  State st = c.best;
+  ceres::Problem* raw = nullptr;
+  solve(c.data, c.best, c.fixed, c.phi_lo, c.phi_hi, &raw, &st);
+  std::unique_ptr<ceres::Problem> problem(raw);
+  std::vector<const double*> blocks{&st.phi_J};
+  for (auto& b : st.blocks) blocks.insert(blocks.end(), {&b.a, c.fixed.shared_ratio ? &st.ratio : &b.b, &b.lnA, &b.lnr});
+  const std::size_t nh = blocks.size();
+  std::vector<double> cov_a_ratio(st.blocks.size(), 0.0);
+  std::vector<double> var(nh, NAN);
+  out.ident.assign(nh, true);
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = 0;
+  ceres::Covariance cov(co);
+  std::vector<std::pair<const double*, const double*>> pairs;
+  for (auto* b : blocks)
+    if (std::find(pairs.begin(), pairs.end(), std::make_pair(b, b)) == pairs.end()) pairs.push_back({b, b});
+  if (c.fixed.shared_ratio)
+    for (auto& b : st.blocks) pairs.push_back({&b.a, &st.ratio});
+  auto read = [&](ceres::Covariance& from) {
+    for (std::size_t h = 0; h < nh; ++h) from.GetCovarianceBlock(blocks[h], blocks[h], &var[h]);
+    if (c.fixed.shared_ratio)
+      for (std::size_t o = 0; o < st.blocks.size(); ++o) from.GetCovarianceBlock(&st.blocks[o].a, &st.ratio, &cov_a_ratio[o]);
+  };
+  if (cov.Compute(pairs, problem.get())) {
+    read(cov);
+  } else {
+    // Which parameters lie in the null space: from the Jacobian's SVD.
+    ceres::CRSMatrix jac;
+    ceres::Problem::EvaluateOptions eo;
+    std::vector<double*> all;
+    problem->GetParameterBlocks(&all);
+    eo.parameter_blocks = all;
+    problem->Evaluate(eo, nullptr, nullptr, nullptr, &jac);
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(jac.num_rows, jac.num_cols);
+    for (int r = 0; r < jac.num_rows; ++r)
+      for (int k = jac.rows[r]; k < jac.rows[r + 1]; ++k) J(r, jac.cols[k]) = jac.values[k];
+    // Column scaling so that units do not matter.
+    Eigen::VectorXd scale = J.colwise().norm();
+    for (int k = 0; k < scale.size(); ++k)
+      if (scale[k] > 0) J.col(k) /= scale[k];
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
+    const auto& s = svd.singularValues();
+    // Column offset of each headline block in the evaluated Jacobian.
+    std::vector<int> offset(all.size());
+    for (std::size_t k = 0, off = 0; k < all.size(); ++k) {
+      offset[k] = static_cast<int>(off);
+      off += problem->IsParameterBlockConstant(all[k]) ? 0 : problem->ParameterBlockTangentSize(all[k]);
+    }
+    for (int k = 0; k < s.size(); ++k) {
+      if (s[k] > 1e-7 * s[0]) continue;
+      const Eigen::VectorXd v = svd.matrixV().col(k);
+      for (std::size_t h = 0; h < nh; ++h) {
+        const auto it = std::find(all.begin(), all.end(), blocks[h]);
+        if (it == all.end() || problem->IsParameterBlockConstant(*it)) continue;
+        if (std::abs(v[offset[it - all.begin()]]) > 0.05) out.ident[h] = false;
+      }
+    }
+    const bool headline_lost = std::find(out.ident.begin(), out.ident.end(), false) != out.ident.end();
+    out.notes.push_back(headline_lost ? "the Jacobian is rank deficient: parameters marked not identifiable are not "
+                                        "determined by the data"
+                                      : "the Jacobian is rank deficient only in master-curve spline values (knots "
+                                        "the data do not reach); phi_J, exponents and amplitudes are determined");
+    co.null_space_rank = -1;
+    co.min_reciprocal_condition_number = 1e-12;
+    ceres::Covariance pinv(co);
+    if (pinv.Compute(pairs, problem.get())) read(pinv);
+  }
+  // With a shared ratio the b slots hold var(1/alpha): turn them into var(b),
+  // b = a / alpha, by the delta method.
+  if (c.fixed.shared_ratio) {
+    out.var_ratio = var[slot(0, kB)];
+    for (std::size_t o = 0; o < st.blocks.size(); ++o) {
+      const double a = st.blocks[o].a, q = st.ratio;
+      var[slot(o, kB)] = q * q * var[slot(o, kA)] + a * a * out.var_ratio + 2 * a * q * cov_a_ratio[o];
+    }
+  }
+  const double inflate = std::max(1.0, chi2_per_dof);
+  out.err.resize(nh);
+  for (std::size_t h = 0; h < nh; ++h) out.err[h] = std::sqrt(std::max(0.0, var[h]) * inflate);
+  out.var_ratio *= inflate;
+  return out;
+}
+
+// --- stage 3: nested windows for the systematic spread ----------------------
+// Drop the largest rate, the smallest rate, the farthest quarter in
+// |phi - phi_J|. A mask per prepared point (flattened): kept or not.
+using Mask = std::vector<bool>;
+
+std::vector<Mask> systematic_windows(const Core& c, std::size_t n_free) {
+  std::vector<Mask> windows;
+  std::set<double> rates;
+  double dmax = 0;
+  for (const auto& d : c.data) {
+    for (double lg : d.ln_gdot) rates.insert(lg);
+    for (double p : d.phi) dmax = std::max(dmax, std::abs(p - c.best.phi_J));
+  }
+  auto mask = [&](auto keep) {
+    Mask m;
+    for (const auto& d : c.data)
+      for (std::size_t i = 0; i < d.phi.size(); ++i) m.push_back(keep(d.phi[i], d.ln_gdot[i]));
+    return m;
+  };
+  if (rates.size() >= 4) {
+    const double top = *rates.rbegin(), bottom = *rates.begin();
+    windows.push_back(mask([&](double, double lg) { return lg < top; }));
+    windows.push_back(mask([&](double, double lg) { return lg > bottom; }));
+  }
+  windows.push_back(mask([&](double p, double) { return std::abs(p - c.best.phi_J) <= 0.75 * dmax; }));
+  windows.erase(std::remove_if(windows.begin(), windows.end(),
+                               [&](const Mask& m) {
+                                 return static_cast<std::size_t>(std::count(m.begin(), m.end(), true)) <= n_free + 2;
+                               }),
+                windows.end());
+  return windows;
+}
+
+std::vector<Prepared> apply(const std::vector<Prepared>& data, const Mask& m) {
+  std::vector<Prepared> out = data;
+  std::size_t flat = 0;
+  for (std::size_t o = 0; o < data.size(); ++o) {
+    Prepared q = data[o];
+    q.phi.clear(), q.ln_gdot.clear(), q.ln_x.clear(), q.inv_sigma.clear(), q.index.clear();
+    for (std::size_t i = 0; i < data[o].phi.size(); ++i, ++flat)
+      if (m[flat]) {
+        q.phi.push_back(data[o].phi[i]);
+        q.ln_gdot.push_back(data[o].ln_gdot[i]);
+        q.ln_x.push_back(data[o].ln_x[i]);
+        q.inv_sigma.push_back(data[o].inv_sigma[i]);
+        q.index.push_back(data[o].index[i]);
+      }
+    out[o] = q;
+  }
+  return out;
+}
+
+// Headline parameters refitted on each window (empty where it failed).
+std::vector<std::vector<double>> refit_windows(const std::vector<Prepared>& data, const Core& c,
+                                               const std::vector<Mask>& windows) {
+  std::vector<std::vector<double>> out;
+  for (const auto& m : windows) {
+    State s;
+    out.push_back(refit(apply(data, m), c, s) ? headline(s) : std::vector<double>{});
+  }
+  return out;
+}
+
+// --- stage 4: parametric bootstrap (the windows refitted on every replica) ---
+struct BootstrapStage {
+  std::vector<std::vector<double>> headline;                // per slot, the replicas' values
+  std::vector<std::vector<std::vector<double>>> window_diff;  // per window, per slot: window - full
+};
+
+BootstrapStage bootstrap_stage(const Core& c, const std::vector<Mask>& windows, const FitSpec& spec, std::size_t nh) {
+  BootstrapStage out;
+  out.headline.resize(nh);
+  out.window_diff.assign(windows.size(), std::vector<std::vector<double>>(nh));
+  if (spec.bootstrap <= 0) return out;
+  struct Rep {
+    std::vector<double> h;
+    std::vector<std::vector<double>> w;
+  };
+  std::vector<Rep> reps(spec.bootstrap);
+  auto worker = [&](int t) {
+    for (int r = t; r < spec.bootstrap; r += std::max(1, spec.threads)) {
+      std::mt19937_64 rng(spec.seed * 1000003ull + r);
+      std::normal_distribution<double> g(0.0, 1.0);
+      std::vector<Prepared> d = c.data;
+      for (auto& p : d)
+        for (std::size_t i = 0; i < p.ln_x.size(); ++i) p.ln_x[i] += g(rng) / p.inv_sigma[i];
+      State s;
+      if (!refit(d, c, s)) continue;
+      reps[r].h = headline(s);
+      reps[r].w = refit_windows(d, c, windows);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::max(1, spec.threads); ++t) pool.emplace_back(worker, t);
+  worker(0);
+  for (auto& th : pool) th.join();
+  for (const auto& r : reps) {
+    if (r.h.empty()) continue;
+    for (std::size_t h = 0; h < nh; ++h) out.headline[h].push_back(r.h[h]);
+    for (std::size_t w = 0; w < windows.size(); ++w)
+      if (!r.w[w].empty())
+        for (std::size_t h = 0; h < nh; ++h) out.window_diff[w][h].push_back(r.w[w][h] - r.h[h]);
+  }
+  return out;
+}
+
+// Systematic variance per slot: only the excess of (p_w - p_full)^2 over its
+// expectation under the statistical errors alone counts, averaged over windows.
+std::vector<double> systematic_variance(const std::vector<double>& best, const std::vector<Mask>& windows,
+                                        const std::vector<std::vector<double>>& window_h, const BootstrapStage& boot,
+                                        const std::vector<double>& err_cov, std::size_t n) {
+  std::vector<double> sys2(best.size(), 0.0);
+  int used = 0;
+  for (std::size_t w = 0; w < windows.size(); ++w) {
+    if (window_h[w].empty()) continue;
+    const double frac = static_cast<double>(n) / static_cast<double>(std::count(windows[w].begin(), windows[w].end(), true));
+    for (std::size_t k = 0; k < best.size(); ++k) {
+      const double diff2 = (window_h[w][k] - best[k]) * (window_h[w][k] - best[k]);
+      // Expected statistical part: from the bootstrap when there is one,
+      // else the full fit's variance scaled by the fraction of points removed.
+      const double expect = boot.window_diff[w][k].size() >= 10 ? std::pow(sd(boot.window_diff[w][k]), 2)
+                                                                : err_cov[k] * err_cov[k] * (frac - 1.0);
+      sys2[k] += std::max(0.0, diff2 - expect);
+    }
+    ++used;
+  }
+  if (used > 0)
+    for (auto& x : sys2) x /= used;
+  return sys2;
+}
+
+// One parameter's value and error parts from the stages; jac converts a
+// log-scale slot (lnA, lnr) to the reported amplitude.
+FitParam make_param(const std::string& name, double value, double jac, bool fixed_flag, bool ident, double err_cov,
+                    const std::vector<double>& boot, double sys2) {
+  FitParam p;
+  p.name = name;
+  p.value = value;
+  p.fixed = fixed_flag;
+  p.identifiable = fixed_flag || ident;
+  if (fixed_flag) return p;
+  p.err_cov = std::abs(jac) * err_cov;
+  p.err_boot = std::abs(jac) * sd(boot);
+  p.err_sys = std::abs(jac) * std::sqrt(sys2);
+  // Two estimates of the same statistical variance: their mean; but when
+  // they disagree by more than a factor 2 (a nonlinear fit, or a covariance
+  // from a pseudo-inverse) the larger.
+  double stat = p.err_cov;
+  if (p.err_boot > 0) {
+    const double lo = std::min(p.err_cov, p.err_boot), hi = std::max(p.err_cov, p.err_boot);
+    stat = hi > 2 * lo ? hi : std::sqrt(0.5 * (p.err_cov * p.err_cov + p.err_boot * p.err_boot));
+  }
+  p.err = std::sqrt(stat * stat + p.err_sys * p.err_sys);
+  if (!std::isfinite(p.err)) p.identifiable = false;
+  return p;
+}
+
+}  // namespace
+
+FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec) {
+  if (in.empty()) throw FitError("nothing to fit");
+  if (spec.knots < 4 || spec.knots > 40) throw FitError("knots: accepted range 4 to 40");
+  FitResult res;
+  res.mode = spec.mode;
+  const Setup setup = configure(in, spec);
+  Core c;
+  c.knots = spec.knots;
+  c.fixed = setup.fixed;
+  const double phi_J_given = setup.phi_J_given;
 
   // Window in |phi - phi_J|: needs phi_J; a first fit without it gives it.
   double phi_J_window = phi_J_given;
@@ -433,7 +698,7 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
   c.phi_hi = phi_max + 0.25 * span + 1e-6;
   if (c.fixed.phi_J) c.phi_lo = c.phi_hi = phi_J_given;
 
-  if (!fit_core(c, given, phi_J_given)) throw FitError("the fit did not converge from any start");
+  if (!fit_core(c, setup.given, phi_J_given)) throw FitError("the fit did not converge from any start");
   res.n_points = n;
   res.n_params = n_free;
   res.chi2 = 2.0 * c.cost;
@@ -441,260 +706,47 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
   res.chi2_per_dof = res.chi2 / dof;
   res.aic = res.chi2 + 2.0 * n_free;
 
-  // --- covariance at the optimum (DENSE_SVD), rank deficiency detected ----
-  State st = c.best;
-  ceres::Problem* raw = nullptr;
-  solve(c.data, c.best, c.fixed, c.phi_lo, c.phi_hi, &raw, &st);
-  std::unique_ptr<ceres::Problem> problem(raw);
-  std::vector<const double*> blocks{&st.phi_J};
-  for (auto& b : st.blocks) blocks.insert(blocks.end(), {&b.a, c.fixed.shared_ratio ? &st.ratio : &b.b, &b.lnA, &b.lnr});
-  const std::size_t nh = blocks.size();
-  double cov_ratio = NAN;                         // var of 1/alpha
-  std::vector<double> cov_a_ratio(st.blocks.size(), 0.0);
-  std::vector<double> var(nh, NAN);
-  std::vector<bool> ident(nh, true);
-  {
-    ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    co.null_space_rank = 0;
-    ceres::Covariance cov(co);
-    std::vector<std::pair<const double*, const double*>> pairs;
-    for (auto* b : blocks)
-      if (std::find(pairs.begin(), pairs.end(), std::make_pair(b, b)) == pairs.end()) pairs.push_back({b, b});
-    if (c.fixed.shared_ratio)
-      for (auto& b : st.blocks) pairs.push_back({&b.a, &st.ratio});
-    bool ok = cov.Compute(pairs, problem.get());
-    if (!ok) {
-      // Which parameters lie in the null space: from the Jacobian's SVD.
-      const std::size_t notes_before = res.notes.size();
-      ceres::CRSMatrix jac;
-      ceres::Problem::EvaluateOptions eo;
-      std::vector<double*> all;
-      problem->GetParameterBlocks(&all);
-      eo.parameter_blocks = all;
-      problem->Evaluate(eo, nullptr, nullptr, nullptr, &jac);
-      Eigen::MatrixXd J = Eigen::MatrixXd::Zero(jac.num_rows, jac.num_cols);
-      for (int r = 0; r < jac.num_rows; ++r)
-        for (int k = jac.rows[r]; k < jac.rows[r + 1]; ++k) J(r, jac.cols[k]) = jac.values[k];
-      // Column scaling so that units do not matter.
-      Eigen::VectorXd scale = J.colwise().norm();
-      for (int k = 0; k < scale.size(); ++k)
-        if (scale[k] > 0) J.col(k) /= scale[k];
-      Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
-      const auto& s = svd.singularValues();
-      // Column offset of each headline block in the evaluated Jacobian.
-      std::vector<int> offset(all.size());
-      for (std::size_t k = 0, off = 0; k < all.size(); ++k) {
-        offset[k] = static_cast<int>(off);
-        off += problem->IsParameterBlockConstant(all[k]) ? 0 : problem->ParameterBlockTangentSize(all[k]);
-      }
-      for (int k = 0; k < s.size(); ++k) {
-        if (s[k] > 1e-7 * s[0]) continue;
-        const Eigen::VectorXd v = svd.matrixV().col(k);
-        for (std::size_t h = 0; h < nh; ++h) {
-          const auto it = std::find(all.begin(), all.end(), blocks[h]);
-          if (it == all.end() || problem->IsParameterBlockConstant(*it)) continue;
-          if (std::abs(v[offset[it - all.begin()]]) > 0.05) ident[h] = false;
-        }
-      }
-      const bool headline_lost = std::find(ident.begin(), ident.end(), false) != ident.end();
-      res.notes.insert(res.notes.begin() + static_cast<long>(notes_before),
-                       headline_lost ? std::string("the Jacobian is rank deficient: parameters marked not identifiable are not "
-                                                   "determined by the data")
-                                     : std::string("the Jacobian is rank deficient only in master-curve spline values (knots "
-                                                   "the data do not reach); phi_J, exponents and amplitudes are determined"));
-      co.null_space_rank = -1;
-      co.min_reciprocal_condition_number = 1e-12;
-      ceres::Covariance pinv(co);
-      ok = pinv.Compute(pairs, problem.get());
-      if (ok) {
-        for (std::size_t h = 0; h < nh; ++h) pinv.GetCovarianceBlock(blocks[h], blocks[h], &var[h]);
-        if (c.fixed.shared_ratio)
-          for (std::size_t o = 0; o < st.blocks.size(); ++o) pinv.GetCovarianceBlock(&st.blocks[o].a, &st.ratio, &cov_a_ratio[o]);
-      }
-    } else {
-      for (std::size_t h = 0; h < nh; ++h) cov.GetCovarianceBlock(blocks[h], blocks[h], &var[h]);
-      if (c.fixed.shared_ratio)
-        for (std::size_t o = 0; o < st.blocks.size(); ++o) cov.GetCovarianceBlock(&st.blocks[o].a, &st.ratio, &cov_a_ratio[o]);
-    }
-    // With a shared ratio the b slots hold var(1/alpha): turn them into var(b),
-    // b = a / alpha, by the delta method.
-    if (c.fixed.shared_ratio) {
-      cov_ratio = var[2];
-      for (std::size_t o = 0; o < st.blocks.size(); ++o) {
-        const double a = st.blocks[o].a, q = st.ratio;
-        var[2 + 4 * o] = q * q * var[1 + 4 * o] + a * a * cov_ratio + 2 * a * q * cov_a_ratio[o];
-      }
-    }
-  }
-  const double inflate = std::max(1.0, res.chi2_per_dof);
-  std::vector<double> err_cov(nh);
-  for (std::size_t h = 0; h < nh; ++h) err_cov[h] = std::sqrt(std::max(0.0, var[h]) * inflate);
-
+  CovarianceStage cov = covariance_stage(c, res.chi2_per_dof);
+  res.notes.insert(res.notes.end(), cov.notes.begin(), cov.notes.end());
+  std::vector<bool>& ident = cov.ident;
   // phi_J needs points on both sides of it.
   if (!c.fixed.phi_J) {
     const bool below = phi_min < c.best.phi_J, above = phi_max > c.best.phi_J;
     if (!below || !above) {
-      ident[0] = false;
+      ident[kPhiJSlot] = false;
       res.notes.push_back("all points lie on one side of phi_J: phi_J is not identifiable");
     }
     if (c.best.phi_J <= c.phi_lo + 1e-9 || c.best.phi_J >= c.phi_hi - 1e-9) {
-      ident[0] = false;
+      ident[kPhiJSlot] = false;
       res.notes.push_back("phi_J ran to the edge of the allowed range: not identifiable from these data");
     }
   }
 
   const std::vector<double> best_h = headline(c.best);
-
-  // --- nested windows for the systematic spread ------------------------------
-  // Drop the largest rate, the smallest rate, the farthest quarter in
-  // |phi - phi_J|. Only the excess of (p_w - p_full)^2 over its expectation
-  // under the statistical errors alone counts as systematic.
-  std::vector<std::vector<bool>> windows;  // per prepared point (flattened), kept or not
-  if (spec.windows) {
-    std::set<double> rates;
-    double dmax = 0;
-    for (const auto& d : c.data) {
-      for (double lg : d.ln_gdot) rates.insert(lg);
-      for (double p : d.phi) dmax = std::max(dmax, std::abs(p - c.best.phi_J));
-    }
-    auto mask = [&](auto keep) {
-      std::vector<bool> m;
-      for (const auto& d : c.data)
-        for (std::size_t i = 0; i < d.phi.size(); ++i) m.push_back(keep(d.phi[i], d.ln_gdot[i]));
-      return m;
-    };
-    if (rates.size() >= 4) {
-      const double top = *rates.rbegin(), bottom = *rates.begin();
-      windows.push_back(mask([&](double, double lg) { return lg < top; }));
-      windows.push_back(mask([&](double, double lg) { return lg > bottom; }));
-    }
-    windows.push_back(mask([&](double p, double) { return std::abs(p - c.best.phi_J) <= 0.75 * dmax; }));
-    windows.erase(std::remove_if(windows.begin(), windows.end(),
-                                 [&](const std::vector<bool>& m) {
-                                   return static_cast<std::size_t>(std::count(m.begin(), m.end(), true)) <= n_free + 2;
-                                 }),
-                  windows.end());
-  }
-  auto apply = [](const std::vector<Prepared>& data, const std::vector<bool>& m) {
-    std::vector<Prepared> out = data;
-    std::size_t flat = 0;
-    for (std::size_t o = 0; o < data.size(); ++o) {
-      Prepared q = data[o];
-      q.phi.clear(), q.ln_gdot.clear(), q.ln_x.clear(), q.inv_sigma.clear(), q.index.clear();
-      for (std::size_t i = 0; i < data[o].phi.size(); ++i, ++flat)
-        if (m[flat]) {
-          q.phi.push_back(data[o].phi[i]);
-          q.ln_gdot.push_back(data[o].ln_gdot[i]);
-          q.ln_x.push_back(data[o].ln_x[i]);
-          q.inv_sigma.push_back(data[o].inv_sigma[i]);
-          q.index.push_back(data[o].index[i]);
-        }
-      out[o] = q;
-    }
-    return out;
-  };
-  // The windows on the real data.
-  std::vector<std::vector<double>> window_h;
-  for (const auto& m : windows) {
-    State s;
-    window_h.push_back(refit(apply(c.data, m), c, s) ? headline(s) : std::vector<double>{});
-  }
-
-  // --- parametric bootstrap (the windows refitted on every replica too) ------
-  std::vector<std::vector<double>> boot(nh);
-  std::vector<std::vector<std::vector<double>>> boot_diff(windows.size(), std::vector<std::vector<double>>(nh));
-  if (spec.bootstrap > 0) {
-    struct Rep {
-      std::vector<double> h;
-      std::vector<std::vector<double>> w;
-    };
-    std::vector<Rep> reps(spec.bootstrap);
-    auto worker = [&](int t) {
-      for (int r = t; r < spec.bootstrap; r += std::max(1, spec.threads)) {
-        std::mt19937_64 rng(spec.seed * 1000003ull + r);
-        std::normal_distribution<double> g(0.0, 1.0);
-        std::vector<Prepared> d = c.data;
-        for (auto& p : d)
-          for (std::size_t i = 0; i < p.ln_x.size(); ++i) p.ln_x[i] += g(rng) / p.inv_sigma[i];
-        State s;
-        if (!refit(d, c, s)) continue;
-        reps[r].h = headline(s);
-        for (const auto& m : windows) {
-          State sw;
-          reps[r].w.push_back(refit(apply(d, m), c, sw) ? headline(sw) : std::vector<double>{});
-        }
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < std::max(1, spec.threads); ++t) pool.emplace_back(worker, t);
-    worker(0);
-    for (auto& th : pool) th.join();
-    for (const auto& r : reps) {
-      if (r.h.empty()) continue;
-      for (std::size_t h = 0; h < nh; ++h) boot[h].push_back(r.h[h]);
-      for (std::size_t w = 0; w < windows.size(); ++w)
-        if (!r.w[w].empty())
-          for (std::size_t h = 0; h < nh; ++h) boot_diff[w][h].push_back(r.w[w][h] - r.h[h]);
-    }
-  }
-  std::vector<double> sys2(nh, 0.0);
-  {
-    int used = 0;
-    for (std::size_t w = 0; w < windows.size(); ++w) {
-      if (window_h[w].empty()) continue;
-      const double frac = static_cast<double>(n) / static_cast<double>(std::count(windows[w].begin(), windows[w].end(), true));
-      for (std::size_t k = 0; k < nh; ++k) {
-        const double diff2 = (window_h[w][k] - best_h[k]) * (window_h[w][k] - best_h[k]);
-        // Expected statistical part: from the bootstrap when there is one,
-        // else the full fit's variance scaled by the fraction of points removed.
-        const double expect = boot_diff[w][k].size() >= 10 ? std::pow(sd(boot_diff[w][k]), 2)
-                                                           : err_cov[k] * err_cov[k] * (frac - 1.0);
-        sys2[k] += std::max(0.0, diff2 - expect);
-      }
-      ++used;
-    }
-    if (used > 0)
-      for (auto& x : sys2) x /= used;
-  }
+  const std::vector<Mask> windows = spec.windows ? systematic_windows(c, n_free) : std::vector<Mask>{};
+  const auto window_h = refit_windows(c.data, c, windows);
+  const BootstrapStage boot = bootstrap_stage(c, windows, spec, best_h.size());
+  const std::vector<double> sys2 = systematic_variance(best_h, windows, window_h, boot, cov.err, n);
 
   // --- assemble ------------------------------------------------------------
   auto make = [&](std::size_t h, const std::string& name, double value, double jac, bool fixed_flag) {
-    FitParam p;
-    p.name = name;
-    p.value = value;
-    p.fixed = fixed_flag;
-    p.identifiable = fixed_flag || ident[h];
-    if (!fixed_flag) {
-      p.err_cov = std::abs(jac) * err_cov[h];
-      p.err_boot = std::abs(jac) * sd(boot[h]);
-      p.err_sys = std::abs(jac) * std::sqrt(sys2[h]);
-      // Two estimates of the same statistical variance: their mean; but when
-      // they disagree by more than a factor 2 (a nonlinear fit, or a
-      // covariance from a pseudo-inverse) the larger.
-      double stat = p.err_cov;
-      if (p.err_boot > 0) {
-        const double lo = std::min(p.err_cov, p.err_boot), hi = std::max(p.err_cov, p.err_boot);
-        stat = hi > 2 * lo ? hi : std::sqrt(0.5 * (p.err_cov * p.err_cov + p.err_boot * p.err_boot));
-      }
-      p.err = std::sqrt(stat * stat + p.err_sys * p.err_sys);
-      if (!std::isfinite(p.err)) p.identifiable = false;
-    }
-    return p;
+    return make_param(name, value, jac, fixed_flag, ident[h], cov.err[h], boot.headline[h], sys2[h]);
   };
-  res.phi_J = make(0, "phi_J", c.best.phi_J, 1.0, c.fixed.phi_J);
+  res.phi_J = make(kPhiJSlot, "phi_J", c.best.phi_J, 1.0, c.fixed.phi_J);
   if (c.fixed.shared_ratio) {
     FitParam al;
     al.name = "alpha";
     al.value = 1.0 / c.best.ratio;
     // err of 1/q from var(q); the bootstrap's spread of the alphas implied by the first observable.
-    al.err_cov = std::sqrt(std::max(0.0, cov_ratio) * inflate) / (c.best.ratio * c.best.ratio);
+    al.err_cov = std::sqrt(std::max(0.0, cov.var_ratio)) / (c.best.ratio * c.best.ratio);
     std::vector<double> alphas;
-    for (std::size_t k = 0; k < boot[1].size(); ++k) alphas.push_back(boot[1][k] / boot[2][k]);
+    const auto& ba = boot.headline[slot(0, kA)];
+    const auto& bb = boot.headline[slot(0, kB)];
+    for (std::size_t k = 0; k < ba.size(); ++k) alphas.push_back(ba[k] / bb[k]);
     al.err_boot = sd(alphas);
     const double stat = al.err_boot > 0 ? std::sqrt(0.5 * (al.err_cov * al.err_cov + al.err_boot * al.err_boot)) : al.err_cov;
     al.err = stat;
-    al.identifiable = std::isfinite(al.err) && ident[2];
+    al.identifiable = std::isfinite(al.err) && ident[slot(0, kB)];
     res.alpha = al;
   }
   res.identifiable = res.phi_J.identifiable;
@@ -703,22 +755,21 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
     const ExponentNames nm = exponent_names(c.data[o].obs);
     ObservableFit f;
     f.observable = c.data[o].obs;
-    const std::size_t h = 1 + 4 * o;
-    f.params.push_back(make(h + 0, nm.phi, b.a, 1.0, c.fixed.obs[o][0]));
-    f.params.push_back(make(h + 1, nm.gamma, b.b, 1.0, c.fixed.obs[o][1]));
+    f.params.push_back(make(slot(o, kA), nm.phi, b.a, 1.0, c.fixed.obs[o][kA]));
+    f.params.push_back(make(slot(o, kB), nm.gamma, b.b, 1.0, c.fixed.obs[o][kB]));
     // An exponent that ran to its bound is not determined by the data: its
     // covariance error would be a statement about the bound.
     auto at_bound = [](double v, double lo, double hi) { return v <= lo * (1 + 1e-6) || v >= hi * (1 - 1e-6); };
-    if (!c.fixed.obs[o][0] && at_bound(b.a, 0.2, 20.0)) {
+    if (!c.fixed.obs[o][kA] && at_bound(b.a, 0.2, 20.0)) {
       f.params[0].identifiable = false;
       res.notes.push_back(std::string(nm.phi) + " ran to the edge of its allowed range (0.2 to 20): not identifiable from these data");
     }
-    if (!c.fixed.obs[o][1] && !c.fixed.shared_ratio && at_bound(b.b, 0.02, 3.0)) {
+    if (!c.fixed.obs[o][kB] && !c.fixed.shared_ratio && at_bound(b.b, 0.02, 3.0)) {
       f.params[1].identifiable = false;
       res.notes.push_back(std::string(nm.gamma) + " ran to the edge of its allowed range (0.02 to 3): not identifiable from these data");
     }
-    f.params.push_back(make(h + 2, "A", std::exp(b.lnA), std::exp(b.lnA), c.fixed.obs[o][2]));
-    f.params.push_back(make(h + 3, "rate_scale", std::exp(b.lnr), std::exp(b.lnr), c.fixed.obs[o][3]));
+    f.params.push_back(make(slot(o, kLnA), "A", std::exp(b.lnA), std::exp(b.lnA), c.fixed.obs[o][kLnA]));
+    f.params.push_back(make(slot(o, kLnR), "rate_scale", std::exp(b.lnr), std::exp(b.lnr), c.fixed.obs[o][kLnR]));
     if (!f.params[0].identifiable || !f.params[1].identifiable) {
       // A degenerate collapse: phi_J's error bar means nothing either.
       if (!res.phi_J.fixed && res.phi_J.identifiable) {
@@ -735,12 +786,9 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
     f.used = c.data[o].index;
     const Asymptotes as = asymptotes(f.observable);
     for (std::size_t i = 0; i < c.data[o].phi.size(); ++i) {
-      const Residual r{c.data[o].phi[i], c.data[o].ln_gdot[i], c.data[o].ln_x[i], c.data[o].inv_sigma[i],
-                       as.c_jammed, as.c_unjammed, c.data[o].spline.get(), c.data[o].zero_knot};
-      double pj = c.best.phi_J, a = b.a, bb = b.b, la = b.lnA, lr = b.lnr;
-      const double* params[6] = {&pj, &a, &bb, &la, &lr, b.s.data()};
-      double out = 0;
-      r(params, &out);
+      const double model = log_collapse_model(c.best.phi_J, b.a, b.b, b.lnA, b.lnr, c.data[o].phi[i],
+                                              c.data[o].ln_gdot[i], as, *c.data[o].spline, f.spline.data());
+      const double out = (c.data[o].ln_x[i] - model) * c.data[o].inv_sigma[i];
       f.residuals.push_back(out);
       f.chi2 += out * out;
     }
@@ -756,13 +804,10 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
 
 double model_log_value(const FitResult& r, std::size_t k, double phi, double gdot) {
   const ObservableFit& f = r.fits.at(k);
-  const double a = f.params[0].value, b = f.params[1].value;
-  const double lnA = std::log(f.params[2].value), lnr = std::log(f.params[3].value);
   const ClampedSpline s(f.knots);
-  const Asymptotes as = asymptotes(f.observable);
-  const double ln_rg = lnr + std::log(gdot);
-  const double u = (phi - r.phi_J.value) * std::exp(-(b / a) * ln_rg);
-  return lnA + b * ln_rg + log_master_curve(u, a * (1 - as.c_jammed / b), a * (1 - as.c_unjammed / b), s, f.spline.data());
+  return log_collapse_model(r.phi_J.value, f.params[0].value, f.params[1].value, std::log(f.params[2].value),
+                            std::log(f.params[3].value), phi, std::log(gdot), asymptotes(f.observable), s,
+                            f.spline.data());
 }
 
 LocalExponent local_exponent(const CollapseData& d, double phi_J) {

@@ -22,6 +22,8 @@
 #include <cmath>
 #include <vector>
 
+#include "exponents.h"
+
 namespace jamscale {
 
 inline double value_of(double x) { return x; }
@@ -107,6 +109,20 @@ T log_master_curve(const T& u, const T& j_plus, const T& j_minus, const ClampedS
   const T q = asinh_t(0.5 * u);
   const T L_plus = 0.5 * (p + q), L_minus = 0.5 * (p - q);
   return j_plus * L_plus + j_minus * L_minus + s(q, y);
+}
+
+// ln X of the collapse, the one formula the residual, the evaluation and the
+// report share (Eqs. (T:scale)-(w:scale) in the single-variable form above):
+//   ln X = ln A + b ln(r gdot) + ln H(u),  u = (phi - phi_J) (r gdot)^(-b/a),
+// with the asymptotes' exponents j+ and j- from the observable's c_jam, c_unj.
+template <class T>
+T log_collapse_model(const T& phi_J, const T& a, const T& b, const T& lnA, const T& lnr, double phi, double ln_gdot,
+                     const Asymptotes& as, const ClampedSpline& s, const T* y) {
+  using std::exp;
+  const T ln_rg = lnr + ln_gdot;
+  const T u = (phi - phi_J) * exp(-(b / a) * ln_rg);
+  const T j_plus = a * (1.0 - as.c_jammed / b), j_minus = a * (1.0 - as.c_unjammed / b);
+  return lnA + b * ln_rg + log_master_curve(u, j_plus, j_minus, s, y);
 }
 
 }  // namespace jamscale
