@@ -26,7 +26,7 @@ struct FitOptions {
   std::vector<std::string> fix;
   double gdot_min = 0, gdot_max = INFINITY, dphi_max = INFINITY;
   int bootstrap = 200;
-  int knots = 12;
+  int knots = 0;
   bool scan = false;
   bool shared_alpha = false;
   double relative_error = 0;
@@ -119,7 +119,7 @@ FitSpec make_spec(const FitOptions& o, double delta) {
   if (!(o.gdot_max > o.gdot_min)) reject("--gdot-max", str(o.gdot_max), "> --gdot-min");
   if (!(o.dphi_max > 0)) reject("--dphi-max", str(o.dphi_max), "> 0");
   if (o.bootstrap < 0 || o.bootstrap > 100000) reject("--bootstrap", std::to_string(o.bootstrap), "0 to 100000");
-  if (o.knots < 4 || o.knots > 40) reject("--knots", std::to_string(o.knots), "4 to 40");
+  if (o.knots != 0 && (o.knots < 4 || o.knots > 40)) reject("--knots", std::to_string(o.knots), "4 to 40, or 0 (auto)");
   s.gdot_min = o.gdot_min;
   s.gdot_max = o.gdot_max;
   s.dphi_max = o.dphi_max;
@@ -391,7 +391,9 @@ void add_fit_options(CLI::App* sub, FitOptions& o, bool with_mode) {
   sub->add_option("--gdot-max", o.gdot_max, "Use only points with gdot <= this");
   sub->add_option("--dphi-max", o.dphi_max, "Use only points with |phi - phi_J| <= this");
   sub->add_option("--bootstrap", o.bootstrap, "Parametric bootstrap replicas for the error bars (0: none)")->capture_default_str();
-  sub->add_option("--knots", o.knots, "Spline knots per master curve")->capture_default_str();
+  sub->add_option("--knots", o.knots,
+                  "Spline knots per master curve (0: chosen by the corrected Akaike criterion AICc among 5 to 28)")
+      ->capture_default_str();
   sub->add_option("--relative-error", o.relative_error, "Error bars as this fraction of the value when the table has none");
   sub->add_option("--threads", o.threads, "Threads for the bootstrap (default: all cores)");
   sub->add_option("--json", o.json, "Write the results here");

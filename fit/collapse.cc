@@ -273,6 +273,23 @@ std::vector<Prepared> prepare(const std::vector<CollapseData>& in, const FitSpec
   return out;
 }
 
+// Places K knots around the collapse of st and carries each master curve
+// over (the old spline evaluated at the new knots).
+void reknot(std::vector<Prepared>& d, State& st, int K) {
+  for (std::size_t o = 0; o < d.size(); ++o) {
+    auto old = d[o].spline;
+    const int old_zero = d[o].zero_knot;
+    d[o].spline = make_spline(d[o], st.phi_J, st.blocks[o], K, &d[o].zero_knot);
+    std::vector<double> y(old->size(), 0.0);
+    for (int k = 0, j = 0; k < old->size() - 1; ++k)
+      if (k != old_zero) y[k] = st.blocks[o].s[j++];
+    std::vector<double> s_new;
+    for (int k = 0; k < d[o].spline->size() - 1; ++k)
+      if (k != d[o].zero_knot) s_new.push_back((*old)(d[o].spline->knots()[k], y.data()));
+    st.blocks[o].s = s_new;
+  }
+}
+
 // Multi-start fit of prepared data; knots placed from each start.
 bool fit_core(Core& c, const std::vector<Block>& given, double phi_J_given) {
   const auto st = starts(c.data, given, c.fixed, phi_J_given);
@@ -286,19 +303,7 @@ bool fit_core(Core& c, const std::vector<Block>& given, double phi_J_given) {
     Solved r = solve(d, s, c.fixed, c.phi_lo, c.phi_hi);
     if (!r.ok) continue;
     // Re-place the knots around the fitted collapse and polish.
-    for (std::size_t o = 0; o < d.size(); ++o) {
-      auto old = d[o].spline;
-      const int old_zero = d[o].zero_knot;
-      d[o].spline = make_spline(d[o], r.st.phi_J, r.st.blocks[o], c.knots, &d[o].zero_knot);
-      // Carry the curve over by evaluating the old spline at the new knots.
-      std::vector<double> y(old->size(), 0.0);
-      for (int k = 0, j = 0; k < old->size() - 1; ++k)
-        if (k != old_zero) y[k] = r.st.blocks[o].s[j++];
-      std::vector<double> s_new;
-      for (int k = 0; k < d[o].spline->size() - 1; ++k)
-        if (k != d[o].zero_knot) s_new.push_back((*old)(d[o].spline->knots()[k], y.data()));
-      r.st.blocks[o].s = s_new;
-    }
+    reknot(d, r.st, c.knots);
     Solved r2 = solve(d, r.st, c.fixed, c.phi_lo, c.phi_hi);
     if (!r2.ok) continue;
     if (!any || r2.cost < c.cost) {
@@ -653,16 +658,52 @@ FitParam make_param(const std::string& name, double value, double jac, bool fixe
   return p;
 }
 
+// --- stage 1b: the master curves' flexibility chosen by the data ------------
+// Each candidate number of knots refitted from the multi-start optimum (knots
+// re-placed, curves carried over, polished twice); the one with the smallest
+// corrected Akaike criterion AICc = chi2 + 2 k + 2 k (k + 1) / (n - k - 1)
+// (k free parameters, n points) wins: as flexible as the data ask, no more.
+template <class FreeParameters>
+void choose_knots(Core& c, const std::vector<int>& candidates, std::size_t n, FreeParameters free_parameters,
+                  FitResult& res) {
+  const Core base = c;
+  double best = INFINITY;
+  for (int K : candidates) {
+    Core t = base;
+    t.knots = K;
+    State st = base.best;
+    bool ok = true;
+    for (int pass = 0; pass < 2 && ok; ++pass) {
+      reknot(t.data, st, K);
+      const Solved r = solve(t.data, st, t.fixed, t.phi_lo, t.phi_hi);
+      ok = r.ok;
+      st = r.st;
+      t.cost = r.cost;
+    }
+    if (!ok) continue;
+    t.best = st;
+    const double k = static_cast<double>(free_parameters(K)), nd = static_cast<double>(n);
+    const double aicc = 2 * t.cost + 2 * k + 2 * k * (k + 1) / (nd - k - 1);
+    res.knot_scan.push_back({K, aicc});
+    if (aicc < best) {
+      best = aicc;
+      c = t;
+    }
+  }
+  res.notes.push_back("master-curve knots chosen by AICc: " + std::to_string(c.knots) + " of " +
+                      std::to_string(res.knot_scan.size()) + " candidates");
+}
+
 }  // namespace
 
 FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec) {
   if (in.empty()) throw FitError("nothing to fit");
-  if (spec.knots < 4 || spec.knots > 40) throw FitError("knots: accepted range 4 to 40");
+  const bool auto_knots = spec.knots == 0;
+  if (!auto_knots && (spec.knots < 4 || spec.knots > 40)) throw FitError("knots: accepted range 4 to 40 (0: auto)");
   FitResult res;
   res.mode = spec.mode;
   const Setup setup = configure(in, spec);
   Core c;
-  c.knots = spec.knots;
   c.fixed = setup.fixed;
   const double phi_J_given = setup.phi_J_given;
 
@@ -682,12 +723,25 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
     n += d.phi.size();
     for (double p : d.phi) phi_min = std::min(phi_min, p), phi_max = std::max(phi_max, p);
   }
-  std::size_t n_free = c.fixed.phi_J ? 0 : 1;
-  for (std::size_t o = 0; o < in.size(); ++o) {
-    for (bool f : c.fixed.obs[o]) n_free += !f;
-    n_free += c.knots - 2;
-  }
-  if (c.fixed.shared_ratio) n_free -= in.size() - 1;  // one ratio instead of one b each
+  auto free_parameters = [&](int knots) {
+    std::size_t k = c.fixed.phi_J ? 0 : 1;
+    for (std::size_t o = 0; o < in.size(); ++o) {
+      for (bool f : c.fixed.obs[o]) k += !f;
+      k += knots - 2;
+    }
+    if (c.fixed.shared_ratio) k -= in.size() - 1;  // one ratio instead of one b each
+    return k;
+  };
+  // Auto: candidates from 5 knots up while AICc is defined; the multi-start
+  // fit at the largest of them up to 12, the others refitted from it.
+  std::vector<int> candidates;
+  for (int k : {5, 6, 8, 10, 12, 14, 17, 20, 24, 28})
+    if (n > free_parameters(k) + 2) candidates.push_back(k);
+  c.knots = auto_knots ? 12 : spec.knots;
+  if (auto_knots && !candidates.empty())
+    for (int k : candidates)
+      if (k <= 12) c.knots = k;
+  std::size_t n_free = free_parameters(c.knots);
   for (const auto& d : c.data)
     if (d.phi.empty()) throw FitError("no points of " + to_string(d.obs) + " in the window");
   if (n <= n_free)
@@ -699,6 +753,9 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
   if (c.fixed.phi_J) c.phi_lo = c.phi_hi = phi_J_given;
 
   if (!fit_core(c, setup.given, phi_J_given)) throw FitError("the fit did not converge from any start");
+  if (auto_knots) choose_knots(c, candidates, n, free_parameters, res);
+  n_free = free_parameters(c.knots);
+  res.knots = c.knots;
   res.n_points = n;
   res.n_params = n_free;
   res.chi2 = 2.0 * c.cost;

@@ -36,7 +36,7 @@ struct FitSpec {
   std::map<std::string, double> fixed;
   double gdot_min = 0.0, gdot_max = std::numeric_limits<double>::infinity();
   double dphi_max = std::numeric_limits<double>::infinity();  // |phi - phi_J| window
-  int knots = 12;        // spline knots per master curve
+  int knots = 0;         // spline knots per master curve; 0: chosen by AICc among 5 to 28
   int bootstrap = 200;   // parametric bootstrap replicas (0: none)
   bool windows = true;   // systematic spread over fitting windows
   int threads = 1;
@@ -76,6 +76,9 @@ struct FitResult {
   bool identifiable = true;
   bool converged = true;
   std::vector<std::string> notes;
+  int knots = 0;  // spline knots per master curve used
+  // With FitSpec::knots = 0: (knots, AICc) of each candidate tried.
+  std::vector<std::pair<int, double>> knot_scan;
   const FitParam* find(const std::string& name) const;  // "phi_J", "y_gamma", ...
 };
 

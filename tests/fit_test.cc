@@ -88,6 +88,27 @@ TEST(Collapse, OneSigmaCoversTheTruthAboutTwoThirdsOfTheTime) {
   EXPECT_LT(frac, 0.86);
 }
 
+// Exact scaling over three decades of gdot (1e-6 to 1e-3) with 0.4 % noise
+// and honest 0.4 % error bars: a correct model gives chi2/dof near 1 (its
+// spread for about 40 degrees of freedom is +- 0.22). Twelve fixed knots
+// are too stiff for such precise data (chi2/dof 1.5 to 1.8); the knots
+// chosen by AICc are not.
+TEST(Collapse, KnotsChosenByTheDataGiveChi2PerDofNearOne) {
+  const Truth t;
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const CollapseData d = synthetic(t, 0.004, 0.004, seed);
+    FitSpec fixed = quick();
+    fixed.knots = 12;
+    const FitResult stiff = fit_collapse({d}, fixed);
+    const FitResult r = fit_collapse({d}, quick());
+    EXPECT_NEAR(r.chi2_per_dof, 1.0, 0.3) << "seed " << seed << ", " << r.knots << " knots";
+    EXPECT_GT(stiff.chi2_per_dof, 1.3) << "seed " << seed;
+    EXPECT_GT(r.knots, 12);
+    EXPECT_GE(r.knot_scan.size(), 6u);
+    EXPECT_NEAR(r.phi_J.value, t.phi_J, 2 * r.phi_J.err);
+  }
+}
+
 TEST(Collapse, ConvergesWhenPhiJIsFarFromTheMiddleOfTheData) {
   Truth t;
   t.phi_J = 0.82285;  // 0.02 below the middle of the phi range
