@@ -154,6 +154,7 @@ nlohmann::json param_json(const FitParam& p) {
   if (!p.identifiable) return {{"value", nullptr}, {"err", nullptr}, {"identifiable", false}};
   nlohmann::json j{{"value", p.value}, {"err", p.err}, {"err_cov", p.err_cov}, {"err_boot", p.err_boot},
                    {"err_sys", p.err_sys}};
+  if (p.err_tension > 0) j["err_tension"] = p.err_tension;
   if (p.fixed) j["fixed"] = true;
   return j;
 }
@@ -167,7 +168,9 @@ std::string pm(const FitParam& p) {
   os << p.value;
   if (p.fixed) return os.str() + " (fixed)";
   os.precision(2);
-  os << " +- " << p.err << "  (cov " << p.err_cov << ", boot " << p.err_boot << ", sys " << p.err_sys << ")";
+  os << " +- " << p.err << "  (cov " << p.err_cov << ", boot " << p.err_boot << ", sys " << p.err_sys;
+  if (p.err_tension > 0) os << ", tension " << p.err_tension;
+  os << ")";
   return os.str();
 }
 
@@ -217,6 +220,19 @@ nlohmann::json result_json(const FitResult& r, double delta) {
   j["aic"] = r.aic;
   j["identifiable"] = r.identifiable;
   j["notes"] = r.notes;
+  j["knots"] = r.knots;
+  for (const auto& [k, aicc] : r.knot_scan) j["knot_scan"].push_back({{"knots", k}, {"aicc", aicc}});
+  if (r.consistency) {
+    const PhiJConsistency& c = *r.consistency;
+    nlohmann::json cj{{"chi2", c.chi2},           {"dof", c.dof},
+                      {"birge_ratio", c.birge},   {"p_value", c.p_value},
+                      {"tension", c.tension},     {"weighted_mean", c.weighted_mean},
+                      {"weighted_err", c.weighted_err}, {"joint_err_before", c.err_before}};
+    for (const auto& s : c.single)
+      cj["single"][to_string(s.observable)] =
+          s.identifiable ? nlohmann::json{{"phi_J", s.phi_J}, {"err", s.err}} : nlohmann::json{{"identifiable", false}};
+    j["phi_J_consistency"] = cj;
+  }
   j["predictions"] = predictions(r, delta);
   return j;
 }
@@ -227,6 +243,15 @@ void print_result(const FitResult& r, double delta) {
   std::printf("  mode %s: chi2/dof = %.3g (%zu points, %zu parameters), AIC %.4g\n", to_string(r.mode).c_str(),
               r.chi2_per_dof, r.n_points, r.n_params, r.aic);
   std::printf("    %-10s = %s\n", "phi_J", pm(r.phi_J).c_str());
+  if (r.consistency) {
+    std::printf("    phi_J of each observable alone:");
+    for (const auto& s : r.consistency->single)
+      if (s.identifiable)
+        std::printf("  %s %.6g +- %.2g", to_string(s.observable).c_str(), s.phi_J, s.err);
+      else
+        std::printf("  %s not identifiable", to_string(s.observable).c_str());
+    std::printf("\n");
+  }
   if (r.alpha) std::printf("    %-10s = %s   [mean-field (Delta + 4)/2 = %.4g]\n", "alpha", pm(*r.alpha).c_str(), (delta + 4) / 2);
   for (const auto& f : r.fits) {
     const ExponentPair mf = mean_field(f.observable, delta);

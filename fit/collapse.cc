@@ -856,6 +856,24 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
     std::snprintf(buf, sizeof buf, "covariance errors scaled by sqrt(chi2/dof) = %.3g", std::sqrt(res.chi2_per_dof));
     res.notes.push_back(buf);
   }
+  // Do the observables share the joint phi_J? Each alone (a lighter
+  // bootstrap: their errors only weigh the tension).
+  if (in.size() > 1 && spec.consistency && !c.fixed.phi_J) {
+    FitSpec alone = spec;
+    alone.consistency = false;
+    alone.shared_alpha = false;
+    alone.bootstrap = std::min(spec.bootstrap, 50);
+    std::vector<PhiJConsistency::Single> single;
+    for (const auto& d : in) {
+      try {
+        const FitResult r = fit_collapse({d}, alone);
+        single.push_back({d.observable, r.phi_J.value, r.phi_J.err, r.phi_J.identifiable});
+      } catch (const FitError&) {
+        single.push_back({d.observable, NAN, NAN, false});
+      }
+    }
+    res.consistency = include_tension(res, single);
+  }
   return res;
 }
 

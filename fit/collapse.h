@@ -43,11 +43,16 @@ struct FitSpec {
   unsigned seed = 1;
   // Joint fits: one ratio alpha = a/b for every observable, Eq. (alpha).
   bool shared_alpha = false;
+  // Joint fits: fit each observable alone too and include their tension on
+  // phi_J in the joint error bar (PhiJConsistency).
+  bool consistency = true;
 };
 
 struct FitParam {
   std::string name;
+  // err: the total, sqrt(stat^2 + err_sys^2 + err_tension^2).
   double value = 0, err = 0, err_cov = 0, err_boot = 0, err_sys = 0;
+  double err_tension = 0;  // joint phi_J: the disagreement of the observables (PhiJConsistency)
   bool fixed = false;
   bool identifiable = true;
 };
@@ -66,6 +71,33 @@ struct ObservableFit {
   std::vector<std::size_t> used;   // indices into the data
 };
 
+struct FitResult;
+
+// Whether the observables of a joint fit agree on phi_J. Each is fitted
+// alone; their phi_J scatter about the weighted mean with
+//   chi2 = sum_o (phi_J,o - mean)^2 / err_o^2,  m - 1 degrees of freedom,
+// and Birge ratio R = sqrt(chi2 / (m - 1)) (1 when they agree within their
+// errors). The joint phi_J's error then includes the tension: the total
+// becomes the larger of err R (Birge's scaling: the errors were R times too
+// small if the observables share phi_J) and the largest distance from the
+// joint phi_J to an observable's own, so that the +- covers every one of them.
+struct PhiJConsistency {
+  struct Single {
+    Observable observable;
+    double phi_J = 0, err = 0;
+    bool identifiable = true;
+  };
+  std::vector<Single> single;
+  double weighted_mean = 0, weighted_err = 0;
+  double chi2 = 0, birge = 1, p_value = 1;
+  int dof = 0;
+  bool tension = false;       // p_value < 0.01
+  double err_before = 0;      // the joint phi_J's error before the tension
+};
+
+// The check above from the single fits; widens joint.phi_J in place.
+PhiJConsistency include_tension(FitResult& joint, const std::vector<PhiJConsistency::Single>& single);
+
 struct FitResult {
   FitMode mode;
   FitParam phi_J;
@@ -79,6 +111,7 @@ struct FitResult {
   int knots = 0;  // spline knots per master curve used
   // With FitSpec::knots = 0: (knots, AICc) of each candidate tried.
   std::vector<std::pair<int, double>> knot_scan;
+  std::optional<PhiJConsistency> consistency;  // joint fits (FitSpec::consistency)
   const FitParam* find(const std::string& name) const;  // "phi_J", "y_gamma", ...
 };
 

@@ -176,6 +176,39 @@ TEST(Collapse, FixedParametersStayFixedAndJointFitSharesPhiJ) {
   EXPECT_LT(j.phi_J.err, fit_collapse({synthetic(t, 0.01, 0.01, 5)}, quick()).phi_J.err);
 }
 
+// Two observables generated with phi_J 0.003 apart (S at 0.84135, P at
+// 0.84435), each precise to about 5e-5: a joint fit must say that they
+// disagree and widen its phi_J error to cover both; two that share phi_J
+// are found to agree, their joint error not widened beyond the single ones.
+TEST(Collapse, JointFitReportsTheTensionOfObservablesThatDisagreeOnPhiJ) {
+  Truth s, p;
+  p.obs = Observable::P;
+  p.A = 0.3;
+  s.phi_J = 0.84135;
+  p.phi_J = 0.84435;
+  const FitResult j = fit_collapse({synthetic(s, 0.01, 0.01, 7), synthetic(p, 0.01, 0.01, 8)}, quick());
+  ASSERT_TRUE(j.consistency);
+  const PhiJConsistency& c = *j.consistency;
+  ASSERT_EQ(c.single.size(), 2u);
+  EXPECT_NEAR(c.single[0].phi_J, s.phi_J, 3 * c.single[0].err);
+  EXPECT_NEAR(c.single[1].phi_J, p.phi_J, 3 * c.single[1].err);
+  EXPECT_TRUE(c.tension);
+  EXPECT_GT(c.birge, 5.0);
+  EXPECT_LT(c.err_before, 0.001);  // precise, not honest
+  for (const auto& one : c.single) EXPECT_LE(std::abs(one.phi_J - j.phi_J.value), j.phi_J.err);
+  EXPECT_GT(j.phi_J.err_tension, 0.0);
+  bool said = false;
+  for (const auto& n : j.notes) said = said || n.find("disagree on phi_J") != std::string::npos;
+  EXPECT_TRUE(said);
+
+  p.phi_J = s.phi_J;
+  const FitResult k = fit_collapse({synthetic(s, 0.01, 0.01, 7), synthetic(p, 0.01, 0.01, 8)}, quick());
+  ASSERT_TRUE(k.consistency);
+  EXPECT_FALSE(k.consistency->tension);
+  EXPECT_NEAR(k.phi_J.value, s.phi_J, 3 * k.phi_J.err);
+  for (const auto& one : k.consistency->single) EXPECT_LE(k.phi_J.err, 1.5 * one.err);
+}
+
 TEST(Collapse, JointFitWithASharedAlphaRecoversIt) {
   // Mean-field exponents share alpha = (Delta + 4)/2 = 2.5, Eq. (alpha).
   Truth s;  // S: y_phi = 1, y_gamma = 0.4

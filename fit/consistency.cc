@@ -1,0 +1,58 @@
+// The cross-observable check of a joint fit on phi_J (collapse.h,
+// PhiJConsistency): chi2 of the single fits' phi_J about their weighted
+// mean, Birge ratio, and the joint error widened to include the tension.
+#include <gsl/gsl_cdf.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "collapse.h"
+
+namespace jamscale {
+
+PhiJConsistency include_tension(FitResult& joint, const std::vector<PhiJConsistency::Single>& single) {
+  PhiJConsistency c;
+  c.single = single;
+  c.err_before = joint.phi_J.err;
+  double w_sum = 0, wx = 0;
+  int m = 0;
+  for (const auto& s : single) {
+    if (!s.identifiable || !(s.err > 0)) continue;
+    const double w = 1.0 / (s.err * s.err);
+    w_sum += w;
+    wx += w * s.phi_J;
+    ++m;
+  }
+  if (m < 2 || joint.phi_J.fixed || !joint.phi_J.identifiable) return c;
+  c.weighted_mean = wx / w_sum;
+  c.weighted_err = 1.0 / std::sqrt(w_sum);
+  double far = 0;
+  for (const auto& s : single) {
+    if (!s.identifiable || !(s.err > 0)) continue;
+    c.chi2 += std::pow((s.phi_J - c.weighted_mean) / s.err, 2);
+    far = std::max(far, std::abs(s.phi_J - joint.phi_J.value));
+  }
+  c.dof = m - 1;
+  c.birge = std::sqrt(c.chi2 / c.dof);
+  c.p_value = gsl_cdf_chisq_Q(c.chi2, c.dof);
+  c.tension = c.p_value < 0.01;
+  FitParam& p = joint.phi_J;
+  const double widened = std::max({p.err, p.err * c.birge, far});
+  p.err_tension = std::sqrt(std::max(0.0, widened * widened - p.err * p.err));
+  p.err = widened;
+  char buf[320];
+  if (c.tension)
+    std::snprintf(buf, sizeof buf,
+                  "the observables disagree on phi_J: chi2 = %.3g for %d dof (p = %.2g, Birge ratio %.3g) about "
+                  "their weighted mean %.6g; the joint error bar includes the tension (%.2g, was %.2g)",
+                  c.chi2, c.dof, c.p_value, c.birge, c.weighted_mean, p.err, c.err_before);
+  else
+    std::snprintf(buf, sizeof buf,
+                  "the observables agree on phi_J: chi2 = %.3g for %d dof (p = %.2g) about their weighted mean %.6g",
+                  c.chi2, c.dof, c.p_value, c.weighted_mean);
+  joint.notes.push_back(buf);
+  return c;
+}
+
+}  // namespace jamscale
