@@ -27,6 +27,7 @@ struct FitOptions {
   double gdot_min = 0, gdot_max = INFINITY, dphi_max = INFINITY;
   int bootstrap = 200;
   int knots = 0;
+  std::string corrections = "auto";
   bool scan = false;
   bool shared_alpha = false;
   double relative_error = 0;
@@ -120,6 +121,14 @@ FitSpec make_spec(const FitOptions& o, double delta) {
   if (!(o.dphi_max > 0)) reject("--dphi-max", str(o.dphi_max), "> 0");
   if (o.bootstrap < 0 || o.bootstrap > 100000) reject("--bootstrap", std::to_string(o.bootstrap), "0 to 100000");
   if (o.knots != 0 && (o.knots < 4 || o.knots > 40)) reject("--knots", std::to_string(o.knots), "4 to 40, or 0 (auto)");
+  if (o.corrections == "auto")
+    s.corrections = Corrections::automatic;
+  else if (o.corrections == "on")
+    s.corrections = Corrections::on;
+  else if (o.corrections == "off")
+    s.corrections = Corrections::off;
+  else
+    reject("--corrections", o.corrections, "auto, on or off");
   s.gdot_min = o.gdot_min;
   s.gdot_max = o.gdot_max;
   s.dphi_max = o.dphi_max;
@@ -205,7 +214,8 @@ nlohmann::json result_json(const FitResult& r, double delta) {
   for (const auto& f : r.fits) {
     const bool joint = r.fits.size() > 1;
     for (const auto& p : f.params) {
-      const std::string key = (joint && (p.name == "A" || p.name == "rate_scale")) ? p.name + "_" + to_string(f.observable) : p.name;
+      const bool per_observable = p.name == "A" || p.name == "rate_scale" || p.name == "correction";
+      const std::string key = joint && per_observable ? p.name + "_" + to_string(f.observable) : p.name;
       j[key] = param_json(p);
     }
     nlohmann::json curve;
@@ -221,6 +231,10 @@ nlohmann::json result_json(const FitResult& r, double delta) {
   j["identifiable"] = r.identifiable;
   j["notes"] = r.notes;
   j["knots"] = r.knots;
+  if (r.correction_exponent) j["correction_exponent"] = param_json(*r.correction_exponent);
+  j["corrections"] = {{"included", r.correction_exponent.has_value()},
+                      {"aicc_without", std::isfinite(r.aicc_without_correction) ? nlohmann::json(r.aicc_without_correction) : nlohmann::json(nullptr)},
+                      {"aicc_with", std::isfinite(r.aicc_with_correction) ? nlohmann::json(r.aicc_with_correction) : nlohmann::json(nullptr)}};
   for (const auto& [k, aicc] : r.knot_scan) j["knot_scan"].push_back({{"knots", k}, {"aicc", aicc}});
   if (r.consistency) {
     const PhiJConsistency& c = *r.consistency;
@@ -253,6 +267,8 @@ void print_result(const FitResult& r, double delta) {
     std::printf("\n");
   }
   if (r.alpha) std::printf("    %-10s = %s   [mean-field (Delta + 4)/2 = %.4g]\n", "alpha", pm(*r.alpha).c_str(), (delta + 4) / 2);
+  if (r.correction_exponent)
+    std::printf("    %-10s = %s   [exponent w of the correction to scaling]\n", "w", pm(*r.correction_exponent).c_str());
   for (const auto& f : r.fits) {
     const ExponentPair mf = mean_field(f.observable, delta);
     const auto ht = hatano(f.observable, delta);
@@ -271,6 +287,10 @@ void print_result(const FitResult& r, double delta) {
       }
       const std::string name = r.fits.size() > 1 && k >= 2 ? p.name + "(" + to_string(f.observable) + ")" : p.name;
       std::printf("    %-10s = %s%s\n", name.c_str(), pm(p).c_str(), extra.c_str());
+    }
+    if (f.params.size() > 4) {
+      const std::string name = r.fits.size() > 1 ? "correction(" + to_string(f.observable) + ")" : "correction";
+      std::printf("    %-10s = %s   [amplitude c of c (r gdot)^w]\n", name.c_str(), pm(f.params[4]).c_str());
     }
   }
   for (const auto& n : r.notes) std::printf("    note: %s\n", n.c_str());
@@ -418,6 +438,10 @@ void add_fit_options(CLI::App* sub, FitOptions& o, bool with_mode) {
   sub->add_option("--bootstrap", o.bootstrap, "Parametric bootstrap replicas for the error bars (0: none)")->capture_default_str();
   sub->add_option("--knots", o.knots,
                   "Spline knots per master curve (0: chosen by the corrected Akaike criterion AICc among 5 to 28)")
+      ->capture_default_str();
+  sub->add_option("--corrections", o.corrections,
+                  "Leading correction to scaling, X -> X (1 + c (r gdot)^w) with c per observable and w fitted: "
+                  "auto (kept where it lowers AICc by more than 2), on or off")
       ->capture_default_str();
   sub->add_option("--relative-error", o.relative_error, "Error bars as this fraction of the value when the table has none");
   sub->add_option("--threads", o.threads, "Threads for the bootstrap (default: all cores)");

@@ -23,8 +23,18 @@ std::string to_string(FitMode m) {
   return "?";
 }
 
+std::string to_string(Corrections c) {
+  switch (c) {
+    case Corrections::off: return "off";
+    case Corrections::on: return "on";
+    case Corrections::automatic: return "auto";
+  }
+  return "?";
+}
+
 const FitParam* FitResult::find(const std::string& name) const {
   if (name == "phi_J") return &phi_J;
+  if (name == "correction_exponent") return correction_exponent ? &*correction_exponent : nullptr;
   if (name == "alpha") return alpha ? &*alpha : nullptr;
   for (const auto& f : fits)
     for (const auto& p : f.params)
@@ -37,6 +47,7 @@ namespace {
 // The parameters of one observable's collapse.
 struct Block {
   double a = 1, b = 0.5, lnA = 0, lnr = 0;
+  double corr = 0;  // amplitude c of the correction to scaling (0 without one)
   std::vector<double> s;  // free spline values (all knots but u = 0 and the jammed end)
 };
 
@@ -44,6 +55,7 @@ struct State {
   double phi_J = 0;
   std::vector<Block> blocks;
   double ratio = 0.5;  // 1/alpha of Eq. (alpha) when the ratio a/b is shared
+  double w = 0.5;      // exponent of the correction to scaling, shared by the observables
 };
 
 struct Prepared {  // one observable's points in the window
@@ -72,7 +84,8 @@ struct Residual {
     std::vector<T> y(K, T(0.0));
     for (int k = 0, j = 0; k < K - 1; ++k)
       if (k != zero_knot) y[k] = p[5][j++];
-    const T model = log_collapse_model(phi_J, a, b, lnA, lnr, phi, ln_gdot, Asymptotes{c_jam, c_unj}, *spline, y.data());
+    const T model = log_collapse_model(phi_J, a, b, lnA, lnr, p[6][0], p[7][0], phi, ln_gdot, Asymptotes{c_jam, c_unj},
+                                       *spline, y.data());
     r[0] = (ln_x - model) * inv_sigma;
     // Far from the data the scaled rate can overflow: reject that step.
     return std::isfinite(value_of(r[0]));
@@ -110,8 +123,13 @@ std::shared_ptr<ClampedSpline> make_spline(const Prepared& d, double phi_J, cons
 struct Fixed {
   bool phi_J = false;
   bool shared_ratio = false;
+  bool no_correction = true;  // c = 0 (and w unused) for every observable
   std::vector<std::array<bool, 4>> obs;  // a, b, lnA, lnr
 };
+
+// The correction's exponent w is kept away from 0, where c (r gdot)^w turns
+// into c + c w ln(r gdot) and trades against ln A and b.
+constexpr double kCorrectionExponentMin = 0.15, kCorrectionExponentMax = 2.0;
 
 struct Solved {
   State st;
@@ -137,9 +155,18 @@ Solved solve(const std::vector<Prepared>& data, const State& start, const Fixed&
                        d.zero_knot, fixed.shared_ratio});
       for (int k = 0; k < 5; ++k) f->AddParameterBlock(1);
       f->AddParameterBlock(static_cast<int>(b.s.size()));
+      f->AddParameterBlock(1);
+      f->AddParameterBlock(1);
       f->SetNumResiduals(1);
       double* b_or_ratio = fixed.shared_ratio ? &st.ratio : &b.b;
-      problem->AddResidualBlock(f, nullptr, {&st.phi_J, &b.a, b_or_ratio, &b.lnA, &b.lnr, b.s.data()});
+      problem->AddResidualBlock(f, nullptr, {&st.phi_J, &b.a, b_or_ratio, &b.lnA, &b.lnr, b.s.data(), &b.corr, &st.w});
+    }
+    if (fixed.no_correction) {
+      b.corr = 0.0;
+      problem->SetParameterBlockConstant(&b.corr);
+    } else {
+      problem->SetParameterLowerBound(&b.corr, 0, -50.0);
+      problem->SetParameterUpperBound(&b.corr, 0, 50.0);
     }
     problem->SetParameterLowerBound(&b.a, 0, 0.2);
     problem->SetParameterUpperBound(&b.a, 0, 20.0);
@@ -153,6 +180,12 @@ Solved solve(const std::vector<Prepared>& data, const State& start, const Fixed&
     double* p[4] = {&b.a, &b.b, &b.lnA, &b.lnr};
     for (int k = 0; k < 4; ++k)
       if (fixed.obs[o][k] && !(k == 1 && fixed.shared_ratio)) problem->SetParameterBlockConstant(p[k]);
+  }
+  if (fixed.no_correction) {
+    problem->SetParameterBlockConstant(&st.w);
+  } else {
+    problem->SetParameterLowerBound(&st.w, 0, kCorrectionExponentMin);
+    problem->SetParameterUpperBound(&st.w, 0, kCorrectionExponentMax);
   }
   if (fixed.phi_J) {
     problem->SetParameterBlockConstant(&st.phi_J);
@@ -329,13 +362,16 @@ bool refit(const std::vector<Prepared>& data, const Core& c, State& out, double*
 
 // The headline parameters flattened, in named slots: phi_J, then per
 // observable a, b, lnA, lnr.
-enum Slot { kA = 0, kB = 1, kLnA = 2, kLnR = 3, kSlotsPerObservable = 4 };
+// observable a, b, lnA, lnr, c; then the correction's exponent w.
+enum Slot { kA = 0, kB = 1, kLnA = 2, kLnR = 3, kCorr = 4, kSlotsPerObservable = 5 };
 constexpr std::size_t kPhiJSlot = 0;
 constexpr std::size_t slot(std::size_t o, Slot k) { return 1 + kSlotsPerObservable * o + k; }
+constexpr std::size_t w_slot(std::size_t observables) { return 1 + kSlotsPerObservable * observables; }
 
 std::vector<double> headline(const State& s) {
   std::vector<double> v{s.phi_J};
-  for (const auto& b : s.blocks) v.insert(v.end(), {b.a, b.b, b.lnA, b.lnr});
+  for (const auto& b : s.blocks) v.insert(v.end(), {b.a, b.b, b.lnA, b.lnr, b.corr});
+  v.push_back(s.w);
   return v;
 }
 
@@ -422,7 +458,9 @@ CovarianceStage covariance_stage(const Core& c, double chi2_per_dof) {
   solve(c.data, c.best, c.fixed, c.phi_lo, c.phi_hi, &raw, &st);
   std::unique_ptr<ceres::Problem> problem(raw);
   std::vector<const double*> blocks{&st.phi_J};
-  for (auto& b : st.blocks) blocks.insert(blocks.end(), {&b.a, c.fixed.shared_ratio ? &st.ratio : &b.b, &b.lnA, &b.lnr});
+  for (auto& b : st.blocks)
+    blocks.insert(blocks.end(), {&b.a, c.fixed.shared_ratio ? &st.ratio : &b.b, &b.lnA, &b.lnr, &b.corr});
+  blocks.push_back(&st.w);
   const std::size_t nh = blocks.size();
   std::vector<double> cov_a_ratio(st.blocks.size(), 0.0);
   std::vector<double> var(nh, NAN);
@@ -694,6 +732,50 @@ void choose_knots(Core& c, const std::vector<int>& candidates, std::size_t n, Fr
                       std::to_string(res.knot_scan.size()) + " candidates");
 }
 
+// --- stage 1c: the leading correction to scaling ---------------------------
+// Refitted from the optimum without it, from three exponents w (knots kept,
+// then re-placed and polished); with Corrections::automatic kept only where
+// AICc falls by more than 2 with the n_obs + 1 more parameters.
+bool add_correction(Core& c, std::size_t n, std::size_t n_free, bool force, FitResult& res) {
+  Core best;
+  bool any = false;
+  for (double w0 : {0.3, 0.6, 1.0}) {
+    Core t = c;
+    t.fixed.no_correction = false;
+    State st = c.best;
+    st.w = w0;
+    for (auto& b : st.blocks) b.corr = 0.0;
+    Solved r = solve(t.data, st, t.fixed, t.phi_lo, t.phi_hi);
+    if (!r.ok) continue;
+    reknot(t.data, r.st, t.knots);
+    r = solve(t.data, r.st, t.fixed, t.phi_lo, t.phi_hi);
+    if (!r.ok) continue;
+    if (!any || r.cost < best.cost) {
+      t.best = r.st;
+      t.cost = r.cost;
+      best = t;
+      any = true;
+    }
+  }
+  const double nd = static_cast<double>(n);
+  auto aicc = [&](double cost, double k) { return nd - k - 1 > 0 ? 2 * cost + 2 * k + 2 * k * (k + 1) / (nd - k - 1) : INFINITY; };
+  const double k0 = static_cast<double>(n_free), k1 = k0 + static_cast<double>(c.data.size()) + 1;
+  res.aicc_without_correction = aicc(c.cost, k0);
+  if (!any) {
+    res.notes.push_back("the fit with a correction to scaling did not converge: fitted without one");
+    return false;
+  }
+  res.aicc_with_correction = aicc(best.cost, k1);
+  char buf[200];
+  const bool keep = std::isfinite(res.aicc_with_correction) &&
+                    (force || res.aicc_with_correction < res.aicc_without_correction - 2.0);
+  std::snprintf(buf, sizeof buf, "correction to scaling c (r gdot)^w %s: AICc %.4g with it, %.4g without",
+                keep ? "included" : "not needed", res.aicc_with_correction, res.aicc_without_correction);
+  res.notes.push_back(buf);
+  if (keep) c = best;
+  return keep;
+}
+
 }  // namespace
 
 FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec) {
@@ -755,6 +837,8 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
   if (!fit_core(c, setup.given, phi_J_given)) throw FitError("the fit did not converge from any start");
   if (auto_knots) choose_knots(c, candidates, n, free_parameters, res);
   n_free = free_parameters(c.knots);
+  if (spec.corrections != Corrections::off && add_correction(c, n, n_free, spec.corrections == Corrections::on, res))
+    n_free += in.size() + 1;
   res.knots = c.knots;
   res.n_points = n;
   res.n_params = n_free;
@@ -827,6 +911,7 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
     }
     f.params.push_back(make(slot(o, kLnA), "A", std::exp(b.lnA), std::exp(b.lnA), c.fixed.obs[o][kLnA]));
     f.params.push_back(make(slot(o, kLnR), "rate_scale", std::exp(b.lnr), std::exp(b.lnr), c.fixed.obs[o][kLnR]));
+    if (!c.fixed.no_correction) f.params.push_back(make(slot(o, kCorr), "correction", b.corr, 1.0, false));
     if (!f.params[0].identifiable || !f.params[1].identifiable) {
       // A degenerate collapse: phi_J's error bar means nothing either.
       if (!res.phi_J.fixed && res.phi_J.identifiable) {
@@ -843,13 +928,20 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
     f.used = c.data[o].index;
     const Asymptotes as = asymptotes(f.observable);
     for (std::size_t i = 0; i < c.data[o].phi.size(); ++i) {
-      const double model = log_collapse_model(c.best.phi_J, b.a, b.b, b.lnA, b.lnr, c.data[o].phi[i],
+      const double model = log_collapse_model(c.best.phi_J, b.a, b.b, b.lnA, b.lnr, b.corr, c.best.w, c.data[o].phi[i],
                                               c.data[o].ln_gdot[i], as, *c.data[o].spline, f.spline.data());
       const double out = (c.data[o].ln_x[i] - model) * c.data[o].inv_sigma[i];
       f.residuals.push_back(out);
       f.chi2 += out * out;
     }
     res.fits.push_back(std::move(f));
+  }
+  if (!c.fixed.no_correction) {
+    res.correction_exponent = make(w_slot(c.data.size()), "correction_exponent", c.best.w, 1.0, false);
+    if (c.best.w <= kCorrectionExponentMin * (1 + 1e-6) || c.best.w >= kCorrectionExponentMax * (1 - 1e-6)) {
+      res.correction_exponent->identifiable = false;
+      res.notes.push_back("the correction's exponent ran to the edge of its range (0.15 to 2): not identifiable");
+    }
   }
   if (res.chi2_per_dof > 1) {
     char buf[160];
@@ -880,8 +972,10 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
 double model_log_value(const FitResult& r, std::size_t k, double phi, double gdot) {
   const ObservableFit& f = r.fits.at(k);
   const ClampedSpline s(f.knots);
+  const double corr = f.params.size() > 4 ? f.params[4].value : 0.0;
+  const double w = r.correction_exponent ? r.correction_exponent->value : 0.0;
   return log_collapse_model(r.phi_J.value, f.params[0].value, f.params[1].value, std::log(f.params[2].value),
-                            std::log(f.params[3].value), phi, std::log(gdot), asymptotes(f.observable), s,
+                            std::log(f.params[3].value), corr, w, phi, std::log(gdot), asymptotes(f.observable), s,
                             f.spline.data());
 }
 

@@ -26,6 +26,11 @@ struct CollapseData {
 };
 
 enum class FitMode { free, mean_field, hatano };
+
+// The leading correction to scaling (master_curve.h, log_collapse_model):
+// off; on; or automatic, kept where it lowers AICc by more than 2.
+enum class Corrections { off, on, automatic };
+std::string to_string(Corrections c);
 std::string to_string(FitMode m);
 
 struct FitSpec {
@@ -46,6 +51,7 @@ struct FitSpec {
   // Joint fits: fit each observable alone too and include their tension on
   // phi_J in the joint error bar (PhiJConsistency).
   bool consistency = true;
+  Corrections corrections = Corrections::automatic;
 };
 
 struct FitParam {
@@ -63,7 +69,7 @@ struct CurveSample {  // the fitted master curve, for plots
 
 struct ObservableFit {
   Observable observable;
-  std::vector<FitParam> params;  // a, b (paper names), A, rate_scale
+  std::vector<FitParam> params;  // a, b (paper names), A, rate_scale; with a correction, its amplitude "correction"
   std::vector<double> knots, spline;  // master-curve spline
   double chi2 = 0;
   std::size_t n_points = 0;
@@ -102,6 +108,11 @@ struct FitResult {
   FitMode mode;
   FitParam phi_J;
   std::optional<FitParam> alpha;  // with FitSpec::shared_alpha
+  // With a correction to scaling: its exponent w (shared by the observables).
+  std::optional<FitParam> correction_exponent;
+  // AICc without and with the correction (NAN where it was not tried).
+  double aicc_without_correction = std::numeric_limits<double>::quiet_NaN();
+  double aicc_with_correction = std::numeric_limits<double>::quiet_NaN();
   std::vector<ObservableFit> fits;
   double chi2 = 0, chi2_per_dof = 0, aic = 0;
   std::size_t n_points = 0, n_params = 0;

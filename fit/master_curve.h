@@ -113,16 +113,22 @@ T log_master_curve(const T& u, const T& j_plus, const T& j_minus, const ClampedS
 
 // ln X of the collapse, the one formula the residual, the evaluation and the
 // report share (Eqs. (T:scale)-(w:scale) in the single-variable form above):
-//   ln X = ln A + b ln(r gdot) + ln H(u),  u = (phi - phi_J) (r gdot)^(-b/a),
+//   ln X = ln A + b ln(r gdot) + ln H(u) + c (r gdot)^w,
+//   u = (phi - phi_J) (r gdot)^(-b/a),
 // with the asymptotes' exponents j+ and j- from the observable's c_jam, c_unj.
+// The last term is the leading correction to scaling (c = 0: none): an
+// irrelevant variable adds gdot^(omega / z nu) h(x) to the scaling function
+// (Olsson and Teitel, PRE 83, 030302 (2011); Vagberg, Olsson and Teitel, PRE
+// 93, 052902 (2016)), here with h proportional to the leading one, so that
+// X = A (r gdot)^b H(u) (1 + c (r gdot)^w) to first order in c; w = omega / z nu.
 template <class T>
-T log_collapse_model(const T& phi_J, const T& a, const T& b, const T& lnA, const T& lnr, double phi, double ln_gdot,
-                     const Asymptotes& as, const ClampedSpline& s, const T* y) {
+T log_collapse_model(const T& phi_J, const T& a, const T& b, const T& lnA, const T& lnr, const T& c, const T& w,
+                     double phi, double ln_gdot, const Asymptotes& as, const ClampedSpline& s, const T* y) {
   using std::exp;
   const T ln_rg = lnr + ln_gdot;
   const T u = (phi - phi_J) * exp(-(b / a) * ln_rg);
   const T j_plus = a * (1.0 - as.c_jammed / b), j_minus = a * (1.0 - as.c_unjammed / b);
-  return lnA + b * ln_rg + log_master_curve(u, j_plus, j_minus, s, y);
+  return lnA + b * ln_rg + log_master_curve(u, j_plus, j_minus, s, y) + c * exp(w * ln_rg);
 }
 
 }  // namespace jamscale

@@ -13,6 +13,8 @@ struct Truth {
   Observable obs = Observable::S;
   double phi_J = 0.84285, a = 1.0, b = 0.4, A = 0.05, r = 0.03;
   double bagnold = 0.7;  // ln of the unjammed amplitude's departure, a smooth bump
+  // A correction to scaling: X -> X exp(corr (r gdot)^w) (0: exact scaling).
+  double corr = 0.0, w = 0.5;
 };
 
 // ln H(u) of the truth: the asymptotic basis plus a smooth correction that
@@ -28,7 +30,7 @@ inline double true_log_H(const Truth& t, double u) {
 inline double true_value(const Truth& t, double phi, double gdot) {
   const double rg = t.r * gdot;
   const double u = (phi - t.phi_J) / std::pow(rg, t.b / t.a);
-  return t.A * std::pow(rg, t.b) * std::exp(true_log_H(t, u));
+  return t.A * std::pow(rg, t.b) * std::exp(true_log_H(t, u) + t.corr * std::pow(rg, t.w));
 }
 
 // phi from 0.80 to 0.88 (step 0.01 unless given), gdot 1e-6 to 1e-3 (two per decade);

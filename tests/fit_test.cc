@@ -209,6 +209,53 @@ TEST(Collapse, JointFitReportsTheTensionOfObservablesThatDisagreeOnPhiJ) {
   for (const auto& one : k.consistency->single) EXPECT_LE(k.phi_J.err, 1.5 * one.err);
 }
 
+// A table with a known correction to scaling, X (1 + c (r gdot)^w) with
+// c = 3, w = 0.3 (a 13 % correction at the largest rate, 2 % at the
+// smallest), 0.5 % noise. Without the correction the fit is biased (y_gamma
+// and y_phi more than 3 sigma off, chi2/dof above 3); the default (auto)
+// includes it and recovers phi_J and the exponents within 2 sigma. On exact
+// scaling it adds nothing.
+TEST(Collapse, CorrectionToScalingRemovesTheBiasItCauses) {
+  Truth t;
+  t.corr = 3.0;
+  t.w = 0.3;
+  for (unsigned seed : {1u, 2u}) {
+    const CollapseData d = synthetic(t, 0.005, 0.005, seed);
+    FitSpec off = quick();
+    off.corrections = Corrections::off;
+    const FitResult biased = fit_collapse({d}, off);
+    EXPECT_GT(biased.chi2_per_dof, 3.0) << seed;
+    EXPECT_GT(std::abs(biased.find("y_gamma")->value - t.b), 3 * biased.find("y_gamma")->err) << seed;
+    EXPECT_GT(std::abs(biased.find("y_phi")->value - t.a), 3 * biased.find("y_phi")->err) << seed;
+    EXPECT_FALSE(biased.correction_exponent);
+
+    // With the error parts the product uses (bootstrap, windows): the
+    // correction is nearly degenerate with the exponents, and the covariance
+    // alone is then too narrow (y_gamma 0.407 +- 0.0027 for seed 1).
+    FitSpec full = quick();
+    full.bootstrap = 40;
+    full.windows = true;
+    full.threads = 2;
+    const FitResult r = fit_collapse({d}, full);
+    ASSERT_TRUE(r.correction_exponent) << seed;
+    EXPECT_LT(r.aicc_with_correction, r.aicc_without_correction - 2) << seed;
+    EXPECT_LT(r.chi2_per_dof, 1.5) << seed;
+    EXPECT_NEAR(r.phi_J.value, t.phi_J, 2 * r.phi_J.err) << seed;
+    EXPECT_NEAR(r.find("y_gamma")->value, t.b, 2 * r.find("y_gamma")->err) << seed;
+    EXPECT_NEAR(r.find("y_phi")->value, t.a, 2 * r.find("y_phi")->err) << seed;
+    ASSERT_EQ(r.fits[0].params.size(), 5u);
+    EXPECT_EQ(r.fits[0].params[4].name, "correction");
+    EXPECT_GT(r.fits[0].params[4].value, 0.0);
+    // The model the report draws includes the correction.
+    const std::size_t i = d.size() - 1;
+    EXPECT_NEAR(model_log_value(r, 0, d.phi[i], d.gdot[i]), std::log(d.value[i]), 4 * d.err[i] / d.value[i]);
+  }
+  Truth exact;
+  const FitResult plain = fit_collapse({synthetic(exact, 0.005, 0.005, 1)}, quick());
+  EXPECT_FALSE(plain.correction_exponent);
+  EXPECT_TRUE(std::isfinite(plain.aicc_with_correction));
+}
+
 TEST(Collapse, JointFitWithASharedAlphaRecoversIt) {
   // Mean-field exponents share alpha = (Delta + 4)/2 = 2.5, Eq. (alpha).
   Truth s;  // S: y_phi = 1, y_gamma = 0.4
