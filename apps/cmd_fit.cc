@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "cli_common.h"
+#include "window_stability.h"
 #include "collapse.h"
 #include "commands.h"
 #include "fit_tools.h"
@@ -28,6 +29,7 @@ struct FitOptions {
   int bootstrap = 200;
   int knots = 0;
   std::string corrections = "auto";
+  bool window_test = false;
   bool scan = false;
   bool shared_alpha = false;
   double relative_error = 0;
@@ -164,6 +166,7 @@ nlohmann::json param_json(const FitParam& p) {
   nlohmann::json j{{"value", p.value}, {"err", p.err}, {"err_cov", p.err_cov}, {"err_boot", p.err_boot},
                    {"err_sys", p.err_sys}};
   if (p.err_tension > 0) j["err_tension"] = p.err_tension;
+  if (p.err_window > 0) j["err_window"] = p.err_window;
   if (p.fixed) j["fixed"] = true;
   return j;
 }
@@ -179,6 +182,7 @@ std::string pm(const FitParam& p) {
   os.precision(2);
   os << " +- " << p.err << "  (cov " << p.err_cov << ", boot " << p.err_boot << ", sys " << p.err_sys;
   if (p.err_tension > 0) os << ", tension " << p.err_tension;
+  if (p.err_window > 0) os << ", windows " << p.err_window;
   os << ")";
   return os.str();
 }
@@ -296,6 +300,47 @@ void print_result(const FitResult& r, double delta) {
   for (const auto& n : r.notes) std::printf("    note: %s\n", n.c_str());
 }
 
+nlohmann::json window_test_json(const WindowTest& t) {
+  nlohmann::json j{{"stable", t.stable}, {"notes", t.notes}};
+  for (const auto& sh : t.shifts)
+    j["parameters"][sh.name] = {{"value", sh.full}, {"err", sh.err}, {"spread", sh.spread},
+                                {"shift_in_combined_errors", sh.shift}, {"stable", sh.stable}};
+  for (const auto& w : t.windows) {
+    nlohmann::json wj{{"gdot_min", w.gdot_min}, {"gdot_max", std::isfinite(w.gdot_max) ? nlohmann::json(w.gdot_max) : nlohmann::json(nullptr)},
+                      {"limit_moved", w.upper ? "upper" : "lower"}, {"chi2_per_dof", w.fit.chi2_per_dof},
+                      {"n_points", w.fit.n_points}};
+    for (const auto& sh : t.shifts)
+      if (const FitParam* p = w.fit.find(sh.name)) wj[sh.name] = param_json(*p);
+    j["windows"].push_back(wj);
+  }
+  return j;
+}
+
+void print_window_test(const WindowTest& t) {
+  std::printf("  window test (%s): each window's fit against the full one\n", t.stable ? "stable" : "NOT stable");
+  std::printf("    %-24s", "window");
+  for (const auto& sh : t.shifts) std::printf(" %-22s", sh.name.c_str());
+  std::printf(" chi2/dof\n");
+  for (const auto& w : t.windows) {
+    char lim[64];
+    if (w.upper)
+      std::snprintf(lim, sizeof lim, "gdot <= %.3g", w.gdot_max);
+    else
+      std::snprintf(lim, sizeof lim, "gdot >= %.3g", w.gdot_min);
+    std::printf("    %-24s", lim);
+    for (const auto& sh : t.shifts) {
+      const FitParam* p = w.fit.find(sh.name);
+      char v[64] = "-";
+      if (p && p->identifiable) std::snprintf(v, sizeof v, "%.5g +- %.2g", p->value, p->err);
+      std::printf(" %-22s", v);
+    }
+    std::printf(" %.3g\n", w.fit.chi2_per_dof);
+  }
+  for (const auto& sh : t.shifts)
+    std::printf("    %-10s largest move %.3g (%.2g combined errors): %s\n", sh.name.c_str(), sh.spread, sh.shift,
+                sh.stable ? "stable" : "moves");
+}
+
 std::vector<Observable> observables_of(const std::string& s) {
   if (s == "all") return {Observable::T, Observable::S, Observable::P, Observable::omega};
   const auto o = parse_observable(s);
@@ -315,7 +360,13 @@ void run_fit(const FitOptions& o) {
   } catch (const FitError& e) {
     throw InvalidValue(o.table + ": " + e.what());
   }
+  std::optional<WindowTest> wt;
+  if (o.window_test) {
+    wt = window_test(data, spec, r);
+    include_window_spread(r, *wt);
+  }
   nlohmann::json j = result_json(r, delta);
+  if (wt) j["window_test"] = window_test_json(*wt);
   j["command"] = "fit";
   j["provenance"] = provenance();
   j["table"] = o.table;
@@ -337,6 +388,7 @@ void run_fit(const FitOptions& o) {
     j["local_exponents"][name] = {{"phi", le.phi},       {"mean", le.mean},     {"two_sd", le.two_sd},
                                   {"values", le.values}, {"pairs", le.pairs}, {"two_sd_propagated", le.two_sd_propagated}};
   }
+  if (wt) print_window_test(*wt);
   if (o.scan && data.size() == 1) {
     std::printf("  window scan (free exponents against the upper gdot limit):\n");
     const auto scan = window_scan(data[0], spec);
@@ -460,6 +512,9 @@ void add_fit(CLI::App& root) {
       "T: x_phi, x_gamma; omega: z_phi, z_gamma.");
   add_fit_options(sub, *o, true);
   sub->add_flag("--scan", o->scan, "Also fit the free exponents for every upper gdot limit (window scan)");
+  sub->add_flag("--window-test", o->window_test,
+                "Refit with the upper gdot limit lowered and the lower one raised, one rate at a time: are phi_J and "
+                "the exponents stable? A parameter that moves beyond its error bar gets the spread in it");
   sub->add_flag("--shared-alpha", o->shared_alpha,
                 "With --observable all: one ratio alpha = x_phi/x_gamma = y_phi/y_gamma = ... for all, Eq. (alpha)");
   sub->callback([o] { run_fit(*o); });

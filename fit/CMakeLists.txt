@@ -6,7 +6,7 @@ target_link_libraries(jamscale_table PUBLIC hdf5::hdf5_cpp hdf5::hdf5)
 # The collapse-fitting library: Ceres, our own templated master-curve spline.
 find_package(Ceres REQUIRED)
 find_package(Eigen3 REQUIRED)
-add_library(jamscale_fit collapse.cc consistency.cc exponents.cc quality_collapse.cc power_law.cc
+add_library(jamscale_fit collapse.cc consistency.cc window_stability.cc exponents.cc quality_collapse.cc power_law.cc
             analysis_rheology.cc analysis_structure.cc analysis_windows.cc)
 target_include_directories(jamscale_fit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jamscale_fit PUBLIC Ceres::ceres Eigen3::Eigen GSL::gsl jamscale_table)

@@ -1,0 +1,53 @@
+// The window test (fit/window_stability.h): on a table with a correction to
+// scaling, a fit without it drifts as the window of rates moves and is
+// flagged, and its error bars take the spread; with the correction, or on
+// exact scaling, the parameters stay put.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fit_synthetic.h"
+#include "window_stability.h"
+
+namespace jamscale {
+namespace {
+
+using testing::synthetic;
+using testing::Truth;
+
+FitSpec covariance_only(Corrections c) {
+  FitSpec s;
+  s.bootstrap = 0;
+  s.windows = false;
+  s.corrections = c;
+  return s;
+}
+
+TEST(WindowStability, AMissingCorrectionDriftsAcrossWindowsAndWidensTheErrors) {
+  Truth t;
+  t.corr = 3.0;
+  t.w = 0.3;
+  const CollapseData d = synthetic(t, 0.005, 0.005, 1);
+  const FitSpec off = covariance_only(Corrections::off);
+  FitResult biased = fit_collapse({d}, off);
+  const double err_before = biased.find("y_gamma")->err;
+  const WindowTest wt = window_test({d}, off, biased);
+  ASSERT_GE(wt.windows.size(), 6u);  // 7 rates: 3 windows on each side
+  EXPECT_FALSE(wt.stable);
+  include_window_spread(biased, wt);
+  const FitParam* yg = biased.find("y_gamma");
+  EXPECT_GT(yg->err, 1.5 * err_before);
+  EXPECT_GT(yg->err_window, 0.0);
+  // The widened error bar now reaches the truth the biased fit missed.
+  EXPECT_LT(std::abs(yg->value - t.b), 2.5 * yg->err);
+
+  Truth exact;
+  const CollapseData e = synthetic(exact, 0.005, 0.005, 1);
+  const FitResult plain = fit_collapse({e}, off);
+  const WindowTest ok = window_test({e}, off, plain);
+  EXPECT_TRUE(ok.stable);
+  for (const auto& sh : ok.shifts) EXPECT_LE(sh.shift, 3.0) << sh.name;
+}
+
+}  // namespace
+}  // namespace jamscale
