@@ -2,6 +2,7 @@
 // mean-field, Hatano, joint) -> window scan and local exponents -> report.
 // jamscale report DIR: the report alone, from DIR/analysis.json.
 #include <algorithm>
+#include <set>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -109,6 +110,43 @@ nlohmann::json analyse(const std::string& dir, const Scene& scene, int bootstrap
     };
     oa["verdict"] = compare_verdict(stat("mean-field", "aic"), stat("hatano", "aic"), stat("mean-field", "chi2_per_dof"),
                                     stat("hatano", "chi2_per_dof"));
+    // The verdict per window: the paper's mean-field window (gdot <= 5e-5,
+    // Sec. V) and Hatano's (gdot >= 1e-4), where the table has three rates or
+    // more in them (AIC and chi2/dof only: no bootstrap).
+    if (hatano(*obs, delta)) {
+      const std::set<double> rates(d.gdot.begin(), d.gdot.end());
+      struct Win {
+        const char* name;
+        double lo, hi;
+      };
+      for (const Win w : {Win{"gdot <= 5e-5 (the paper's mean-field window)", 0.0, 5e-5 * 1.02},
+                          Win{"gdot >= 1e-4 (Hatano's window)", 1e-4 * 0.98, INFINITY}}) {
+        const auto n = std::count_if(rates.begin(), rates.end(), [&](double g) { return g >= w.lo && g <= w.hi; });
+        if (n < 3 || static_cast<std::size_t>(n) == rates.size()) continue;
+        FitSpec ws = base;
+        ws.bootstrap = 0;
+        ws.windows = false;
+        ws.gdot_min = w.lo;
+        ws.gdot_max = w.hi;
+        double aic[2] = {INFINITY, INFINITY}, chi[2] = {INFINITY, INFINITY};
+        int k = 0;
+        for (FitMode m : {FitMode::mean_field, FitMode::hatano}) {
+          ws.mode = m;
+          try {
+            const FitResult r = fit_collapse({d}, ws);
+            aic[k] = r.aic;
+            chi[k] = r.chi2_per_dof;
+          } catch (const FitError&) {
+          }
+          ++k;
+        }
+        oa["window_verdicts"].push_back({{"window", w.name},
+                                         {"rates", n},
+                                         {"aic_mean_field", std::isfinite(aic[0]) ? nlohmann::json(aic[0]) : nlohmann::json(nullptr)},
+                                         {"aic_hatano", std::isfinite(aic[1]) ? nlohmann::json(aic[1]) : nlohmann::json(nullptr)},
+                                         {"verdict", compare_verdict(aic[0], aic[1], chi[0], chi[1])}});
+      }
+    }
     an["observables"][name] = oa;
   }
   if (all.size() > 1) {

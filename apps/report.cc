@@ -89,6 +89,100 @@ std::string write_collection_report(const std::string& dir, const nlohmann::json
 
 }  // namespace
 
+namespace {
+
+// The report's first screen: phi_J (joint, and each observable alone, with
+// the consistency check), the exponents against mean-field and Hatano, and
+// the verdict per window. Every number carries the data-key of the parameter
+// table (OBS.MODE.PARAM.FIELD), so the browser test checks it against
+// analysis.json too.
+struct Answer {
+  std::string html, md;
+};
+
+Answer the_answer(const nlohmann::json& an) {
+  std::ostringstream h, m;
+  auto cell = [&](const std::string& key, const nlohmann::json& p, bool with_err) {
+    if (!p.is_object() || !p.contains("value") || !p["value"].is_number()) return std::string("not identifiable");
+    std::ostringstream c;
+    c << "<span class='num' data-key='" << key << ".value' data-value='" << exact(p["value"].get<double>()) << "'>"
+      << num(p["value"].get<double>(), 6) << "</span>";
+    if (with_err && p.contains("err") && !p.contains("fixed"))
+      c << " &plusmn; <span class='num' data-key='" << key << ".err' data-value='" << exact(p["err"].get<double>())
+        << "'>" << num(p["err"].get<double>(), 2) << "</span>";
+    return c.str();
+  };
+  auto text = [&](const nlohmann::json& p) {
+    if (!p.is_object() || !p.contains("value") || !p["value"].is_number()) return std::string("not identifiable");
+    return num(p["value"].get<double>(), 6) + " +- " + (p.contains("err") ? num(p["err"].get<double>(), 2) : "?");
+  };
+  h << "<section id='answer'><h2>The answer</h2>\n";
+  m << "## The answer\n\n";
+  const nlohmann::json& obs = an.at("observables");
+  if (an.contains("joint") && !an["joint"].contains("error")) {
+    const auto& j = an["joint"];
+    h << "<p class='headline'><b>phi_J = " << cell("joint.free.phi_J", j["phi_J"], true) << "</b> (one phi_J for";
+    m << "**phi_J = " << text(j["phi_J"]) << "** (one phi_J for";
+    for (const auto& [name, oa] : obs.items()) h << " " << name, m << " " << name;
+    h << "; chi2/dof " << num(j.value("chi2_per_dof", NAN), 3) << ")</p>\n";
+    m << "; chi2/dof " << num(j.value("chi2_per_dof", NAN), 3) << ")\n\n";
+    if (j.contains("phi_J_consistency")) {
+      const auto& c = j["phi_J_consistency"];
+      const bool tension = c.value("tension", false);
+      h << "<p id='consistency'>" << (tension ? "<b>The observables disagree on phi_J</b>" : "The observables agree on phi_J")
+        << ": chi2 = " << num(c.value("chi2", NAN), 3) << " for " << c.value("dof", 0) << " dof (p = "
+        << num(c.value("p_value", NAN), 2) << ", Birge ratio " << num(c.value("birge_ratio", NAN), 3) << ")"
+        << (tension ? "; the joint error bar includes the tension (it was +- " + num(c.value("joint_err_before", NAN), 2) + ")"
+                    : std::string())
+        << ".</p>\n";
+      m << (tension ? "**The observables disagree on phi_J**" : "The observables agree on phi_J") << ": chi2 = "
+        << num(c.value("chi2", NAN), 3) << " for " << c.value("dof", 0) << " dof (p = " << num(c.value("p_value", NAN), 2)
+        << ", Birge ratio " << num(c.value("birge_ratio", NAN), 3) << ").\n\n";
+    }
+  }
+  h << "<table id='answer-table'><tr><th>observable</th><th>phi_J alone</th><th>a (phi exponent)</th><th>mean-field</th>"
+       "<th>Hatano</th><th>b (rate exponent)</th><th>mean-field</th><th>Hatano</th><th>chi2/dof</th></tr>\n";
+  m << "| observable | phi_J alone | a | mean-field | Hatano | b | mean-field | Hatano | chi2/dof |\n"
+       "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const auto& [name, oa] : obs.items()) {
+    if (!oa.contains("free") || oa["free"].contains("error")) continue;
+    const auto& f = oa["free"];
+    const ExponentNames nm = exponent_names(*parse_observable(name));
+    auto pred = [&](const char* p, const char* k) {
+      return f["predictions"].contains(p) && f["predictions"][p].contains(k) ? num(f["predictions"][p][k].get<double>(), 3)
+                                                                              : std::string("-");
+    };
+    const std::string key = name + ".free.";
+    h << "<tr><td>" << name << "</td><td>" << cell(key + "phi_J", f["phi_J"], true) << "</td><td>"
+      << cell(key + nm.phi, f[nm.phi], true) << "</td><td>" << pred(nm.phi, "mean_field") << "</td><td>"
+      << pred(nm.phi, "hatano") << "</td><td>" << cell(key + nm.gamma, f[nm.gamma], true) << "</td><td>"
+      << pred(nm.gamma, "mean_field") << "</td><td>" << pred(nm.gamma, "hatano") << "</td><td>"
+      << num(f.value("chi2_per_dof", NAN), 3) << "</td></tr>\n";
+    m << "| " << name << " | " << text(f["phi_J"]) << " | " << text(f[nm.phi]) << " | " << pred(nm.phi, "mean_field") << " | "
+      << pred(nm.phi, "hatano") << " | " << text(f[nm.gamma]) << " | " << pred(nm.gamma, "mean_field") << " | "
+      << pred(nm.gamma, "hatano") << " | " << num(f.value("chi2_per_dof", NAN), 3) << " |\n";
+  }
+  h << "</table>\n<h3>Mean-field or Hatano, per window</h3><ul id='window-verdicts'>\n";
+  m << "\n### Mean-field or Hatano, per window\n\n";
+  for (const auto& [name, oa] : obs.items()) {
+    if (!oa.contains("verdict")) continue;
+    h << "<li><b>" << name << "</b>, all rates: " << oa["verdict"].get<std::string>();
+    m << "- **" << name << "**, all rates: " << oa["verdict"].get<std::string>();
+    if (oa.contains("window_verdicts"))
+      for (const auto& w : oa["window_verdicts"]) {
+        h << "; " << w["window"].get<std::string>() << ": " << w["verdict"].get<std::string>();
+        m << "; " << w["window"].get<std::string>() << ": " << w["verdict"].get<std::string>();
+      }
+    h << "</li>\n";
+    m << "\n";
+  }
+  h << "</ul></section>\n";
+  m << "\n";
+  return {h.str(), m.str()};
+}
+
+}  // namespace
+
 std::string write_report(const std::string& dir) {
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
     throw InvalidValue("report: gnuplot not found (Debian: apt-get install gnuplot-nox)");
@@ -307,19 +401,20 @@ std::string write_report(const std::string& dir) {
            << cell("z_hatano") << "</td><td>" << num(fit["chi2_per_dof"].get<double>(), 3) << "</td></tr>\n";
     }
   };
-  std::ostringstream verdicts_md, verdicts_html;
-  for (const auto& [obs_name, oa] : an.at("observables").items()) {
+  for (const auto& [obs_name, oa] : an.at("observables").items())
     for (const char* mode : {"free", "mean-field", "hatano"})
       if (oa.contains(mode)) add_rows(obs_name, mode, oa[mode]);
-    if (oa.contains("verdict")) {
-      verdicts_md << "- **" << obs_name << "**: " << oa["verdict"].get<std::string>() << "\n";
-      verdicts_html << "<li><b>" << obs_name << "</b>: " << oa["verdict"].get<std::string>() << "</li>\n";
-    }
-  }
   if (an.contains("joint")) add_rows("joint", "free", an["joint"]);
   rows << "</table>\n";
+  const Answer answer = the_answer(an);
 
-  md << "\n## Verdict (mean-field against Hatano, all rates)\n\n" << verdicts_md.str() << "\n## Figures\n\n";
+  {  // the answer first: the parameter table goes after it
+    std::string table_md = md.str();
+    const std::string title = "# jamscale report: " + an.value("scene", std::string("scan")) + "\n\n";
+    md.str("");
+    md << title << answer.md << "## Full parameter table\n\n" << table_md.substr(title.size());
+  }
+  md << "\n## Figures\n\n";
   for (const auto& f : figures) md << "![" << f.caption << "](report/" << f.name << ".png)\n\n*" << f.caption << "*\n\n";
   AnalysesSection extra;
   if (an.contains("analyses")) extra = render_analyses(an["analyses"], fig_dir);
@@ -341,12 +436,14 @@ std::string write_report(const std::string& dir) {
        << "</title>\n<style>body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse}"
           "td,th{border:1px solid #ccc;padding:3px 6px}td.num{text-align:right;font-family:monospace}img{max-width:100%}"
           "</style></head><body>\n<h1>jamscale report: " << an.value("scene", std::string("scan")) << "</h1>\n"
-       << "<p id='figure-check'>figures not checked (JavaScript off)</p>\n<h2>Fitted parameters</h2>\n" << rows.str()
-       << "<h2>Verdict (mean-field against Hatano, all rates)</h2><ul>" << verdicts_html.str() << "</ul>\n<h2>Figures</h2>\n";
+       << "<p id='figure-check'>figures not checked (JavaScript off)</p>\n" << answer.html
+       << "<h2>Figures</h2>\n";
   for (const auto& f : figures)
     html << "<figure><img alt='" << f.name << "' src='data:image/png;base64," << base64(slurp(fig_dir + "/" + f.name + ".png"))
          << "'><figcaption>" << f.caption << "</figcaption></figure>\n";
   html << extra.html;
+  html << "<details id='parameters'><summary><b>Full parameter table</b> (every fit, every parameter)</summary>\n" << rows.str()
+       << "</details>\n";
   std::string prov_html = provenance_md.str();
   html << "<h2>Provenance</h2><pre>" << prov_html << "</pre>\n"
        << "<script>window.addEventListener('load',function(){var im=document.images,ok=0;for(var i=0;i<im.length;i++)"

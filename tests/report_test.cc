@@ -78,7 +78,21 @@ gdot_log = { from = 3e-3, to = 3e-2, per_decade = 4 }
   EXPECT_EQ(m[1], m[2]) << "a figure did not load";
   EXPECT_GE(std::stoi(m[2]), 15) << "raw, collapse, residuals, scan and local figures for T, S, P, omega";
 
-  // Every number in the parameter table equals the analysis JSON's.
+  // The first screen leads with the answer: joint phi_J, each observable's,
+  // the exponents and the verdicts, before the figures; the full parameter
+  // table comes last, collapsed.
+  const auto answer = dom.find("id=\"answer\""), figures = dom.find("<h2>Figures</h2>"),
+             table = dom.find("<details id=\"parameters\">");
+  ASSERT_NE(answer, std::string::npos);
+  ASSERT_NE(table, std::string::npos) << "the parameter table is collapsed by default";
+  EXPECT_LT(answer, figures);
+  EXPECT_LT(figures, table);
+  const std::string first = dom.substr(answer, figures - answer);
+  for (const char* k : {"joint.free.phi_J.value", "joint.free.phi_J.err", "S.free.phi_J.value", "T.free.x_gamma.value",
+                        "S.free.y_gamma.err", "id=\"consistency\"", "window-verdicts"})
+    EXPECT_NE(first.find(k), std::string::npos) << k;
+
+  // Every number in the answer and the parameter table equals the analysis JSON's.
   std::ifstream in(dir + "/analysis.json");
   const auto an = nlohmann::json::parse(in);
   const std::regex cell("data-key=\"([^\"]+)\" data-value=\"([^\"]+)\"");
