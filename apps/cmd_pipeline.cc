@@ -97,7 +97,8 @@ nlohmann::json analyse(const std::string& dir, const Scene& scene, int bootstrap
       for (std::size_t i = 0; i < f.used.size(); ++i)
         oa["residuals"].push_back({d.phi[f.used[i]], d.gdot[f.used[i]], f.residuals[i]});
       const LocalExponent le = local_exponent(d, free.phi_J.value);
-      oa["local"] = {{"phi", le.phi}, {"mean", le.mean}, {"two_sd", le.two_sd}, {"values", le.values}, {"pairs", le.pairs},
+      oa["local"] = {{"phi", le.phi}, {"mean", le.mean}, {"two_sd", le.two_sd}, {"values", le.values},
+                     {"errors", le.errors}, {"pairs", le.pairs},
                      {"two_sd_propagated", le.two_sd_propagated}};
       const ExponentNames nm = exponent_names(*obs);
       for (const auto& w : window_scan(d, base))

@@ -339,24 +339,27 @@ std::string write_report(const std::string& dir) {
     if (oa.contains("local") && oa["local"].contains("values") && !oa["local"]["values"].empty()) {
       const std::string name = "local_" + obs_name;
       std::ofstream dat(fig_dir + "/" + name + ".dat");
-      dat << "# sqrt(gdot1 gdot2) local exponent\n";
+      dat << "# sqrt(gdot1 gdot2) local_exponent its_standard_error\n";
       const auto& L = oa["local"];
+      const bool with_errors = L.contains("errors") && L["errors"].size() == L["values"].size();
       for (std::size_t k = 0; k < L["values"].size(); ++k)
         dat << exact(std::sqrt(L["pairs"][k][0].get<double>() * L["pairs"][k][1].get<double>())) << " "
-            << exact(L["values"][k]) << "\n";
+            << exact(L["values"][k]) << " " << (with_errors ? exact(L["errors"][k]) : "0") << "\n";
       dat.close();
       std::ofstream gp(fig_dir + "/" + name + ".gp");
       gp << header(name, "sqrt(gdot_1 gdot_2)", "local " + std::string(nm.gamma), true, false)
          << "set title 'phi = " << num(L["phi"].get<double>()) << ": mean " << num(L["mean"].get<double>()) << " +- "
          << num(L["two_sd"].get<double>(), 2)
          << (L.value("two_sd_propagated", false) ? " (2 standard errors of the one pair)'\n" : " (2 sd)'\n")
-         << "plot '" << name << ".dat' using 1:2 with points pt 7 ps 1.5 title 'two-point " << esc(nm.gamma) << "', "
+         << "plot '" << name << ".dat' using 1:2:3 with yerrorbars pt 7 ps 1.5 title 'two-point " << esc(nm.gamma)
+         << " (one standard error)', "
          << mf.b << " with lines dt 2 title 'mean-field'";
       if (ht) gp << ", " << ht->b << " with lines dt 3 title 'Hatano'";
       gp << "\n";
       gp.close();
       if (gnuplot(fig_dir, name))
-        figures.push_back({name, "two-point local exponent " + std::string(nm.gamma) + " at phi nearest phi_J, Eqs. (eq20)-(eq21)"});
+        figures.push_back({name, "two-point local exponent " + std::string(nm.gamma) +
+                                     " against gdot at the phi nearest phi_J, Eqs. (eq20)-(eq21): where the exponent changes"});
     }
   }
 

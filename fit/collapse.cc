@@ -1009,6 +1009,7 @@ LocalExponent local_exponent(const CollapseData& d, double phi_J) {
     for (auto it = x.begin(); it != x.end() && std::next(it) != x.end(); ++it)
       add(it->first, std::next(it)->first, it->second, std::next(it)->second);
   }
+  le.errors = errs;
   if (!le.values.empty()) {
     le.mean = std::accumulate(le.values.begin(), le.values.end(), 0.0) / le.values.size();
     le.two_sd_propagated = le.values.size() < 2;

@@ -145,6 +145,7 @@ struct LocalExponent {
   double phi = 0;
   std::vector<std::pair<double, double>> pairs;  // (gdot1, gdot2)
   std::vector<double> values;
+  std::vector<double> errors;  // one standard error of each value, from the two points' error bars
   double mean = 0, two_sd = 0;
   bool two_sd_propagated = false;
 };

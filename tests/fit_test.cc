@@ -302,6 +302,9 @@ TEST(LocalExponents, OtherRatesUseNeighboursAndOnePairGetsAPropagatedError) {
   EXPECT_EQ(le.values.size(), 3u);
   EXPECT_NEAR(le.mean, 0.4, 1e-12);
   EXPECT_FALSE(le.two_sd_propagated);
+  // Each pair's own error: sqrt(0.02^2 + 0.02^2) / ln(gdot_2 / gdot_1), half a decade apart.
+  ASSERT_EQ(le.errors.size(), 3u);
+  for (double e : le.errors) EXPECT_NEAR(e, std::sqrt(2.0) * 0.02 / (0.5 * std::log(10.0)), 1e-3);
   // Two rates only: one pair, whose spread would be 0; its error is
   // propagated, 2 sqrt(0.02^2 + 0.02^2) / ln 10 for a decade with 2 % errors.
   CollapseData two;
