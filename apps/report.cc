@@ -15,6 +15,7 @@
 #include "exponents.h"
 #include "fit_tools.h"
 #include "grid.h"
+#include "master_curve.h"
 #include "report_analyses.h"
 #include "report_tools.h"
 
@@ -253,6 +254,36 @@ std::string write_report(const std::string& dir) {
         }
         dat << "\n\n";
       }
+      // The fitted master curve of each branch (blocks 2 jammed, 3 unjammed):
+      // with u = Phi / (r gdot)^(b/a), x = gdot / |Phi|^(a/b) = |u|^(-a/b) / r
+      // and X / |Phi|^a = A |u|^(-a) H(u) (the correction to scaling, which
+      // depends on gdot apart, left out), over the data's range of |u|.
+      const double A = value("A", NAN), r = value("rate_scale", NAN);
+      const bool curve = fit.contains("master_curve") && fit["master_curve"].contains(obs_name) && std::isfinite(A) &&
+                         std::isfinite(r);
+      if (curve) {
+        const auto& mc = fit["master_curve"][obs_name];
+        const ClampedSpline spline(mc["knots_zeta"].get<std::vector<double>>());
+        const std::vector<double> y = mc["spline"].get<std::vector<double>>();
+        const Asymptotes as = asymptotes(obs);
+        const double jp = a * (1 - as.c_jammed / b), jm = a * (1 - as.c_unjammed / b);
+        for (int branch : {1, -1}) {
+          double lo = INFINITY, hi = 0;
+          for (std::size_t i = 0; i < d.size(); ++i) {
+            const double Phi = d.phi[i] - phi_J;
+            if (Phi * branch <= 0) continue;
+            const double u = std::abs(Phi) / std::pow(r * d.gdot[i], b / a);
+            lo = std::min(lo, u), hi = std::max(hi, u);
+          }
+          if (hi > lo)
+            for (int k = 0; k <= 200; ++k) {
+              const double u = lo * std::pow(hi / lo, k / 200.0);
+              const double lnH = log_master_curve(branch * u, jp, jm, spline, y.data());
+              dat << exact(std::pow(u, -a / b) / r) << " " << exact(A * std::pow(u, -a) * std::exp(lnH)) << "\n";
+            }
+          dat << "\n\n";
+        }
+      }
       dat.close();
       // Guides for the zero-shear limits pass through each branch's point of
       // smallest scaled rate. The critical guide takes the fitted amplitude
@@ -285,6 +316,9 @@ std::string write_report(const std::string& dir) {
          << "plot '" << name << ".dat' index 0 using 1:2:3 with yerrorbars pt 7 title 'jammed (phi > phi_J)', \\\n"
          << "     '" << name << ".dat' index 1 using 1:2:3 with yerrorbars pt 6 title 'unjammed (phi < phi_J)', \\\n"
          << "     crit(x) with lines lw 2 lc 'black' title 'gdot^{" << num(b) << "} (critical)'";
+      if (curve)
+        gp << ", \\\n     '" << name << ".dat' index 2 using 1:2 with lines lw 2 lc 'red' title 'fitted master curve, jammed', \\\n"
+           << "     '" << name << ".dat' index 3 using 1:2 with lines lw 2 lc 'blue' title 'fitted master curve, unjammed'";
       if (std::isfinite(ux))
         gp << ", \\\n     " << exact(uy) << " * (x / " << exact(ux) << ")**" << exact(as.c_unjammed)
            << " with lines dt 3 lw 2 title 'gdot^{" << num(as.c_unjammed) << "} (unjammed)'";

@@ -63,6 +63,14 @@ gdot_log = { from = 3e-3, to = 3e-2, per_decade = 4 }
     std::size_t lines = 0;
     for (std::size_t at = text.find("crit(x) with lines"); at != std::string::npos; at = text.find("crit(x) with lines", at + 1)) ++lines;
     EXPECT_EQ(lines, 1u) << name;
+    // The fitted master curves are drawn, from the fit's spline (blocks 2, 3).
+    EXPECT_NE(text.find("index 2 using 1:2 with lines lw 2 lc 'red' title 'fitted master curve, jammed'"), std::string::npos)
+        << name;
+    std::ifstream dat(dir + "/report/" + e.path().stem().string() + ".dat");
+    const std::string data((std::istreambuf_iterator<char>(dat)), {});
+    std::size_t blocks = 0;
+    for (std::size_t at = data.find("\n\n\n"); at != std::string::npos; at = data.find("\n\n\n", at + 3)) ++blocks;
+    EXPECT_EQ(blocks, 4u) << name << ": jammed and unjammed data, then the two curves";
     ++collapses;
   }
   EXPECT_GE(collapses, 2) << "free and mean-field collapses of S at least";
