@@ -255,6 +255,22 @@ nlohmann::json result_json(const FitResult& r, double delta) {
   return j;
 }
 
+nlohmann::json window_test_json(const WindowTest& t) {
+  nlohmann::json j{{"stable", t.stable}, {"notes", t.notes}};
+  for (const auto& sh : t.shifts)
+    j["parameters"][sh.name] = {{"value", sh.full}, {"err", sh.err}, {"spread", sh.spread},
+                                {"shift_in_combined_errors", sh.shift}, {"stable", sh.stable}};
+  for (const auto& w : t.windows) {
+    nlohmann::json wj{{"gdot_min", w.gdot_min}, {"gdot_max", std::isfinite(w.gdot_max) ? nlohmann::json(w.gdot_max) : nlohmann::json(nullptr)},
+                      {"limit_moved", w.upper ? "upper" : "lower"}, {"chi2_per_dof", w.fit.chi2_per_dof},
+                      {"n_points", w.fit.n_points}};
+    for (const auto& sh : t.shifts)
+      if (const FitParam* p = w.fit.find(sh.name)) wj[sh.name] = param_json(*p);
+    j["windows"].push_back(wj);
+  }
+  return j;
+}
+
 namespace {
 
 void print_result(const FitResult& r, double delta) {
@@ -298,22 +314,6 @@ void print_result(const FitResult& r, double delta) {
     }
   }
   for (const auto& n : r.notes) std::printf("    note: %s\n", n.c_str());
-}
-
-nlohmann::json window_test_json(const WindowTest& t) {
-  nlohmann::json j{{"stable", t.stable}, {"notes", t.notes}};
-  for (const auto& sh : t.shifts)
-    j["parameters"][sh.name] = {{"value", sh.full}, {"err", sh.err}, {"spread", sh.spread},
-                                {"shift_in_combined_errors", sh.shift}, {"stable", sh.stable}};
-  for (const auto& w : t.windows) {
-    nlohmann::json wj{{"gdot_min", w.gdot_min}, {"gdot_max", std::isfinite(w.gdot_max) ? nlohmann::json(w.gdot_max) : nlohmann::json(nullptr)},
-                      {"limit_moved", w.upper ? "upper" : "lower"}, {"chi2_per_dof", w.fit.chi2_per_dof},
-                      {"n_points", w.fit.n_points}};
-    for (const auto& sh : t.shifts)
-      if (const FitParam* p = w.fit.find(sh.name)) wj[sh.name] = param_json(*p);
-    j["windows"].push_back(wj);
-  }
-  return j;
 }
 
 void print_window_test(const WindowTest& t) {

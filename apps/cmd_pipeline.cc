@@ -100,6 +100,12 @@ nlohmann::json analyse(const std::string& dir, const Scene& scene, int bootstrap
       oa["local"] = {{"phi", le.phi}, {"mean", le.mean}, {"two_sd", le.two_sd}, {"values", le.values},
                      {"errors", le.errors}, {"pairs", le.pairs},
                      {"two_sd_propagated", le.two_sd_propagated}};
+      // The window test (fit/window_stability.h): a parameter that moves
+      // beyond its error bar across windows gets the spread in it.
+      const WindowTest wt = window_test({d}, base, free);
+      include_window_spread(free, wt);
+      oa["free"] = result_json(free, delta);
+      oa["window_test"] = window_test_json(wt);
       const ExponentNames nm = exponent_names(*obs);
       for (const auto& w : window_scan(d, base))
         oa["scan"].push_back({{"gdot_max", w.gdot_max}, {"phi_J", param_json(w.fit.phi_J)},

@@ -7,6 +7,7 @@
 
 #include "collapse.h"
 #include "table.h"
+#include "window_stability.h"
 
 namespace jamscale::cli {
 
@@ -17,6 +18,7 @@ double table_delta(const Table& t, double given);  // given, else the table's me
 nlohmann::json param_json(const FitParam& p);
 nlohmann::json predictions(const FitResult& r, double delta);
 nlohmann::json result_json(const FitResult& r, double delta);
+nlohmann::json window_test_json(const WindowTest& t);
 // Mean-field against Hatano by AIC (a difference of 10 decides).
 std::string compare_verdict(double aic_mf, double aic_h, double chi_mf, double chi_h);
 

@@ -163,7 +163,25 @@ Answer the_answer(const nlohmann::json& an) {
       << pred(nm.phi, "hatano") << " | " << text(f[nm.gamma]) << " | " << pred(nm.gamma, "mean_field") << " | "
       << pred(nm.gamma, "hatano") << " | " << num(f.value("chi2_per_dof", NAN), 3) << " |\n";
   }
-  h << "</table>\n<h3>Mean-field or Hatano, per window</h3><ul id='window-verdicts'>\n";
+  h << "</table>\n";
+  // The window test of each free fit: which parameters stay put.
+  h << "<h3>Stable across windows of gdot?</h3><ul id='window-test'>\n";
+  m << "\n### Stable across windows of gdot?\n\n";
+  for (const auto& [name, oa] : obs.items()) {
+    if (!oa.contains("window_test")) continue;
+    const auto& wt = oa["window_test"];
+    std::ostringstream line;
+    line << name << " (" << wt["windows"].size() << " windows, the upper limit lowered and the lower raised): ";
+    bool first = true;
+    for (const auto& [p, v] : wt["parameters"].items()) {
+      line << (first ? "" : ", ") << p << " " << (v.value("stable", true) ? "stable" : "moves") << " ("
+           << num(v.value("shift_in_combined_errors", NAN), 2) << " combined errors at most)";
+      first = false;
+    }
+    h << "<li>" << line.str() << "</li>\n";
+    m << "- " << line.str() << "\n";
+  }
+  h << "</ul>\n<h3>Mean-field or Hatano, per window</h3><ul id='window-verdicts'>\n";
   m << "\n### Mean-field or Hatano, per window\n\n";
   for (const auto& [name, oa] : obs.items()) {
     if (!oa.contains("verdict")) continue;

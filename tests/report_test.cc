@@ -97,7 +97,7 @@ gdot_log = { from = 3e-3, to = 3e-2, per_decade = 4 }
   EXPECT_LT(figures, table);
   const std::string first = dom.substr(answer, figures - answer);
   for (const char* k : {"joint.free.phi_J.value", "joint.free.phi_J.err", "S.free.phi_J.value", "T.free.x_gamma.value",
-                        "S.free.y_gamma.err", "id=\"consistency\"", "window-verdicts"})
+                        "S.free.y_gamma.err", "id=\"consistency\"", "window-verdicts", "window-test"})
     EXPECT_NE(first.find(k), std::string::npos) << k;
 
   // Every number in the answer and the parameter table equals the analysis JSON's.
