@@ -242,13 +242,14 @@ nlohmann::json result_json(const FitResult& r, double delta) {
   for (const auto& [k, aicc] : r.knot_scan) j["knot_scan"].push_back({{"knots", k}, {"aicc", aicc}});
   if (r.consistency) {
     const PhiJConsistency& c = *r.consistency;
-    nlohmann::json cj{{"chi2", c.chi2},           {"dof", c.dof},
+    nlohmann::json cj{{"checked", c.checked},     {"chi2", c.chi2},           {"dof", c.dof},
                       {"birge_ratio", c.birge},   {"p_value", c.p_value},
                       {"tension", c.tension},     {"weighted_mean", c.weighted_mean},
                       {"weighted_err", c.weighted_err}, {"joint_err_before", c.err_before}};
     for (const auto& s : c.single)
       cj["single"][to_string(s.observable)] =
-          s.identifiable ? nlohmann::json{{"phi_J", s.phi_J}, {"err", s.err}} : nlohmann::json{{"identifiable", false}};
+          s.identifiable ? nlohmann::json{{"phi_J", s.phi_J}, {"err", s.err}}
+                         : nlohmann::json{{"identifiable", false}, {"failure", s.failure}};
     j["phi_J_consistency"] = cj;
   }
   j["predictions"] = predictions(r, delta);
@@ -521,6 +522,9 @@ void add_fit(CLI::App& root) {
 
   auto c = std::make_shared<FitOptions>();
   c->bootstrap = 50;
+  // The exponent sets compared as they are: a correction to scaling, nearly
+  // degenerate with the exponents, could rescue the wrong set.
+  c->corrections = "off";
   CLI::App* cmp = root.add_subcommand(
       "compare", "Fit free, mean-field and Hatano exponents on the same points, per gdot window, and say which describes the data.");
   add_fit_options(cmp, *c, false);

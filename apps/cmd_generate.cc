@@ -177,7 +177,7 @@ void generate(const GenerateOptions& o) {
     if (!std::filesystem::is_directory(o.from + "/points"))
       verdict = "--from " + o.from + ": no points/ folder there (a folder written by jamscale pack)";
     else {
-      const SeedSummary seeded = seed_points(o.out, o.from, scene);
+      const SeedSummary seeded = seed_points(o.out, o.from, scene, mine);
       for (const auto& r : seeded.refused) std::printf("  not taken from %s: %s\n", o.from.c_str(), r.c_str());
       if (!o.quiet)
         std::printf("jamscale generate: %zu finished point%s and %zu checkpoint%s taken from %s\n", seeded.points,

@@ -86,6 +86,9 @@ nlohmann::json analyse(const std::string& dir, const Scene& scene, int bootstrap
     FitSpec fixed = base;
     fixed.bootstrap = std::min(bootstrap, 50);
     fixed.mode = FitMode::mean_field;
+    // The verdict compares the two exponent sets as they are: a correction to
+    // scaling, nearly degenerate with the exponents, could rescue the wrong set.
+    fixed.corrections = Corrections::off;
     oa["mean-field"] = fit_or_error({d}, fixed, delta);
     if (hatano(*obs, delta)) {
       fixed.mode = FitMode::hatano;
@@ -135,6 +138,7 @@ nlohmann::json analyse(const std::string& dir, const Scene& scene, int bootstrap
         ws.windows = false;
         ws.gdot_min = w.lo;
         ws.gdot_max = w.hi;
+        ws.corrections = Corrections::off;
         double aic[2] = {INFINITY, INFINITY}, chi[2] = {INFINITY, INFINITY};
         int k = 0;
         for (FitMode m : {FitMode::mean_field, FitMode::hatano}) {

@@ -266,7 +266,7 @@ void add_simulate(CLI::App& root) {
       ->capture_default_str();
   sub->add_option("--seed", o->seed, "Random seed (same inputs and seed give identical results)")
       ->capture_default_str();
-  sub->add_option("--sample-every", o->sample_every, "Steps between measurements (0: auto, from gdot: every 10 steps down to gdot = 3e-5, 110 at 1e-6)")
+  sub->add_option("--sample-every", o->sample_every, "Steps between measurements (0: auto, from gdot: every 10 steps above gdot = 3.1e-5, 30 at 1e-5, 110 at 1e-6; 10 with g(r))")
       ->capture_default_str();
   sub->add_option("--skin", o->skin, "Verlet-list skin, units of sigma_0")->capture_default_str();
   sub->add_option("--threads", o->threads,

@@ -127,7 +127,10 @@ Answer the_answer(const nlohmann::json& an) {
     for (const auto& [name, oa] : obs.items()) h << " " << name, m << " " << name;
     h << "; chi2/dof " << num(j.value("chi2_per_dof", NAN), 3) << ")</p>\n";
     m << "; chi2/dof " << num(j.value("chi2_per_dof", NAN), 3) << ")\n\n";
-    if (j.contains("phi_J_consistency")) {
+    if (j.contains("phi_J_consistency") && !j["phi_J_consistency"].value("checked", false)) {
+      h << "<p id='consistency'>phi_J of the observables not cross-checked (fewer than two single fits determine it).</p>\n";
+      m << "phi_J of the observables not cross-checked (fewer than two single fits determine it).\n\n";
+    } else if (j.contains("phi_J_consistency")) {
       const auto& c = j["phi_J_consistency"];
       const bool tension = c.value("tension", false);
       h << "<p id='consistency'>" << (tension ? "<b>The observables disagree on phi_J</b>" : "The observables agree on phi_J")

@@ -361,7 +361,6 @@ bool refit(const std::vector<Prepared>& data, const Core& c, State& out, double*
 }
 
 // The headline parameters flattened, in named slots: phi_J, then per
-// observable a, b, lnA, lnr.
 // observable a, b, lnA, lnr, c; then the correction's exponent w.
 enum Slot { kA = 0, kB = 1, kLnA = 2, kLnR = 3, kCorr = 4, kSlotsPerObservable = 5 };
 constexpr std::size_t kPhiJSlot = 0;
@@ -951,17 +950,22 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
   // Do the observables share the joint phi_J? Each alone (a lighter
   // bootstrap: their errors only weigh the tension).
   if (in.size() > 1 && spec.consistency && !c.fixed.phi_J) {
-    FitSpec alone = spec;
-    alone.consistency = false;
-    alone.shared_alpha = false;
-    alone.bootstrap = std::min(spec.bootstrap, 50);
     std::vector<PhiJConsistency::Single> single;
     for (const auto& d : in) {
+      FitSpec alone = spec;
+      alone.consistency = false;
+      alone.shared_alpha = false;
+      alone.bootstrap = std::min(spec.bootstrap, 50);
+      // Only the fixes that name this observable's exponents.
+      const ExponentNames nm = exponent_names(d.observable);
+      alone.fixed.clear();
+      for (const auto& [k, v] : spec.fixed)
+        if (k == nm.phi || k == nm.gamma) alone.fixed[k] = v;
       try {
         const FitResult r = fit_collapse({d}, alone);
-        single.push_back({d.observable, r.phi_J.value, r.phi_J.err, r.phi_J.identifiable});
-      } catch (const FitError&) {
-        single.push_back({d.observable, NAN, NAN, false});
+        single.push_back({d.observable, r.phi_J.value, r.phi_J.err, r.phi_J.identifiable, ""});
+      } catch (const FitError& e) {
+        single.push_back({d.observable, NAN, NAN, false, e.what()});
       }
     }
     res.consistency = include_tension(res, single);

@@ -85,19 +85,22 @@ struct FitResult;
 //   chi2 = sum_o (phi_J,o - mean)^2 / err_o^2,  m - 1 degrees of freedom,
 // and Birge ratio R = sqrt(chi2 / (m - 1)) (1 when they agree within their
 // errors). The joint phi_J's error then includes the tension: the total
-// becomes the larger of err R (Birge's scaling: the errors were R times too
-// small if the observables share phi_J) and the largest distance from the
-// joint phi_J to an observable's own, so that the +- covers every one of them.
+// becomes err R where R > 1 (Birge's scaling: the errors were R times too
+// small if the observables share phi_J) and, where they disagree (p < 0.01),
+// at least the largest distance from the joint phi_J to an observable's own,
+// so that the +- covers every one of them.
 struct PhiJConsistency {
   struct Single {
     Observable observable;
     double phi_J = 0, err = 0;
     bool identifiable = true;
+    std::string failure;  // why the single fit failed, if it did
   };
   std::vector<Single> single;
   double weighted_mean = 0, weighted_err = 0;
   double chi2 = 0, birge = 1, p_value = 1;
   int dof = 0;
+  bool checked = false;       // at least two observables' phi_J were determined
   bool tension = false;       // p_value < 0.01
   double err_before = 0;      // the joint phi_J's error before the tension
 };

@@ -24,7 +24,11 @@ PhiJConsistency include_tension(FitResult& joint, const std::vector<PhiJConsiste
     wx += w * s.phi_J;
     ++m;
   }
-  if (m < 2 || joint.phi_J.fixed || !joint.phi_J.identifiable) return c;
+  if (m < 2 || joint.phi_J.fixed || !joint.phi_J.identifiable) {
+    joint.notes.push_back("phi_J of the observables not cross-checked: fewer than two single fits determine it");
+    return c;
+  }
+  c.checked = true;
   c.weighted_mean = wx / w_sum;
   c.weighted_err = 1.0 / std::sqrt(w_sum);
   double far = 0;
@@ -38,7 +42,7 @@ PhiJConsistency include_tension(FitResult& joint, const std::vector<PhiJConsiste
   c.p_value = gsl_cdf_chisq_Q(c.chi2, c.dof);
   c.tension = c.p_value < 0.01;
   FitParam& p = joint.phi_J;
-  const double widened = std::max({p.err, p.err * c.birge, far});
+  const double widened = std::max({p.err, p.err * c.birge, c.tension ? far : 0.0});
   p.err_tension = std::sqrt(std::max(0.0, widened * widened - p.err * p.err));
   p.err = widened;
   char buf[320];

@@ -60,13 +60,18 @@ WindowTest window_test(const std::vector<CollapseData>& data, const FitSpec& spe
     const FitParam* p = full.find(name);
     if (!p || !p->identifiable) continue;
     WindowShift sh{name, p->value, p->err};
+    // Like with like: the windows are fitted with covariance errors only, so
+    // the full fit's covariance error (not its total, which holds bootstrap,
+    // windows and tension parts) is the one to subtract.
+    const double full_cov = p->err_cov > 0 ? p->err_cov : p->err;
     for (const auto& w : t.windows) {
       const FitParam* q = w.fit.find(name);
       if (!q || !q->identifiable) continue;
       const double d = std::abs(q->value - p->value);
       // A nested window's error contains the full fit's: the difference has
       // the variance err_w^2 - err_full^2 (at least a tenth of err_w^2).
-      const double e = std::sqrt(std::max(q->err * q->err - p->err * p->err, 0.1 * q->err * q->err));
+      const double qe = q->err_cov > 0 ? q->err_cov : q->err;
+      const double e = std::sqrt(std::max(qe * qe - full_cov * full_cov, 0.1 * qe * qe));
       sh.spread = std::max(sh.spread, d);
       sh.shift = std::max(sh.shift, d / e);
     }

@@ -1,5 +1,7 @@
 #include "campaign.h"
 
+#include <unistd.h>
+
 #include <filesystem>
 
 #include "grid.h"
@@ -35,10 +37,10 @@ bool same_inputs(const RunParams& a, const RunParams& b) {
          a.law.eta == b.law.eta && a.law.k == b.law.k && a.dispersion == b.dispersion;
 }
 
-std::string modified(const std::string& path) {
+fs::file_time_type modified(const std::string& path) {
   std::error_code ec;
   const auto t = fs::last_write_time(path, ec);
-  return ec ? "" : std::to_string(t.time_since_epoch().count());
+  return ec ? fs::file_time_type::min() : t;
 }
 
 }  // namespace
@@ -77,39 +79,48 @@ PackSummary pack_points(const std::string& dir, const std::string& dest, const S
   return s;
 }
 
-SeedSummary seed_points(const std::string& dir, const std::string& from, const Scene& scene) {
+SeedSummary seed_points(const std::string& dir, const std::string& from, const Scene& scene,
+                        const std::vector<std::size_t>& points) {
   SeedSummary s;
   const std::string hash = scene_hash(simulation_identity(scene));
-  for (std::size_t k = 0; k < scene.points(); ++k) {
+  const std::string tmp_tag = ".tmp.seed." + std::to_string(::getpid());
+  // Copied under a temporary name beside the target, then renamed.
+  auto copy_in = [&](const std::string& src, const std::string& dst) {
+    fs::copy_file(src, dst + tmp_tag, fs::copy_options::overwrite_existing);
+    fs::rename(dst + tmp_tag, dst);
+  };
+  for (std::size_t k : points) {
     const std::string src = point_path(from, k), dst = point_path(dir, k);
     if (fs::exists(dst)) continue;
-    if (fs::exists(src)) {
-      try {
-        const PointRecord rec = read_point_file(src);
-        const auto h = rec.provenance.find("scene_hash");
-        if (h == rec.provenance.end() || h->second != hash)
-          throw PointFileError(src + ": a point of another scene");
-        if (!same_inputs(rec.params, scene.point(k)))
-          throw PointFileError(src + ": its inputs are not those of point " + std::to_string(k));
-        fs::copy_file(src, dst + ".tmp.seed", fs::copy_options::overwrite_existing);
-        fs::rename(dst + ".tmp.seed", dst);
-        fs::remove(checkpoint_path(dir, k));
-        ++s.points;
-        continue;
-      } catch (const PointFileError& e) {
-        s.refused.push_back(e.what());
+    try {
+      if (fs::exists(src)) {
+        try {
+          const PointRecord rec = read_point_file(src);
+          const auto h = rec.provenance.find("scene_hash");
+          if (h == rec.provenance.end() || h->second != hash) throw PointFileError(src + ": a point of another scene");
+          if (!same_inputs(rec.params, scene.point(k)))
+            throw PointFileError(src + ": its inputs are not those of point " + std::to_string(k));
+          copy_in(src, dst);
+          std::error_code ec;
+          fs::remove(checkpoint_path(dir, k), ec);
+          ++s.points;
+          continue;
+        } catch (const PointFileError& e) {
+          s.refused.push_back(e.what());
+        }
       }
-    }
-    const std::string c = checkpoint_path(from, k), cd = checkpoint_path(dir, k);
-    if (fs::exists(c) && !fs::exists(cd)) {
-      try {
-        read_checkpoint(c, hash);
-        fs::copy_file(c, cd + ".tmp.seed");
-        fs::rename(cd + ".tmp.seed", cd);
-        ++s.checkpoints;
-      } catch (const PointFileError& e) {
-        s.refused.push_back(e.what());
+      const std::string c = checkpoint_path(from, k), cd = checkpoint_path(dir, k);
+      if (fs::exists(c) && !fs::exists(cd)) {
+        try {
+          read_checkpoint(c, hash);
+          copy_in(c, cd);
+          ++s.checkpoints;
+        } catch (const PointFileError& e) {
+          s.refused.push_back(e.what());
+        }
       }
+    } catch (const fs::filesystem_error& e) {
+      s.refused.push_back(std::string("point ") + std::to_string(k) + ": " + e.what());
     }
   }
   return s;

@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "scene.h"
 
@@ -29,9 +30,12 @@ struct SeedSummary {
   std::vector<std::string> refused;  // files of DEST not taken, with the reason
 };
 
-// Seeds scan DIR (prepared, locked) from DEST: every point file of DEST whose
-// scene and inputs are point k's, where DIR has no point k; every checkpoint of
-// DEST for the scene, where DIR has neither point nor checkpoint k.
-SeedSummary seed_points(const std::string& dir, const std::string& from, const Scene& scene);
+// Seeds scan DIR (prepared, locked) from DEST, for the points given (a
+// shard's): every point file of DEST whose scene and inputs are point k's,
+// where DIR has no point k; every checkpoint of DEST for the scene, where DIR
+// has neither point nor checkpoint k. A file that cannot be read or copied is
+// named in refused, not thrown.
+SeedSummary seed_points(const std::string& dir, const std::string& from, const Scene& scene,
+                        const std::vector<std::size_t>& points);
 
 }  // namespace jamscale

@@ -1,6 +1,7 @@
 #include "grid.h"
 
 #include "blow_up.h"
+#include "cadence.h"
 #include "params_check.h"
 
 #include <fcntl.h>
@@ -248,7 +249,8 @@ GridReport run_grid(const Scene& scene, const GridOptions& opt) {
         }
         // Slices of about 1e6 particle-steps keep checkpoint and progress
         // checks off the hot path.
-        const long slice = std::max<long>(p.sample_every, 1'000'000 / p.n);
+        const long slice = std::max<long>({1L, resolved_sample_every(p.sample_every, p.gdot, p.dt, p.gr_r_max > 0.0),
+                                            1'000'000L / p.n});
         auto last_ckpt = clock::now();
         long reported = run->steps();
         while (!run->advance(slice)) {

@@ -78,7 +78,7 @@ void accumulate_forces(const Particles<D>& p, const LeesEdwardsBox<D>& box, cons
     // plain and the measuring step (which reuses the product in the virial),
     // and a measurement moved the grains by a rounding (tests/cadence_test.cc).
     for (int d = 0; d < D; ++d) {
-#ifdef __FMA__
+#if defined(__FMA__) || defined(__ARM_FEATURE_FMA)
       fi[d] = std::fma(f_over_r, dr[d], fi[d]);
       f[d][j] = std::fma(-f_over_r, dr[d], f[d][j]);
 #else

@@ -118,7 +118,7 @@ class PointRunImpl final : public PointRun {
 
   PointRunImpl(const RunParams& p, const Law& law, const PointCheckpoint* from)
       : p_(p), sim_(initial(p, law)), t_start_(clock::now()), series_(p.series_rows) {
-    p_.sample_every = resolved_sample_every(p.sample_every, p.gdot, p.dt);
+    p_.sample_every = resolved_sample_every(p.sample_every, p.gdot, p.dt, p.gr_r_max > 0.0);
     const auto& sigma = sim_.particles().sigma;
     const double sigma_min = *std::min_element(sigma.begin(), sigma.end());
     const double strain_per_step = p.gdot * p.dt;
@@ -329,7 +329,7 @@ std::unique_ptr<PointRun> make_point_run(const RunParams& p, const PointCheckpoi
 template <int D, class Law>
 Throughput throughput_with(const RunParams& given, const Law& law, double warm_strain, long timed_steps) {
   RunParams p = given;
-  p.sample_every = resolved_sample_every(given.sample_every, given.gdot, given.dt);
+  p.sample_every = resolved_sample_every(given.sample_every, given.gdot, given.dt, given.gr_r_max > 0.0);
   const auto sigma = make_diameters(p.dispersion, p.n);
   Vec<D> L;
   L.fill(box_side(D, sigma, p.phi));
@@ -382,7 +382,7 @@ Throughput throughput_with(const RunParams& given, const Law& law, double warm_s
 template <int D, class Law>
 StrainCost strain_cost_with(const RunParams& given, const Law& law, long warm_steps, long timed_steps) {
   RunParams p = given;
-  p.sample_every = resolved_sample_every(given.sample_every, given.gdot, given.dt);
+  p.sample_every = resolved_sample_every(given.sample_every, given.gdot, given.dt, given.gr_r_max > 0.0);
   const auto sigma = make_diameters(p.dispersion, p.n);
   Vec<D> L;
   L.fill(box_side(D, sigma, p.phi));
@@ -413,6 +413,7 @@ StrainCost strain_cost_with(const RunParams& given, const Law& law, long warm_st
   c.ns_per_particle_step = 1e9 * sec / (static_cast<double>(timed_steps) * p.n);
   c.cpu_seconds_per_strain = sec / (static_cast<double>(timed_steps) * p.gdot * p.dt);
   const double all = q.total() > 0 ? q.total() : 1.0;
+  c.clocked = sec > 0 ? q.total() / sec : 0.0;
   c.lists = q.lists / all;
   c.forces = q.forces / all;
   c.measured_forces = q.measured_forces / all;

@@ -156,8 +156,9 @@ struct StrainCost {
   double ns_per_particle_step = 0;
   int sample_every = 0;
   long steps = 0, list_builds = 0;
-  // Fractions of the timed steps' time.
+  // Fractions of the clocked parts' time.
   double lists = 0, forces = 0, measured_forces = 0, measure = 0, update = 0;
+  double clocked = 0;  // the parts' total over the timed steps' wall time (just below 1)
 };
 StrainCost measure_strain_cost(const RunParams& params, long warm_steps, long timed_steps);
 

@@ -107,6 +107,9 @@ TEST(StrainCost, PartsAddUpAndTheCostIsPerUnitStrain) {
   const StrainCost c = measure_strain_cost(p, 100, 900);
   EXPECT_EQ(c.sample_every, 30);
   EXPECT_NEAR(c.lists + c.forces + c.measured_forces + c.measure + c.update, 1.0, 1e-12);
+  // The clocks cover the step: nothing big happens outside the parts.
+  EXPECT_GT(c.clocked, 0.9);
+  EXPECT_LE(c.clocked, 1.0);
   EXPECT_GT(c.forces, c.measured_forces);  // 29 plain steps to one measuring one
   EXPECT_GT(c.measured_forces, 0.0);
   EXPECT_NEAR(c.cpu_seconds_per_strain, c.ns_per_particle_step * 1e-9 * p.n / (p.gdot * p.dt),
