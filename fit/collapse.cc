@@ -727,8 +727,8 @@ void choose_knots(Core& c, const std::vector<int>& candidates, std::size_t n, Fr
       c = t;
     }
   }
-  res.notes.push_back("master-curve knots chosen by AICc: " + std::to_string(c.knots) + " of " +
-                      std::to_string(res.knot_scan.size()) + " candidates");
+  res.notes.push_back("master-curve knots chosen by AICc: " + std::to_string(c.knots) + " (the smallest AICc of " +
+                      std::to_string(res.knot_scan.size()) + " candidates, 5 to 28)");
 }
 
 // --- stage 1c: the leading correction to scaling ---------------------------
