@@ -695,48 +695,44 @@ FitParam make_param(const std::string& name, double value, double jac, bool fixe
   return p;
 }
 
-// --- stage 1b: the master curves' flexibility chosen by the data ------------
-// Each candidate number of knots refitted from the multi-start optimum (knots
-// re-placed, curves carried over, polished twice); the one with the smallest
-// corrected Akaike criterion AICc = chi2 + 2 k + 2 k (k + 1) / (n - k - 1)
-// (k free parameters, n points) wins: as flexible as the data ask, no more.
-template <class FreeParameters>
-void choose_knots(Core& c, const std::vector<int>& candidates, std::size_t n, FreeParameters free_parameters,
-                  FitResult& res) {
-  const Core base = c;
-  double best = INFINITY;
-  for (int K : candidates) {
-    Core t = base;
-    t.knots = K;
-    State st = base.best;
-    bool ok = true;
-    for (int pass = 0; pass < 2 && ok; ++pass) {
-      reknot(t.data, st, K);
-      const Solved r = solve(t.data, st, t.fixed, t.phi_lo, t.phi_hi);
-      ok = r.ok;
-      st = r.st;
-      t.cost = r.cost;
-    }
-    if (!ok) continue;
-    t.best = st;
-    const double k = static_cast<double>(free_parameters(K)), nd = static_cast<double>(n);
-    const double aicc = 2 * t.cost + 2 * k + 2 * k * (k + 1) / (nd - k - 1);
-    res.knot_scan.push_back({K, aicc});
-    if (aicc < best) {
-      best = aicc;
-      c = t;
-    }
-  }
-  res.notes.push_back("master-curve knots chosen by AICc: " + std::to_string(c.knots) + " (the smallest AICc of " +
-                      std::to_string(res.knot_scan.size()) + " candidates, 5 to 28)");
+// --- stage 1b: the master curves' flexibility and the correction to scaling,
+// chosen by the data. Each candidate number of knots is refitted from the
+// multi-start optimum (knots re-placed, curves carried over, polished twice);
+// each is also refitted with the correction from three exponents w. Each fit
+// is scored by the corrected Akaike criterion
+//   AICc = chi2 + 2 k + 2 k (k + 1) / (n - k - 1)   (k free parameters, n points):
+// as flexible as the data ask, no more. Knots and correction are chosen
+// together (choosing the knots first, without the correction, and adding it
+// after could leave both in a worse optimum).
+struct Candidate {
+  Core core;
+  double aicc = INFINITY;
+};
+
+double aicc_of(double cost, double k, std::size_t n) {
+  const double nd = static_cast<double>(n);
+  return nd - k - 1 > 0 ? 2 * cost + 2 * k + 2 * k * (k + 1) / (nd - k - 1) : INFINITY;
 }
 
-// --- stage 1c: the leading correction to scaling ---------------------------
-// Refitted from the optimum without it, from three exponents w (knots kept,
-// then re-placed and polished); with Corrections::automatic kept only where
-// AICc falls by more than 2 with the n_obs + 1 more parameters.
-bool add_correction(Core& c, std::size_t n, std::size_t n_free, bool force, FitResult& res) {
-  Core best;
+// base refitted with K knots (no correction).
+bool refit_knots(const Core& base, int K, Core& out) {
+  out = base;
+  out.knots = K;
+  State st = base.best;
+  for (int pass = 0; pass < 2; ++pass) {
+    reknot(out.data, st, K);
+    const Solved r = solve(out.data, st, out.fixed, out.phi_lo, out.phi_hi);
+    if (!r.ok) return false;
+    st = r.st;
+    out.cost = r.cost;
+  }
+  out.best = st;
+  return true;
+}
+
+// c refitted with the correction, from w = 0.3, 0.6, 1 (knots kept, then
+// re-placed and polished); the best of the three.
+bool refit_with_correction(const Core& c, Core& out) {
   bool any = false;
   for (double w0 : {0.3, 0.6, 1.0}) {
     Core t = c;
@@ -749,29 +745,67 @@ bool add_correction(Core& c, std::size_t n, std::size_t n_free, bool force, FitR
     reknot(t.data, r.st, t.knots);
     r = solve(t.data, r.st, t.fixed, t.phi_lo, t.phi_hi);
     if (!r.ok) continue;
-    if (!any || r.cost < best.cost) {
+    if (!any || r.cost < out.cost) {
       t.best = r.st;
       t.cost = r.cost;
-      best = t;
+      out = t;
       any = true;
     }
   }
-  const double nd = static_cast<double>(n);
-  auto aicc = [&](double cost, double k) { return nd - k - 1 > 0 ? 2 * cost + 2 * k + 2 * k * (k + 1) / (nd - k - 1) : INFINITY; };
-  const double k0 = static_cast<double>(n_free), k1 = k0 + static_cast<double>(c.data.size()) + 1;
-  res.aicc_without_correction = aicc(c.cost, k0);
-  if (!any) {
-    res.notes.push_back("the fit with a correction to scaling did not converge: fitted without one");
-    return false;
+  return any;
+}
+
+// Returns whether the correction was kept; c becomes the chosen fit.
+template <class FreeParameters>
+bool choose_model(Core& c, const std::vector<int>& knots, std::size_t n, std::size_t observables,
+                  FreeParameters free_parameters, Corrections corrections, FitResult& res) {
+  Candidate plain, corrected;
+  std::vector<Candidate> fitted;
+  for (int K : knots) {
+    Candidate t;
+    if (K == c.knots) {
+      t.core = c;
+    } else if (!refit_knots(c, K, t.core)) {
+      continue;
+    }
+    t.aicc = aicc_of(t.core.cost, static_cast<double>(free_parameters(K)), n);
+    if (knots.size() > 1) res.knot_scan.push_back({K, t.aicc});
+    if (t.aicc < plain.aicc) plain = t;
+    fitted.push_back(std::move(t));
   }
-  res.aicc_with_correction = aicc(best.cost, k1);
-  char buf[200];
-  const bool keep = std::isfinite(res.aicc_with_correction) &&
-                    (force || res.aicc_with_correction < res.aicc_without_correction - 2.0);
-  std::snprintf(buf, sizeof buf, "correction to scaling c (r gdot)^w %s: AICc %.4g with it, %.4g without",
-                keep ? "included" : "not needed", res.aicc_with_correction, res.aicc_without_correction);
-  res.notes.push_back(buf);
-  if (keep) c = best;
+  // The correction at the best number of knots without it and at its two
+  // neighbours (a correction may take the place of a knot or two).
+  if (corrections != Corrections::off && std::isfinite(plain.aicc)) {
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < fitted.size(); ++i)
+      if (fitted[i].core.knots == plain.core.knots) at = i;
+    for (std::size_t i = at > 0 ? at - 1 : 0; i < std::min(fitted.size(), at + 2); ++i) {
+      Candidate u;
+      if (!refit_with_correction(fitted[i].core, u.core)) continue;
+      u.aicc = aicc_of(u.core.cost, static_cast<double>(free_parameters(u.core.knots) + observables + 1), n);
+      if (u.aicc < corrected.aicc) corrected = u;
+    }
+  }
+  if (!std::isfinite(plain.aicc)) return false;  // c stays: the multi-start optimum
+  res.aicc_without_correction = plain.aicc;
+  bool keep = false;
+  if (corrections != Corrections::off) {
+    res.aicc_with_correction = corrected.aicc;
+    keep = std::isfinite(corrected.aicc) &&
+           (corrections == Corrections::on || corrected.aicc < plain.aicc - 2.0);
+    char buf[200];
+    if (!std::isfinite(corrected.aicc))
+      std::snprintf(buf, sizeof buf, "the fit with a correction to scaling did not converge: fitted without one");
+    else
+      std::snprintf(buf, sizeof buf, "correction to scaling c (r gdot)^w %s: AICc %.4g with it, %.4g without",
+                    keep ? "included" : "not needed", corrected.aicc, plain.aicc);
+    res.notes.push_back(buf);
+  }
+  c = keep ? corrected.core : plain.core;
+  if (knots.size() > 1)
+    res.notes.push_back("master-curve knots chosen by AICc: " + std::to_string(c.knots) + " (the smallest AICc of " +
+                        std::to_string(knots.size()) + " candidates, 5 to 28" +
+                        (corrections != Corrections::off ? "; the correction tried at the best three)" : ")"));
   return keep;
 }
 
@@ -834,10 +868,9 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
   if (c.fixed.phi_J) c.phi_lo = c.phi_hi = phi_J_given;
 
   if (!fit_core(c, setup.given, phi_J_given)) throw FitError("the fit did not converge from any start");
-  if (auto_knots) choose_knots(c, candidates, n, free_parameters, res);
-  n_free = free_parameters(c.knots);
-  if (spec.corrections != Corrections::off && add_correction(c, n, n_free, spec.corrections == Corrections::on, res))
-    n_free += in.size() + 1;
+  const std::vector<int> knots = auto_knots ? candidates : std::vector<int>{c.knots};
+  const bool corrected = choose_model(c, knots, n, in.size(), free_parameters, spec.corrections, res);
+  n_free = free_parameters(c.knots) + (corrected ? in.size() + 1 : 0);
   res.knots = c.knots;
   res.n_points = n;
   res.n_params = n_free;

@@ -52,10 +52,15 @@ TEST(Collapse, NoiseFreeTemperatureAndOmega) {
   }
 }
 
+// The error machinery's calibration (bootstrap, windows) with the model held
+// fixed (12 knots, no correction): model selection is tested on its own above
+// and below, and fifty tables of it would take minutes.
 TEST(Collapse, NoisyTablesAreWithinTwoSigmaNinetyPercentOfTheTime) {
   const Truth t;
   FitSpec s = quick();
   s.windows = true;
+  s.knots = 12;
+  s.corrections = Corrections::off;
   int ok_phi = 0, ok_a = 0, ok_b = 0;
   const int tables = 50;
   for (int k = 0; k < tables; ++k) {
@@ -77,6 +82,8 @@ TEST(Collapse, OneSigmaCoversTheTruthAboutTwoThirdsOfTheTime) {
   s.bootstrap = 40;
   s.windows = true;
   s.threads = 2;
+  s.knots = 12;  // the model held fixed, as above
+  s.corrections = Corrections::off;
   int covered = 0;
   const int tables = 40;
   for (int k = 0; k < tables; ++k) {
