@@ -73,6 +73,8 @@ nlohmann::json analyse(const std::string& dir, const Scene& scene, int bootstrap
   base.threads = threads;
   base.bootstrap = bootstrap;
   std::vector<CollapseData> all;
+  std::vector<PhiJConsistency::Single> singles;  // the free fits, for the joint fit's cross-check
+  int joint_knots = 0;
   for (const auto& name : scene.observables) {
     const auto obs = parse_observable(name);
     if (!obs) continue;  // Z is recorded, not fitted
@@ -83,7 +85,16 @@ nlohmann::json analyse(const std::string& dir, const Scene& scene, int bootstrap
     bool have_free = false;
     oa["free"] = fit_or_error({d}, base, delta, &free);
     have_free = !oa["free"].contains("error");
+    if (have_free) {
+      singles.push_back({*obs, free.phi_J.value, free.phi_J.err, free.phi_J.identifiable, ""});
+      joint_knots = std::max(joint_knots, free.knots);
+    } else {
+      singles.push_back({*obs, NAN, NAN, false, oa["free"]["error"].get<std::string>()});
+    }
+    // The fits below take the free fit's master-curve flexibility: the model
+    // is chosen once, on all the data.
     FitSpec fixed = base;
+    if (have_free) fixed.knots = free.knots;
     fixed.bootstrap = std::min(bootstrap, 50);
     fixed.mode = FitMode::mean_field;
     // The verdict compares the two exponent sets as they are: a correction to
@@ -110,7 +121,10 @@ nlohmann::json analyse(const std::string& dir, const Scene& scene, int bootstrap
       oa["free"] = result_json(free, delta);
       oa["window_test"] = window_test_json(wt);
       const ExponentNames nm = exponent_names(*obs);
-      for (const auto& w : window_scan(d, base))
+      FitSpec scan = base;
+      scan.knots = free.knots;
+      scan.corrections = free.correction_exponent ? Corrections::on : Corrections::off;
+      for (const auto& w : window_scan(d, scan))
         oa["scan"].push_back({{"gdot_max", w.gdot_max}, {"phi_J", param_json(w.fit.phi_J)},
                               {nm.phi, param_json(*w.fit.find(nm.phi))}, {nm.gamma, param_json(*w.fit.find(nm.gamma))},
                               {"chi2_per_dof", w.fit.chi2_per_dof}});
@@ -134,6 +148,7 @@ nlohmann::json analyse(const std::string& dir, const Scene& scene, int bootstrap
         const auto n = std::count_if(rates.begin(), rates.end(), [&](double g) { return g >= w.lo && g <= w.hi; });
         if (n < 3 || static_cast<std::size_t>(n) == rates.size()) continue;
         FitSpec ws = base;
+        if (have_free) ws.knots = free.knots;
         ws.bootstrap = 0;
         ws.windows = false;
         ws.gdot_min = w.lo;
@@ -161,9 +176,19 @@ nlohmann::json analyse(const std::string& dir, const Scene& scene, int bootstrap
     an["observables"][name] = oa;
   }
   if (all.size() > 1) {
+    // The joint fit with the largest of the free fits' knots, cross-checked
+    // against those free fits (not fitted again).
     FitSpec joint = base;
     joint.bootstrap = std::min(bootstrap, 50);
-    an["joint"] = fit_or_error(all, joint, delta);
+    joint.knots = joint_knots;
+    joint.consistency = false;
+    try {
+      FitResult j = fit_collapse(all, joint);
+      j.consistency = include_tension(j, singles);
+      an["joint"] = result_json(j, delta);
+    } catch (const FitError& e) {
+      an["joint"] = {{"error", e.what()}};
+    }
   }
   if (!scene.analyses.empty()) {
     // The reference phi_J: the scene's (the paper's value), else the joint
