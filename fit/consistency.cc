@@ -24,7 +24,8 @@ PhiJConsistency include_tension(FitResult& joint, const std::vector<PhiJConsiste
     wx += w * s.phi_J;
     ++m;
   }
-  if (m < 2 || joint.phi_J.fixed || !joint.phi_J.identifiable) {
+  if (joint.phi_J.fixed || !joint.phi_J.identifiable) return c;  // nothing to widen
+  if (m < 2) {
     joint.notes.push_back("phi_J of the observables not cross-checked: fewer than two single fits determine it");
     return c;
   }
