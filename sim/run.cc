@@ -326,17 +326,25 @@ std::unique_ptr<PointRun> make_point_run(const RunParams& p, const PointCheckpoi
   });
 }
 
+// The benchmarks' set-up: the point's random start and soft start, with its
+// cadence resolved into p.
 template <int D, class Law>
-Throughput throughput_with(const RunParams& given, const Law& law, double warm_strain, long timed_steps) {
-  RunParams p = given;
-  p.sample_every = resolved_sample_every(given.sample_every, given.gdot, given.dt, given.gr_r_max > 0.0);
+Simulation<D, Law> soft_started(RunParams& p, const Law& law, SimOptions opt) {
+  p.sample_every = resolved_sample_every(p.sample_every, p.gdot, p.dt, p.gr_r_max > 0.0);
   const auto sigma = make_diameters(p.dispersion, p.n);
   Vec<D> L;
   L.fill(box_side(D, sigma, p.phi));
   LeesEdwardsBox<D> box(L, p.gdot);
-  Simulation<D, Law> sim(random_start<D>(p, box), box, law, p.dt, p.skin, production_options(p));
+  Simulation<D, Law> sim(random_start<D>(p, box), box, law, p.dt, p.skin, opt);
   const double sigma_min = *std::min_element(sigma.begin(), sigma.end());
   sim.relax(20000, soft_start_overlap(law.elastic), 0.2 / reference_stiffness(law.elastic), 0.02 * sigma_min);
+  return sim;
+}
+
+template <int D, class Law>
+Throughput throughput_with(const RunParams& given, const Law& law, double warm_strain, long timed_steps) {
+  RunParams p = given;
+  Simulation<D, Law> sim = soft_started<D>(p, law, production_options(given));
   const long warm_steps = static_cast<long>(std::ceil(warm_strain / (p.gdot * p.dt)));
   for (long s = 0; s < warm_steps; ++s) sim.step();
   const long builds0 = sim.verlet().builds();
@@ -382,16 +390,9 @@ Throughput throughput_with(const RunParams& given, const Law& law, double warm_s
 template <int D, class Law>
 StrainCost strain_cost_with(const RunParams& given, const Law& law, long warm_steps, long timed_steps) {
   RunParams p = given;
-  p.sample_every = resolved_sample_every(given.sample_every, given.gdot, given.dt, given.gr_r_max > 0.0);
-  const auto sigma = make_diameters(p.dispersion, p.n);
-  Vec<D> L;
-  L.fill(box_side(D, sigma, p.phi));
-  LeesEdwardsBox<D> box(L, p.gdot);
-  SimOptions opt = production_options(p);
+  SimOptions opt = production_options(given);
   opt.time_parts = true;
-  Simulation<D, Law> sim(random_start<D>(p, box), box, law, p.dt, p.skin, opt);
-  const double sigma_min = *std::min_element(sigma.begin(), sigma.end());
-  sim.relax(20000, soft_start_overlap(law.elastic), 0.2 / reference_stiffness(law.elastic), 0.02 * sigma_min);
+  Simulation<D, Law> sim = soft_started<D>(p, law, opt);
   const auto run = [&](long steps) {
     for (long s = 0; s < steps; ++s)
       if (sim.steps() % p.sample_every == 0)
