@@ -52,25 +52,24 @@ struct BenchOptions {
 // The user's figure: what a unit of strain costs at the rates where the
 // theories differ, for the two systems a campaign runs.
 std::vector<BenchCase> strain_cost_cases() {
+  struct System {
+    const char* name;
+    int dim;
+    Dispersion dispersion;
+    double phi;
+  };
   std::vector<BenchCase> out;
-  for (double gdot : {1e-4, 1e-5, 1e-6}) {
-    RunParams p;
-    p.dim = 2;
-    p.dispersion = Dispersion::poly;
-    p.phi = 0.843;
-    p.n = 2000;
-    p.gdot = gdot;
-    out.push_back({"2D poly phi=0.843 N=2000", p});
-  }
-  for (double gdot : {1e-4, 1e-5, 1e-6}) {
-    RunParams p;
-    p.dim = 3;
-    p.dispersion = Dispersion::mono;
-    p.phi = 0.64;
-    p.n = 2000;
-    p.gdot = gdot;
-    out.push_back({"3D mono phi=0.64 N=2000", p});
-  }
+  for (const System& s : {System{"2D poly phi=0.843 N=2000", 2, Dispersion::poly, 0.843},
+                          System{"3D mono phi=0.64 N=2000", 3, Dispersion::mono, 0.64}})
+    for (double gdot : {1e-4, 1e-5, 1e-6}) {
+      RunParams p;
+      p.dim = s.dim;
+      p.dispersion = s.dispersion;
+      p.phi = s.phi;
+      p.n = 2000;
+      p.gdot = gdot;
+      out.push_back({s.name, p});
+    }
   return out;
 }
 

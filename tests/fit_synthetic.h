@@ -33,6 +33,16 @@ inline double true_value(const Truth& t, double phi, double gdot) {
   return t.A * std::pow(rg, t.b) * std::exp(true_log_H(t, u) + t.corr * std::pow(rg, t.w));
 }
 
+// Covariance errors only (no bootstrap, no nested windows), and joint fits
+// without the cross-check of the observables' phi_J.
+inline FitSpec covariance_only() {
+  FitSpec s;
+  s.bootstrap = 0;
+  s.windows = false;
+  s.consistency = false;
+  return s;
+}
+
 // phi from 0.80 to 0.88 (step 0.01 unless given), gdot 1e-6 to 1e-3 (two per decade);
 // relative noise rel (0: exact values, error bars still rel_err).
 inline CollapseData synthetic(const Truth& t, double rel_noise, double rel_err, unsigned seed,

@@ -16,15 +16,8 @@ namespace {
 using testing::Truth;
 using testing::synthetic;
 
-// Covariance errors only; joint fits without the cross-check of the
-// observables' phi_J (tested on its own below).
-FitSpec quick() {
-  FitSpec s;
-  s.bootstrap = 0;
-  s.windows = false;
-  s.consistency = false;
-  return s;
-}
+// The cross-check of the observables' phi_J is tested on its own below.
+FitSpec quick() { return testing::covariance_only(); }
 
 TEST(Collapse, NoiseFreeTableGivesTheTruth) {
   const Truth t;  // S, mean-field Delta = 1: y_phi = 1, y_gamma = 2/5

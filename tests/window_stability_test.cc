@@ -16,9 +16,7 @@ using testing::synthetic;
 using testing::Truth;
 
 FitSpec covariance_only(Corrections c) {
-  FitSpec s;
-  s.bootstrap = 0;
-  s.windows = false;
+  FitSpec s = testing::covariance_only();
   s.corrections = c;
   return s;
 }
