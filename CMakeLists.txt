@@ -27,6 +27,22 @@ find_package(MPI COMPONENTS CXX)
 option(JAMSCALE_MPI "Build the MPI farm for generate (on where MPI is found)" ON)
 find_package(GTest REQUIRED)
 find_package(benchmark QUIET)
+include(GNUInstallDirs)
+
+# The Python module (apps/python): pybind11 and numpy from Debian, for
+# Debian's own Python (/usr/bin/python3), whose dist-packages hold them.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python COMPONENTS Interpreter Development.Module)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+if(pybind11_FOUND AND Python_FOUND)
+  set(jamscale_python_default ON)
+else()
+  set(jamscale_python_default OFF)
+endif()
+option(JAMSCALE_PYTHON "Build the Python module jamscale (pybind11)" ${jamscale_python_default})
 
 # Provenance: version and git commit baked into the binary, refreshed at
 # every build (cmake/version.cmake).
@@ -39,6 +55,20 @@ add_custom_target(jamscale_version ALL
 add_subdirectory(sim)
 add_subdirectory(fit)
 add_subdirectory(apps)
+
+# cmake --install: the command, the libraries jamscale::sim, ::table and ::fit
+# with their headers, the scenes, and a CMake package for find_package(jamscale).
+include(CMakePackageConfigHelpers)
+install(TARGETS jamscale_sim jamscale_table jamscale_fit EXPORT jamscaleTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/jamscale)
+install(EXPORT jamscaleTargets NAMESPACE jamscale:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/jamscale)
+configure_package_config_file(cmake/jamscaleConfig.cmake.in ${CMAKE_BINARY_DIR}/jamscaleConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/jamscale)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/jamscaleConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/jamscaleConfig.cmake ${CMAKE_BINARY_DIR}/jamscaleConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/jamscale)
+install(DIRECTORY data/scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/jamscale)
+include(cmake/package.cmake)
 
 enable_testing()
 add_subdirectory(tests)

@@ -1,12 +1,10 @@
 // jamscale fit TABLE: phi_J, exponents and amplitudes by data collapse.
 // jamscale compare TABLE: free vs mean-field vs Hatano, per gdot window.
 #include <cmath>
-#include <filesystem>
 #include <cstdio>
 #include <memory>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "cli_common.h"
 #include "window_stability.h"
@@ -16,160 +14,6 @@
 #include "table.h"
 
 namespace jamscale::cli {
-
-namespace {
-
-struct FitOptions {
-  std::string table;
-  std::string observable = "S";
-  std::string mode = "free";
-  double delta = NAN;
-  std::vector<std::string> fix;
-  double gdot_min = 0, gdot_max = INFINITY, dphi_max = INFINITY;
-  int bootstrap = 200;
-  int knots = 0;
-  std::string corrections = "auto";
-  bool window_test = false;
-  bool scan = false;
-  bool shared_alpha = false;
-  double relative_error = 0;
-  std::string json;
-  int threads = 0;
-};
-
-}  // namespace
-
-// Columns of one observable, checked row by row.
-CollapseData load_observable(const Table& t, const std::string& path, Observable obs, double relative_error) {
-  const std::string name = to_string(obs);
-  for (const char* c : {"phi", "gdot"})
-    if (!t.has(c)) throw InvalidValue(path + ": no column '" + c + "' (the header must name phi, gdot and the observable)");
-  if (!t.has(name)) throw InvalidValue(path + ": no column '" + name + "' for --observable " + name);
-  const bool has_err = t.has(name + "_err");
-  if (!has_err && !(relative_error > 0))
-    throw InvalidValue(path + ": no column '" + name + "_err'; give error bars or --relative-error X");
-  CollapseData d;
-  d.observable = obs;
-  const auto& phi = t.column("phi");
-  const auto& gdot = t.column("gdot");
-  const auto& x = t.column(name);
-  for (std::size_t r = 0; r < t.rows(); ++r) {
-    const std::string row = "row " + std::to_string(r + 1);
-    auto check = [&](double v, const std::string& col, bool positive) {
-      if (!std::isfinite(v)) throw InvalidValue(path + ": " + row + ": " + col + " is not finite (" + str(v) + ")");
-      if (positive && !(v > 0)) throw InvalidValue(path + ": " + row + ": " + col + " = " + str(v) + " must be > 0");
-    };
-    check(phi[r], "phi", true);
-    check(gdot[r], "gdot", true);
-    check(x[r], name, true);
-    const double e = has_err ? t.column(name + "_err")[r] : relative_error * x[r];
-    check(e, name + "_err", true);
-    if (!(phi[r] < 1)) throw InvalidValue(path + ": " + row + ": phi = " + str(phi[r]) + " must be < 1");
-    d.phi.push_back(phi[r]);
-    d.gdot.push_back(gdot[r]);
-    d.value.push_back(x[r]);
-    d.err.push_back(e);
-  }
-  if (d.size() == 0) throw InvalidValue(path + ": the table has no rows");
-  return d;
-}
-
-Table load_table(const std::string& path) {
-  // A scan directory (or a shipped table's folder) stands for its table.
-  if (std::filesystem::is_directory(path)) {
-    for (const char* f : {"/table.h5", "/table.csv"})
-      if (std::filesystem::exists(path + f)) return load_table(path + f);
-    throw InvalidValue(path + ": a directory without table.h5 or table.csv");
-  }
-  try {
-    return read_table(path);
-  } catch (const TableError& e) {
-    throw InvalidValue(e.what());
-  }
-}
-
-double table_delta(const Table& t, double given) {
-  if (std::isfinite(given)) return given;
-  for (const auto& [k, v] : t.metadata)
-    if (k == "delta") return std::stod(v);
-  return 1.0;
-}
-
-namespace {
-
-FitSpec make_spec(const FitOptions& o, double delta) {
-  FitSpec s;
-  if (o.mode == "free")
-    s.mode = FitMode::free;
-  else if (o.mode == "mean-field")
-    s.mode = FitMode::mean_field;
-  else if (o.mode == "hatano")
-    s.mode = FitMode::hatano;
-  else
-    reject("--mode", o.mode, "free, mean-field or hatano");
-  if (!(delta > 0)) reject("--delta", str(delta), "Delta > 0");
-  s.delta = delta;
-  for (const auto& f : o.fix) {
-    const auto eq = f.find('=');
-    if (eq == std::string::npos) reject("--fix", f, "NAME=VALUE, e.g. phi_J=0.84285 or y_gamma=0.4");
-    try {
-      s.fixed[f.substr(0, eq)] = std::stod(f.substr(eq + 1));
-    } catch (...) {
-      reject("--fix", f, "NAME=VALUE with a number VALUE");
-    }
-  }
-  if (!(o.gdot_min >= 0)) reject("--gdot-min", str(o.gdot_min), ">= 0");
-  if (!(o.gdot_max > o.gdot_min)) reject("--gdot-max", str(o.gdot_max), "> --gdot-min");
-  if (!(o.dphi_max > 0)) reject("--dphi-max", str(o.dphi_max), "> 0");
-  if (o.bootstrap < 0 || o.bootstrap > 100000) reject("--bootstrap", std::to_string(o.bootstrap), "0 to 100000");
-  if (o.knots != 0 && (o.knots < 4 || o.knots > 40)) reject("--knots", std::to_string(o.knots), "4 to 40, or 0 (auto)");
-  if (o.corrections == "auto")
-    s.corrections = Corrections::automatic;
-  else if (o.corrections == "on")
-    s.corrections = Corrections::on;
-  else if (o.corrections == "off")
-    s.corrections = Corrections::off;
-  else
-    reject("--corrections", o.corrections, "auto, on or off");
-  s.gdot_min = o.gdot_min;
-  s.gdot_max = o.gdot_max;
-  s.dphi_max = o.dphi_max;
-  s.bootstrap = o.bootstrap;
-  s.knots = o.knots;
-  s.shared_alpha = o.shared_alpha;
-  s.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  return s;
-}
-
-}  // namespace
-
-std::string compare_verdict(double aic_mf, double aic_h, double chi_mf, double chi_h) {
-  std::string verdict;
-  if (!std::isfinite(aic_mf) && !std::isfinite(aic_h))
-    verdict = "no verdict (neither fixed-exponent fit succeeded)";
-  else if (!std::isfinite(aic_h))
-    verdict = "no Hatano exponents to compare with; mean-field chi2/dof = " + str(std::round(100 * chi_mf) / 100);
-  else if (!std::isfinite(aic_mf))
-    verdict = "the mean-field fit failed; Hatano chi2/dof = " + str(std::round(100 * chi_h) / 100);
-  else if (aic_mf + 10 < aic_h)
-    verdict = "mean-field exponents describe the data better than Hatano's (AIC lower by " + str(std::round(aic_h - aic_mf)) + ")";
-  else if (aic_h + 10 < aic_mf)
-    verdict = "Hatano's exponents describe the data better than mean-field (AIC lower by " + str(std::round(aic_mf - aic_h)) + ")";
-  else
-    verdict = "undecided: the two sets of exponents fit about equally well (AIC within 10)";
-  if (std::isfinite(chi_mf) && std::isfinite(chi_h) && std::min(chi_mf, chi_h) > 3) verdict += "; neither fits well (chi2/dof > 3)";
-  return verdict;
-}
-
-nlohmann::json param_json(const FitParam& p) {
-  if (!p.identifiable) return {{"value", nullptr}, {"err", nullptr}, {"identifiable", false}};
-  nlohmann::json j{{"value", p.value}, {"err", p.err}, {"err_cov", p.err_cov}, {"err_boot", p.err_boot},
-                   {"err_sys", p.err_sys}};
-  if (p.err_tension > 0) j["err_tension"] = p.err_tension;
-  if (p.err_window > 0) j["err_window"] = p.err_window;
-  if (p.fixed) j["fixed"] = true;
-  return j;
-}
 
 namespace {
 
@@ -186,93 +30,6 @@ std::string pm(const FitParam& p) {
   os << ")";
   return os.str();
 }
-
-}  // namespace
-
-nlohmann::json predictions(const FitResult& r, double delta) {
-  nlohmann::json j = nlohmann::json::object();
-  for (const auto& f : r.fits) {
-    const ExponentNames nm = exponent_names(f.observable);
-    const ExponentPair mf = mean_field(f.observable, delta);
-    const auto ht = hatano(f.observable, delta);
-    for (int k = 0; k < 2; ++k) {
-      const FitParam& p = f.params[k];
-      const double m = k == 0 ? mf.a : mf.b;
-      nlohmann::json e{{"mean_field", m}};
-      if (ht) e["hatano"] = k == 0 ? ht->a : ht->b;
-      if (p.identifiable && !p.fixed && p.err > 0) {
-        e["z_mean_field"] = (p.value - m) / p.err;
-        if (ht) e["z_hatano"] = (p.value - (k == 0 ? ht->a : ht->b)) / p.err;
-      }
-      j[k == 0 ? nm.phi : nm.gamma] = e;
-    }
-  }
-  return j;
-}
-
-nlohmann::json result_json(const FitResult& r, double delta) {
-  nlohmann::json j;
-  j["mode"] = to_string(r.mode);
-  j["phi_J"] = param_json(r.phi_J);
-  if (r.alpha) j["alpha"] = param_json(*r.alpha);
-  for (const auto& f : r.fits) {
-    const bool joint = r.fits.size() > 1;
-    for (const auto& p : f.params) {
-      const bool per_observable = p.name == "A" || p.name == "rate_scale" || p.name == "correction";
-      const std::string key = joint && per_observable ? p.name + "_" + to_string(f.observable) : p.name;
-      j[key] = param_json(p);
-    }
-    nlohmann::json curve;
-    curve["knots_zeta"] = f.knots;
-    curve["spline"] = f.spline;
-    j["master_curve"][to_string(f.observable)] = curve;
-  }
-  j["chi2"] = r.chi2;
-  j["chi2_per_dof"] = r.chi2_per_dof;
-  j["n_points"] = r.n_points;
-  j["n_params"] = r.n_params;
-  j["aic"] = r.aic;
-  j["identifiable"] = r.identifiable;
-  j["notes"] = r.notes;
-  j["knots"] = r.knots;
-  if (r.correction_exponent) j["correction_exponent"] = param_json(*r.correction_exponent);
-  j["corrections"] = {{"included", r.correction_exponent.has_value()},
-                      {"aicc_without", std::isfinite(r.aicc_without_correction) ? nlohmann::json(r.aicc_without_correction) : nlohmann::json(nullptr)},
-                      {"aicc_with", std::isfinite(r.aicc_with_correction) ? nlohmann::json(r.aicc_with_correction) : nlohmann::json(nullptr)}};
-  for (const auto& [k, aicc] : r.knot_scan) j["knot_scan"].push_back({{"knots", k}, {"aicc", aicc}});
-  if (r.consistency) {
-    const PhiJConsistency& c = *r.consistency;
-    nlohmann::json cj{{"checked", c.checked},     {"chi2", c.chi2},           {"dof", c.dof},
-                      {"birge_ratio", c.birge},   {"p_value", c.p_value},
-                      {"tension", c.tension},     {"weighted_mean", c.weighted_mean},
-                      {"weighted_err", c.weighted_err}, {"joint_err_before", c.err_before}};
-    for (const auto& s : c.single)
-      cj["single"][to_string(s.observable)] =
-          s.identifiable ? nlohmann::json{{"phi_J", s.phi_J}, {"err", s.err}}
-                         : nlohmann::json{{"identifiable", false}, {"failure", s.failure}};
-    j["phi_J_consistency"] = cj;
-  }
-  j["predictions"] = predictions(r, delta);
-  return j;
-}
-
-nlohmann::json window_test_json(const WindowTest& t) {
-  nlohmann::json j{{"stable", t.stable}, {"notes", t.notes}};
-  for (const auto& sh : t.shifts)
-    j["parameters"][sh.name] = {{"value", sh.full}, {"err", sh.err}, {"spread", sh.spread},
-                                {"shift_in_combined_errors", sh.shift}, {"stable", sh.stable}};
-  for (const auto& w : t.windows) {
-    nlohmann::json wj{{"gdot_min", w.gdot_min}, {"gdot_max", std::isfinite(w.gdot_max) ? nlohmann::json(w.gdot_max) : nlohmann::json(nullptr)},
-                      {"limit_moved", w.upper ? "upper" : "lower"}, {"chi2_per_dof", w.fit.chi2_per_dof},
-                      {"n_points", w.fit.n_points}};
-    for (const auto& sh : t.shifts)
-      if (const FitParam* p = w.fit.find(sh.name)) wj[sh.name] = param_json(*p);
-    j["windows"].push_back(wj);
-  }
-  return j;
-}
-
-namespace {
 
 void print_result(const FitResult& r, double delta) {
   std::printf("  mode %s: chi2/dof = %.3g (%zu points, %zu parameters), AIC %.4g\n", to_string(r.mode).c_str(),
@@ -342,69 +99,29 @@ void print_window_test(const WindowTest& t) {
                 sh.stable ? "stable" : "moves");
 }
 
-std::vector<Observable> observables_of(const std::string& s) {
-  if (s == "all") return {Observable::T, Observable::S, Observable::P, Observable::omega};
-  const auto o = parse_observable(s);
-  if (!o) reject("--observable", s, "T, S, P, omega or all");
-  return {*o};
-}
-
 void run_fit(const FitOptions& o) {
   const Table t = load_table(o.table);
-  const double delta = table_delta(t, o.delta);
-  const FitSpec spec = make_spec(o, delta);
-  std::vector<CollapseData> data;
-  for (Observable ob : observables_of(o.observable)) data.push_back(load_observable(t, o.table, ob, o.relative_error));
-  FitResult r;
-  try {
-    r = fit_collapse(data, spec);
-  } catch (const FitError& e) {
-    throw InvalidValue(o.table + ": " + e.what());
-  }
-  std::optional<WindowTest> wt;
-  if (o.window_test) {
-    wt = window_test(data, spec, r);
-    include_window_spread(r, *wt);
-  }
-  nlohmann::json j = result_json(r, delta);
-  if (wt) j["window_test"] = window_test_json(*wt);
-  j["command"] = "fit";
-  j["provenance"] = provenance();
-  j["table"] = o.table;
-  j["observable"] = o.observable;
-  j["delta"] = delta;
-  j["window"] = {{"gdot_min", o.gdot_min}, {"gdot_max", std::isfinite(o.gdot_max) ? nlohmann::json(o.gdot_max) : nlohmann::json(nullptr)},
-                 {"dphi_max", std::isfinite(o.dphi_max) ? nlohmann::json(o.dphi_max) : nlohmann::json(nullptr)}};
-  j["bootstrap_replicas"] = spec.bootstrap;
-  std::printf("jamscale fit: %s, observable %s, Delta = %g\n", o.table.c_str(), o.observable.c_str(), delta);
-  print_result(r, delta);
-  // Two-point local exponents at phi_J, Eqs. (eq20)-(eq21).
-  for (const auto& d : data) {
-    const LocalExponent le = local_exponent(d, r.phi_J.value);
+  const FitRun run = compute_fit(o, t, o.table);
+  const FitResult& r = run.result;
+  std::printf("jamscale fit: %s, observable %s, Delta = %g\n", o.table.c_str(), o.observable.c_str(), run.delta);
+  print_result(r, run.delta);
+  for (std::size_t i = 0; i < run.data.size(); ++i) {
+    const LocalExponent& le = run.local[i];
     if (le.values.empty()) continue;
-    const std::string name = exponent_names(d.observable).gamma;
-    std::printf("    local %s at phi = %g (Eqs. (eq20)-(eq21), %zu gdot pairs): %.4g +- %.2g (%s)\n", name.c_str(),
-                le.phi, le.values.size(), le.mean, le.two_sd,
+    std::printf("    local %s at phi = %g (Eqs. (eq20)-(eq21), %zu gdot pairs): %.4g +- %.2g (%s)\n",
+                exponent_names(run.data[i].observable).gamma, le.phi, le.values.size(), le.mean, le.two_sd,
                 le.two_sd_propagated ? "2 standard errors of the one pair" : "2 sd");
-    j["local_exponents"][name] = {{"phi", le.phi},       {"mean", le.mean},     {"two_sd", le.two_sd},
-                                  {"values", le.values}, {"pairs", le.pairs}, {"two_sd_propagated", le.two_sd_propagated}};
   }
-  if (wt) print_window_test(*wt);
-  if (o.scan && data.size() == 1) {
+  if (run.window_test) print_window_test(*run.window_test);
+  if (!run.scan.empty()) {
     std::printf("  window scan (free exponents against the upper gdot limit):\n");
-    const auto scan = window_scan(data[0], spec);
-    const ExponentNames nm = exponent_names(data[0].observable);
-    for (const auto& w : scan) {
-      const FitParam* a = w.fit.find(nm.phi);
-      const FitParam* b = w.fit.find(nm.gamma);
+    const ExponentNames nm = exponent_names(run.data[0].observable);
+    for (const auto& w : run.scan)
       std::printf("    gdot <= %-9.3g phi_J %s\n      %s %s\n      %s %s\n", w.gdot_max, pm(w.fit.phi_J).c_str(), nm.phi,
-                  pm(*a).c_str(), nm.gamma, pm(*b).c_str());
-      j["scan"].push_back({{"gdot_max", w.gdot_max}, {"phi_J", param_json(w.fit.phi_J)}, {nm.phi, param_json(*a)},
-                           {nm.gamma, param_json(*b)}, {"chi2_per_dof", w.fit.chi2_per_dof}});
-    }
+                  pm(*w.fit.find(nm.phi)).c_str(), nm.gamma, pm(*w.fit.find(nm.gamma)).c_str());
   }
   if (!o.json.empty()) {
-    write_json_atomic(o.json, j);
+    write_json_atomic(o.json, run.json);
     std::printf("  written: %s\n", o.json.c_str());
   }
 }

@@ -469,6 +469,18 @@ void run_collection(const Collection& c, const PipelineOptions& o) {
   std::printf("  report: %s (and %s/report.md)\n", html.c_str(), o.out.c_str());
 }
 
+// An installed binary's scenes (PREFIX/bin/jamscale, PREFIX/share/jamscale/scenes), else the checkout's.
+std::string default_scenes_dir() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path().parent_path() / JAMSCALE_INSTALL_DATA_DIR / "scenes";
+    if (fs::is_directory(installed, ec)) return installed.string();
+  }
+  return JAMSCALE_DATA_DIR "/scenes";
+}
+
 }  // namespace
 
 void add_pipeline(CLI::App& root) {
@@ -501,7 +513,7 @@ void add_pipeline(CLI::App& root) {
     pipeline(*o);
   });
 
-  auto scenes_dir = std::make_shared<std::string>(JAMSCALE_DATA_DIR "/scenes");
+  auto scenes_dir = std::make_shared<std::string>(default_scenes_dir());
   CLI::App* sc = root.add_subcommand("scenes", "List the shipped scenes (data/scenes/) with what they reproduce and their estimated cost.");
   sc->add_option("--dir", *scenes_dir, "Folder of scenes")->capture_default_str();
   sc->callback([scenes_dir] {

@@ -9,96 +9,11 @@
 #include "dispersion.h"
 #include "params_check.h"
 #include "run.h"
+#include "simulate_tools.h"
 
 namespace jamscale::cli {
 
 namespace {
-
-struct SimulateOptions {
-  int dim = 2;
-  std::string dispersion = "poly";
-  LawOptions law;
-  double phi = 0.84;
-  double gdot = 1e-3;
-  int n = 500;
-  double dt = 0.0;
-  bool dt_given = false;  // else the law's default
-  double strain = 10.0;
-  double discard_strain = 1.0;
-  double target_error = 0.0;
-  std::string target_observable = "S";
-  std::uint64_t seed = 1;
-  int sample_every = 0;
-  double skin = 0.3;
-  int threads = 1;
-  std::string structure;  // g(r) and S(k) JSON; enables g(r)
-  double gr_r_max = 5.0, gr_dr = 0.01, gr_r_min = 0.0;
-  int gr_every = 10;
-  std::string json;
-  bool quiet = false;
-};
-
-// Option names of RunParams fields on the command line.
-std::string option_of(const std::string& field) {
-  std::string o = "--" + field;
-  for (auto& c : o)
-    if (c == '_') c = '-';
-  return o;
-}
-
-RunParams validate(const SimulateOptions& o) {
-  RunParams p;
-  const auto disp = parse_dispersion(o.dispersion);
-  if (!disp) reject("--dispersion", o.dispersion, "poly, bi or mono");
-  p.dispersion = *disp;
-  p.law = validate_law(o.law);
-  p.dim = o.dim;
-  p.phi = o.phi;
-  p.gdot = o.gdot;
-  p.n = o.n;
-  p.skin = o.skin;
-  p.threads = o.threads;
-  if (!o.structure.empty()) {
-    p.gr_r_max = o.gr_r_max;
-    p.gr_dr = o.gr_dr;
-    p.gr_r_min = o.gr_r_min;
-    p.gr_every = o.gr_every;
-  }
-  p.dt = o.dt;
-  p.discard_strain = o.discard_strain;
-  p.strain = o.strain;
-  p.target_error = o.target_error;
-  p.target_observable = o.target_observable;
-  p.sample_every = o.sample_every;
-  p.seed = o.seed;
-  if (const auto e = check_run_params(p, o.dt_given)) {
-    // check_box explains itself in a full sentence naming --n.
-    if (e->range.rfind("--n ", 0) == 0) throw InvalidValue(e->range);
-    reject(option_of(e->field), e->value, e->range);
-  }
-  if (const auto w = dt_warning(p); !w.empty()) std::fprintf(stderr, "jamscale: warning: --%s\n", w.c_str());
-  return p;
-}
-
-nlohmann::json inputs_json(const RunParams& p) {
-  nlohmann::json j = law_json(p.law);
-  j["dim"] = p.dim;
-  j["dispersion"] = to_string(p.dispersion);
-  j["phi"] = p.phi;
-  j["gdot"] = p.gdot;
-  j["n"] = p.n;
-  j["dt"] = p.dt;
-  j["strain"] = p.strain;
-  j["discard_strain"] = p.discard_strain;
-  j["target_error"] = p.target_error;
-  j["target_observable"] = p.target_observable;
-  j["seed"] = p.seed;
-  j["sample_every"] = p.sample_every;
-  j["skin"] = p.skin;
-  j["threads"] = p.threads;
-  j["mass"] = 1.0;
-  return j;
-}
 
 // g(r), S(k) and what the paper derives from them, Sec. VI.
 nlohmann::json structure_json(const RunParams& p, const RunResult& r) {
@@ -151,7 +66,7 @@ nlohmann::json structure_json(const RunParams& p, const RunResult& r) {
 }
 
 void run(const SimulateOptions& o) {
-  const RunParams p = validate(o);
+  const RunParams p = validate_simulate(o);
   auto probe = [](const char* option, const std::string& path) {  // fail before the run, not after it
     if (path.empty()) return;
     std::FILE* f = std::fopen((path + ".tmp.probe").c_str(), "w");
@@ -165,41 +80,7 @@ void run(const SimulateOptions& o) {
   const RunResult r = run_state_point(p, [&](double done, double total) { bar.update(done, total); });
   bar.finish();
 
-  nlohmann::json j;
-  j["command"] = "simulate";
-  j["provenance"] = provenance();
-  j["inputs"] = inputs_json(p);
-  j["T"] = to_json(r.T);
-  j["S"] = to_json(r.S);
-  j["P"] = to_json(r.P);
-  j["omega"] = to_json(r.omega);
-  j["Z"] = to_json(r.Z);
-  j["S_contact"] = to_json(r.S_contact);
-  j["S_kinetic"] = to_json(r.S_kinetic);
-  j["P_contact"] = to_json(r.P_contact);
-  j["P_kinetic"] = to_json(r.P_kinetic);
-  j["strain"] = r.strain;
-  j["steps"] = r.steps;
-  j["discarded_strain"] = r.discarded_strain;
-  j["samples_used"] = r.samples_used;
-  j["series_block"] = r.series_block;  // measurements per stored series row (sim/series_blocks.h)
-  j["sample_every_used"] = r.sample_every;  // the cadence run (sim/cadence.h resolves sample_every = 0)
-  j["correlation_steps"] = r.correlation_steps;  // shortest statistical inefficiency of T, S, P
-  j["target_reached"] = r.target_reached;
-  j["wall_seconds"] = r.wall_seconds;
-  j["production_wall_seconds"] = r.production_wall_seconds;
-  j["particle_steps_per_second"] = r.particle_steps_per_second;
-  j["neighbour_list_builds"] = r.list_builds;
-  j["soft_start_iterations"] = r.relax_iterations;
-  j["box_side"] = r.box_side;
-  j["number_density"] = r.number_density;
-  j["conventions"] = {
-      {"T", "Eq. (T:calc): (1/(N D)) sum |p|^2/(2m), p = m (v - gdot y e_x)"},
-      {"S", "Eq. (S:calc): contact (elastic + viscous) + kinetic sum p_x p_y/(2m), S > 0 resists shear"},
-      {"P", "Eq. (P:ex): contact + kinetic sum |p|^2/(2m) / (D V)"},
-      {"omega", "Eq. (omega): gdot S / (n T)"},
-      {"Z", "contacts per particle, 2 N_contacts / N"},
-      {"err", "one standard error of the time average (automated blocking)"}};
+  const nlohmann::json j = simulate_json(p, r);
   if (!o.json.empty()) write_json_atomic(o.json, j);
   if (!o.structure.empty()) {
     if (!r.pair_correlation) throw InvalidValue("--structure: no g(r) configuration in steady state; run longer");

@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
       "Units: particle mass m = 1, largest diameter sigma_0 = 1, spring constant k = 1 (epsilon = 1 "
       "for the LJ law);\ntime in sqrt(m sigma_0^(1-Delta) / k) (sqrt(m sigma_0^2 / epsilon) for LJ)."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string(JAMSCALE_VERSION " (" JAMSCALE_GIT_COMMIT ")"));
+  app.set_version_flag("--version", std::string("jamscale " JAMSCALE_VERSION " (" JAMSCALE_GIT_COMMIT ")"));
   cli::add_simulate(app);
   cli::add_collide(app);
   cli::add_bench(app);

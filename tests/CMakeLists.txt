@@ -31,3 +31,11 @@ add_dependencies(fit_test jamscale)
 jamscale_test(report_test nlohmann_json::nlohmann_json)
 add_dependencies(report_test jamscale)
 jamscale_test(analysis_test jamscale_fit)
+
+# Installation as a user meets it (tests/install): cmake --install with a
+# program built against the installed package, and the Debian package.
+add_test(NAME install.cmake_package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer)
+add_test(NAME install.deb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/deb_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(install.cmake_package install.deb PROPERTIES TIMEOUT 600 RESOURCE_LOCK install)

@@ -1,0 +1,115 @@
+#include "simulate_tools.h"
+
+#include <cstdio>
+
+#include "dispersion.h"
+#include "params_check.h"
+
+namespace jamscale::cli {
+
+namespace {
+
+// Option names of RunParams fields on the command line.
+std::string option_of(const std::string& field) {
+  std::string o = "--" + field;
+  for (auto& c : o)
+    if (c == '_') c = '-';
+  return o;
+}
+
+}  // namespace
+
+RunParams validate_simulate(const SimulateOptions& o) {
+  RunParams p;
+  const auto disp = parse_dispersion(o.dispersion);
+  if (!disp) reject("--dispersion", o.dispersion, "poly, bi or mono");
+  p.dispersion = *disp;
+  p.law = validate_law(o.law);
+  p.dim = o.dim;
+  p.phi = o.phi;
+  p.gdot = o.gdot;
+  p.n = o.n;
+  p.skin = o.skin;
+  p.threads = o.threads;
+  if (!o.structure.empty()) {
+    p.gr_r_max = o.gr_r_max;
+    p.gr_dr = o.gr_dr;
+    p.gr_r_min = o.gr_r_min;
+    p.gr_every = o.gr_every;
+  }
+  p.dt = o.dt;
+  p.discard_strain = o.discard_strain;
+  p.strain = o.strain;
+  p.target_error = o.target_error;
+  p.target_observable = o.target_observable;
+  p.sample_every = o.sample_every;
+  p.seed = o.seed;
+  if (const auto e = check_run_params(p, o.dt_given)) {
+    // check_box explains itself in a full sentence naming --n.
+    if (e->range.rfind("--n ", 0) == 0) throw InvalidValue(e->range);
+    reject(option_of(e->field), e->value, e->range);
+  }
+  if (const auto w = dt_warning(p); !w.empty()) std::fprintf(stderr, "jamscale: warning: --%s\n", w.c_str());
+  return p;
+}
+
+nlohmann::json inputs_json(const RunParams& p) {
+  nlohmann::json j = law_json(p.law);
+  j["dim"] = p.dim;
+  j["dispersion"] = to_string(p.dispersion);
+  j["phi"] = p.phi;
+  j["gdot"] = p.gdot;
+  j["n"] = p.n;
+  j["dt"] = p.dt;
+  j["strain"] = p.strain;
+  j["discard_strain"] = p.discard_strain;
+  j["target_error"] = p.target_error;
+  j["target_observable"] = p.target_observable;
+  j["seed"] = p.seed;
+  j["sample_every"] = p.sample_every;
+  j["skin"] = p.skin;
+  j["threads"] = p.threads;
+  j["mass"] = 1.0;
+  return j;
+}
+
+nlohmann::json simulate_json(const RunParams& p, const RunResult& r) {
+  nlohmann::json j;
+  j["command"] = "simulate";
+  j["provenance"] = provenance();
+  j["inputs"] = inputs_json(p);
+  j["T"] = to_json(r.T);
+  j["S"] = to_json(r.S);
+  j["P"] = to_json(r.P);
+  j["omega"] = to_json(r.omega);
+  j["Z"] = to_json(r.Z);
+  j["S_contact"] = to_json(r.S_contact);
+  j["S_kinetic"] = to_json(r.S_kinetic);
+  j["P_contact"] = to_json(r.P_contact);
+  j["P_kinetic"] = to_json(r.P_kinetic);
+  j["strain"] = r.strain;
+  j["steps"] = r.steps;
+  j["discarded_strain"] = r.discarded_strain;
+  j["samples_used"] = r.samples_used;
+  j["series_block"] = r.series_block;  // measurements per stored series row (sim/series_blocks.h)
+  j["sample_every_used"] = r.sample_every;  // the cadence run (sim/cadence.h resolves sample_every = 0)
+  j["correlation_steps"] = r.correlation_steps;  // shortest statistical inefficiency of T, S, P
+  j["target_reached"] = r.target_reached;
+  j["wall_seconds"] = r.wall_seconds;
+  j["production_wall_seconds"] = r.production_wall_seconds;
+  j["particle_steps_per_second"] = r.particle_steps_per_second;
+  j["neighbour_list_builds"] = r.list_builds;
+  j["soft_start_iterations"] = r.relax_iterations;
+  j["box_side"] = r.box_side;
+  j["number_density"] = r.number_density;
+  j["conventions"] = {
+      {"T", "Eq. (T:calc): (1/(N D)) sum |p|^2/(2m), p = m (v - gdot y e_x)"},
+      {"S", "Eq. (S:calc): contact (elastic + viscous) + kinetic sum p_x p_y/(2m), S > 0 resists shear"},
+      {"P", "Eq. (P:ex): contact + kinetic sum |p|^2/(2m) / (D V)"},
+      {"omega", "Eq. (omega): gdot S / (n T)"},
+      {"Z", "contacts per particle, 2 N_contacts / N"},
+      {"err", "one standard error of the time average (automated blocking)"}};
+  return j;
+}
+
+}  // namespace jamscale::cli
