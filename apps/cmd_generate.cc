@@ -166,9 +166,10 @@ void generate(const GenerateOptions& o) {
   bool existed = false;
   if (farm.rank() == 0) {
     try {
-      existed = prepare_directory(o.out, scene);
       const std::string tag = shard_count > 1 ? std::to_string(shard_index) + "of" + std::to_string(shard_count) : "";
-      lock = std::make_unique<DirLock>(o.out, shard_count > 1, tag);
+      ScanDirectory d = open_scan_directory(o.out, scene, shard_count > 1, tag);  // the lock first
+      lock = std::move(d.lock);
+      existed = d.existed;
     } catch (const GridError& e) {
       verdict = e.what();
     }
@@ -272,10 +273,21 @@ void pack(const PackOptions& o) {
 void merge(const std::string& dir) {
   const std::string scene_file = dir + "/scene.toml";
   const Scene scene = load(scene_file);
+  // Not while a generate writes DIR: its table would be partial, or overwrite the generate's.
+  std::unique_ptr<DirLock> lock;
+  try {
+    lock = std::make_unique<DirLock>(dir, false);
+  } catch (const GridError& e) {
+    throw InvalidValue(e.what());
+  }
+  remove_stale_temporaries(dir);
   const MergeSummary m = merge_directory(dir, scene, provenance_map());
   std::printf("jamscale merge: %s/table.h5 and %s/table.csv, %zu of %zu points\n", dir.c_str(), dir.c_str(),
               m.present, m.total);
   for (const auto& p : m.problems) std::printf("  %s\n", p.c_str());
+  if (m.present < m.total)
+    throw InvalidValue("table incomplete: " + std::to_string(m.total - m.present) + " of " + std::to_string(m.total) +
+                       " points missing or refused (named above)");
 }
 
 }  // namespace

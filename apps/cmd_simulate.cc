@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "atomic_file.h"
 #include "cli_common.h"
 #include "commands.h"
 #include "dispersion.h"
@@ -69,10 +70,11 @@ void run(const SimulateOptions& o) {
   const RunParams p = validate_simulate(o);
   auto probe = [](const char* option, const std::string& path) {  // fail before the run, not after it
     if (path.empty()) return;
-    std::FILE* f = std::fopen((path + ".tmp.probe").c_str(), "w");
+    const std::string tmp = temporary_name(path, "probe");
+    std::FILE* f = std::fopen(tmp.c_str(), "w");
     if (!f) reject(option, path, "a path in a writable directory");
     std::fclose(f);
-    std::remove((path + ".tmp.probe").c_str());
+    std::remove(tmp.c_str());
   };
   probe("--json", o.json);
   probe("--structure", o.structure);

@@ -1,8 +1,9 @@
 # The table module: schema and CSV/HDF5 I/O shared by generate (apps) and fit.
+find_package(ZLIB REQUIRED)  # crc32 of the integrity checks (atomic_file.h)
 add_library(jamscale_table atomic_file.cc table.cc)
 target_include_directories(jamscale_table PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/jamscale>)
-target_link_libraries(jamscale_table PUBLIC hdf5::hdf5_cpp hdf5::hdf5)
+target_link_libraries(jamscale_table PUBLIC hdf5::hdf5_cpp hdf5::hdf5 PRIVATE ZLIB::ZLIB)
 
 # The collapse-fitting library: Ceres, our own templated master-curve spline.
 find_package(Ceres REQUIRED)

@@ -14,12 +14,16 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <mutex>
 #include <sstream>
 
 namespace jamscale {
 
 namespace {
+
+// The first line of every CSV table jamscale writes (merge.cc's metadata).
+const char kFormatLine[] = "# format: jamscale table";
 
 std::vector<std::string> split_csv(const std::string& line) {
   std::vector<std::string> out;
@@ -76,7 +80,7 @@ void write_table_csv(const std::string& path, const Table& t) {
     }
     out << '\n';
   }
-  write_file_atomically(path, out.str());
+  write_file_atomically(path, with_checksum_line(out.str()));
 }
 
 void write_table_h5(const std::string& path, const Table& t) {
@@ -97,8 +101,16 @@ void write_table_h5(const std::string& path, const Table& t) {
 }
 
 Table read_table_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw TableError(path + ": cannot read the file");
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw TableError(path + ": cannot read the file");
+  const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  // A table jamscale wrote must carry its checksum; a user's own CSV need not.
+  try {
+    check_checksum_line(path, text, text.rfind(kFormatLine, 0) == 0);
+  } catch (const FileIntegrityError& e) {
+    throw TableError(e.what());
+  }
+  std::istringstream in(text);
   Table t;
   std::string line;
   long lineno = 0;
@@ -112,7 +124,7 @@ Table read_table_csv(const std::string& path) {
         std::string k = line.substr(1, colon - 1), v = line.substr(colon + 1);
         k.erase(0, k.find_first_not_of(' '));
         v.erase(0, v.find_first_not_of(' '));
-        if (!k.empty()) t.metadata.emplace_back(k, v);
+        if (!k.empty() && k != "checksum") t.metadata.emplace_back(k, v);
       }
       continue;
     }
@@ -147,7 +159,7 @@ Table read_table_h5(const std::string& path) {
   Table t;
   try {
     H5::Exception::dontPrint();
-    H5::H5File file(path, H5F_ACC_RDONLY);
+    H5::H5File file = open_h5_checked(path);
     H5::Group g = file.openGroup("/table");
     const H5::StrType str(H5::PredType::C_S1, H5T_VARIABLE);
     std::string cols;
@@ -172,18 +184,15 @@ Table read_table_h5(const std::string& path) {
     }
   } catch (const H5::Exception& e) {
     throw TableError(path + ": not a readable jamscale HDF5 table (" + e.getDetailMsg() + ")");
+  } catch (const FileIntegrityError& e) {
+    throw TableError(e.what());
   }
   return t;
 }
 
 Table read_table(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw TableError(path + ": cannot read the file");
-  char sig[8] = {0};
-  in.read(sig, 8);
-  static const char h5sig[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
-  if (in.gcount() == 8 && std::memcmp(sig, h5sig, 8) == 0) return read_table_h5(path);
-  return read_table_csv(path);
+  if (!std::ifstream(path, std::ios::binary)) throw TableError(path + ": cannot read the file");
+  return looks_like_h5(path) ? read_table_h5(path) : read_table_csv(path);
 }
 
 }  // namespace jamscale

@@ -30,13 +30,6 @@ void shorten(RunResult& r, std::size_t max_rows) {
   }
 }
 
-bool same_inputs(const RunParams& a, const RunParams& b) {
-  return a.dim == b.dim && a.n == b.n && a.phi == b.phi && a.gdot == b.gdot && a.seed == b.seed && a.dt == b.dt &&
-         a.strain == b.strain && a.discard_strain == b.discard_strain && a.target_error == b.target_error &&
-         a.sample_every == b.sample_every && a.skin == b.skin && a.law.delta == b.law.delta &&
-         a.law.eta == b.law.eta && a.law.k == b.law.k && a.dispersion == b.dispersion;
-}
-
 fs::file_time_type modified(const std::string& path) {
   std::error_code ec;
   const auto t = fs::last_write_time(path, ec);
@@ -70,7 +63,7 @@ PackSummary pack_points(const std::string& dir, const std::string& dest, const S
       const std::string c = checkpoint_path(dir, k), cd = checkpoint_path(dest, k);
       // Copied as they are (a checkpoint continues bit for bit); only when newer.
       if (fs::exists(cd) && modified(cd) >= modified(c) && fs::file_size(cd) == fs::file_size(c)) continue;
-      const std::string tmp = cd + ".tmp.pack";
+      const std::string tmp = temporary_name(cd, "pack");
       fs::copy_file(c, tmp, fs::copy_options::overwrite_existing);
       fs::rename(tmp, cd);
       ++s.checkpoints;
@@ -83,23 +76,24 @@ SeedSummary seed_points(const std::string& dir, const std::string& from, const S
                         const std::vector<std::size_t>& points) {
   SeedSummary s;
   const std::string hash = scene_hash(simulation_identity(scene));
-  const std::string tmp_tag = ".tmp.seed." + std::to_string(::getpid());
   // Copied under a temporary name beside the target, then renamed.
   auto copy_in = [&](const std::string& src, const std::string& dst) {
-    fs::copy_file(src, dst + tmp_tag, fs::copy_options::overwrite_existing);
-    fs::rename(dst + tmp_tag, dst);
+    const std::string tmp = temporary_name(dst, "seed");
+    fs::copy_file(src, tmp, fs::copy_options::overwrite_existing);
+    fs::rename(tmp, dst);
   };
   for (std::size_t k : points) {
     const std::string src = point_path(from, k), dst = point_path(dir, k);
     if (fs::exists(dst)) continue;
+    RunParams expected = scene.point(k);
+    expected.threads = 0;
+    const PointIdentity identity{hash, k, expected};
     try {
       if (fs::exists(src)) {
         try {
           const PointRecord rec = read_point_file(src);
-          const auto h = rec.provenance.find("scene_hash");
-          if (h == rec.provenance.end() || h->second != hash) throw PointFileError(src + ": a point of another scene");
-          if (!same_inputs(rec.params, scene.point(k)))
-            throw PointFileError(src + ": its inputs are not those of point " + std::to_string(k));
+          if (!rec.provenance.count("scene_hash")) throw PointFileError(src + ": a point of no recorded scene");
+          check_point_identity(src, rec, identity);
           copy_in(src, dst);
           std::error_code ec;
           fs::remove(checkpoint_path(dir, k), ec);
@@ -112,7 +106,7 @@ SeedSummary seed_points(const std::string& dir, const std::string& from, const S
       const std::string c = checkpoint_path(from, k), cd = checkpoint_path(dir, k);
       if (fs::exists(c) && !fs::exists(cd)) {
         try {
-          read_checkpoint(c, hash);
+          read_checkpoint(c, identity);  // any thread count: generate's resume checks it
           copy_in(c, cd);
           ++s.checkpoints;
         } catch (const PointFileError& e) {

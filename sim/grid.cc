@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -37,8 +38,8 @@ int lock_file(const std::string& path, bool shared, const std::string& what) {
     ::close(fd);
     std::string holder = n > 0 ? std::string(buf, n) : "unknown";
     holder.erase(holder.find_last_not_of(" \n") + 1);
-    throw GridError(what + " is in use by another jamscale generate (pid " + holder +
-                    "); wait for it or use another --out");
+    throw GridError(what + " is in use by another jamscale process (pid " + holder +
+                    "); wait for it or use another directory");
   }
   if (!shared) {
     const std::string pid = std::to_string(getpid()) + "\n";
@@ -86,6 +87,31 @@ DirLock::~DirLock() {
   if (fd_ >= 0) ::close(fd_);
 }
 
+namespace {
+
+// Test hook (tests/generate_test.cc): with JAMSCALE_TEST_HOLD_PREPARE=FILE,
+// prepare_directory creates FILE once it holds the locks and waits until FILE
+// is removed, so that a test can run a second process in that window.
+void test_hold() {
+  const char* f = std::getenv("JAMSCALE_TEST_HOLD_PREPARE");
+  if (!f || !*f) return;
+  std::ofstream(f) << getpid() << "\n";
+  for (int i = 0; i < 6000 && fs::exists(f); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+}
+
+// A blocking exclusive flock, released with the object.
+struct PrepareLock {
+  int fd;
+  explicit PrepareLock(const std::string& path) : fd(::open(path.c_str(), O_RDWR | O_CREAT, 0644)) {
+    if (fd < 0) throw GridError(path + ": cannot create the lock file (" + std::strerror(errno) + ")");
+    while (::flock(fd, LOCK_EX) != 0 && errno == EINTR) {
+    }
+  }
+  ~PrepareLock() { ::close(fd); }
+};
+
+}  // namespace
+
 bool prepare_directory(const std::string& dir, const Scene& scene) {
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
@@ -93,6 +119,9 @@ bool prepare_directory(const std::string& dir, const Scene& scene) {
   fs::create_directories(fs::path(dir) / "points", ec);
   if (!ec) fs::create_directories(fs::path(dir) / "checkpoints", ec);
   if (ec) throw GridError("--out " + dir + ": cannot create the directory (" + ec.message() + ")");
+  const PrepareLock prepare(dir + "/.lock.prepare");
+  for (const char* sub : {"", "/points", "/checkpoints"}) remove_stale_temporaries(dir + sub);
+  test_hold();
   const std::string stored = dir + "/scene.toml";
   if (fs::exists(stored)) {
     const std::string old_text = read_file(stored);
@@ -110,19 +139,24 @@ bool prepare_directory(const std::string& dir, const Scene& scene) {
     }
     return true;
   }
-  const std::string tmp = stored + ".tmp." + std::to_string(getpid());
-  {
-    std::ofstream out(tmp);
-    out << scene.text;
-    out.flush();
-    if (!out) {
-      fs::remove(tmp, ec);
-      throw GridError("--out " + dir + ": cannot write scene.toml (disk full or not writable?)");
-    }
+  try {
+    write_file_atomically(stored, scene.text);
+  } catch (const FileWriteError& e) {
+    throw GridError("--out " + dir + ": cannot write scene.toml (" + e.what() + ")");
   }
-  fs::rename(tmp, stored, ec);
-  if (ec) throw GridError("--out " + dir + ": cannot write scene.toml (" + ec.message() + ")");
   return false;
+}
+
+ScanDirectory open_scan_directory(const std::string& dir, const Scene& scene, bool shared, const std::string& shard_tag) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw GridError("--out " + dir + ": exists and is not a directory");
+  fs::create_directories(dir, ec);
+  if (ec) throw GridError("--out " + dir + ": cannot create the directory (" + ec.message() + ")");
+  ScanDirectory d;
+  d.lock = std::make_unique<DirLock>(dir, shared, shard_tag);
+  d.existed = prepare_directory(dir, scene);
+  return d;
 }
 
 std::string point_path(const std::string& dir, std::size_t k) {
@@ -203,9 +237,10 @@ GridReport run_grid(const Scene& scene, const GridOptions& opt) {
       remove_temporaries_of(ppath);
       remove_temporaries_of(cpath);
       try {
+        const PointIdentity identity{hash, *k, p};
         if (fs::exists(ppath)) {
           try {
-            read_point_file(ppath);
+            check_point_identity(ppath, read_point_file(ppath), identity);
             // A run killed between writing the point file and removing its
             // checkpoint leaves the checkpoint behind: it is stale now.
             std::error_code stale;
@@ -226,13 +261,15 @@ GridReport run_grid(const Scene& scene, const GridOptions& opt) {
         std::unique_ptr<PointRun> run;
         if (fs::exists(cpath)) {
           try {
-            const PointCheckpoint c = read_checkpoint(cpath, hash);
+            const PointCheckpoint c = read_checkpoint(cpath, identity);
             run = PointRun::resume(p, &c);
             std::lock_guard<std::mutex> lock(mu);
             ++report.resumed;
             std::ostringstream os;
             os << "point " << *k << ": resuming from its checkpoint at strain " << run->strain();
             publish(os.str());
+          } catch (const ThreadCountMismatch&) {
+            throw;  // the user's choice to make: one line, and the checkpoint kept
           } catch (const std::exception& e) {
             std::lock_guard<std::mutex> lock(mu);
             publish(std::string(e.what()) + "; restarting point " + std::to_string(*k) + " from scratch");
@@ -264,7 +301,7 @@ GridReport run_grid(const Scene& scene, const GridOptions& opt) {
             publish("");
           }
           if (std::chrono::duration<double>(clock::now() - last_ckpt).count() >= checkpoint_seconds) {
-            write_checkpoint(cpath, run->checkpoint(), hash);
+            write_checkpoint(cpath, run->checkpoint(), identity);
             last_ckpt = clock::now();
           }
         }
@@ -273,6 +310,7 @@ GridReport run_grid(const Scene& scene, const GridOptions& opt) {
         prov["seed"] = std::to_string(p.seed);
         prov["scene"] = scene.name;
         prov["scene_hash"] = hash;
+        prov["point"] = std::to_string(*k);
         write_point_file(ppath, p, r, prov);
         std::error_code ec;
         fs::remove(cpath, ec);

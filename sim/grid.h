@@ -4,10 +4,12 @@
 //   DIR/scene.toml             the scene as given (a different scene is refused)
 //   DIR/points/point_NNNN.h5   finished points
 //   DIR/checkpoints/point_NNNN.h5  running points' last checkpoints
-//   DIR/.lock                  held while a generate runs
+//   DIR/.lock                  held while a generate (or a merge) runs
+//   DIR/.lock.prepare          held while a process checks or stores scene.toml
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -37,8 +39,19 @@ class DirLock {
 };
 
 // Creates DIR and its folders, stores the scene; refuses a DIR that holds
-// another scene. Returns true when DIR already held this scene.
+// another scene. Returns true when DIR already held this scene. Runs under an
+// exclusive lock of DIR/.lock.prepare that every process takes (shards
+// included), and removes the stale temporaries of DIR, DIR/points and
+// DIR/checkpoints. Call it holding DIR's DirLock (open_scan_directory).
 bool prepare_directory(const std::string& dir, const Scene& scene);
+
+// A generate's way into DIR: creates DIR, locks it (before anything else is
+// written into it), then prepare_directory. Throws GridError.
+struct ScanDirectory {
+  std::unique_ptr<DirLock> lock;
+  bool existed = false;
+};
+ScanDirectory open_scan_directory(const std::string& dir, const Scene& scene, bool shared, const std::string& shard_tag);
 
 std::string point_path(const std::string& dir, std::size_t k);
 std::string checkpoint_path(const std::string& dir, std::size_t k);

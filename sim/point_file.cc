@@ -106,7 +106,7 @@ auto read_h5(const std::string& path, Body&& body) {
   std::lock_guard<std::mutex> lock(h5_mutex());
   try {
     H5::Exception::dontPrint();
-    H5::H5File file(path, H5F_ACC_RDONLY);
+    H5::H5File file = open_h5_checked(path);  // every byte checked before HDF5 parses one
     Checksum sum;
     auto out = body(file, sum);
     double stored = -1;
@@ -115,6 +115,8 @@ auto read_h5(const std::string& path, Body&& body) {
     return out;
   } catch (const H5::Exception& e) {
     throw PointFileError(path + ": unreadable or truncated HDF5 file (" + e.getDetailMsg() + ")");
+  } catch (const FileIntegrityError& e) {
+    throw PointFileError(e.what());
   }
 }
 
@@ -138,6 +140,11 @@ void write_params(Writer w, const RunParams& p) {
   w.num("seed", static_cast<double>(p.seed));
   w.num("sample_every", p.sample_every);
   w.num("skin", p.skin);
+  w.num("threads", p.threads);
+  w.num("gr_r_max", p.gr_r_max);
+  w.num("gr_dr", p.gr_dr);
+  w.num("gr_r_min", p.gr_r_min);
+  w.num("gr_every", p.gr_every);
 }
 
 RunParams read_params(Reader r) {
@@ -161,7 +168,20 @@ RunParams read_params(Reader r) {
   p.seed = static_cast<std::uint64_t>(r.num("seed"));
   p.sample_every = static_cast<int>(r.num("sample_every"));
   p.skin = r.num("skin");
+  // Files before these were recorded: the defaults they ran with.
+  p.threads = static_cast<int>(r.num_or("threads", 1));
+  p.gr_r_max = r.num_or("gr_r_max", 0.0);
+  p.gr_dr = r.num_or("gr_dr", 0.01);
+  p.gr_r_min = r.num_or("gr_r_min", 0.0);
+  p.gr_every = static_cast<int>(r.num_or("gr_every", 10));
   return p;
+}
+
+std::string num_text(double x) {
+  std::ostringstream os;
+  os.precision(17);
+  os << x;
+  return os.str();
 }
 
 using EstimateField = Estimate RunResult::*;
@@ -208,6 +228,45 @@ std::vector<SeriesRow> read_series(Reader r) {
 }
 
 }  // namespace
+
+std::string inputs_mismatch(const RunParams& a, const RunParams& b) {
+  const std::pair<const char*, std::pair<double, double>> nums[] = {
+      {"dim", {a.dim, b.dim}},
+      {"delta", {a.law.delta, b.law.delta}},
+      {"k", {a.law.k, b.law.k}},
+      {"eta", {a.law.eta, b.law.eta}},
+      {"epsilon", {a.law.epsilon, b.law.epsilon}},
+      {"phi", {a.phi, b.phi}},
+      {"gdot", {a.gdot, b.gdot}},
+      {"n", {a.n, b.n}},
+      {"dt", {a.dt, b.dt}},
+      {"strain", {a.strain, b.strain}},
+      {"discard_strain", {a.discard_strain, b.discard_strain}},
+      {"target_error", {a.target_error, b.target_error}},
+      {"seed", {static_cast<double>(a.seed), static_cast<double>(b.seed)}},
+      {"sample_every", {a.sample_every, b.sample_every}},
+      {"skin", {a.skin, b.skin}}};
+  for (const auto& [name, v] : nums)
+    if (v.first != v.second) return std::string(name) + " " + num_text(v.first) + ", not " + num_text(v.second);
+  const std::pair<const char*, std::pair<std::string, std::string>> texts[] = {
+      {"dispersion", {to_string(a.dispersion), to_string(b.dispersion)}},
+      {"law", {to_string(a.law.law), to_string(b.law.law)}},
+      {"damping", {to_string(a.law.damping), to_string(b.law.damping)}},
+      {"target_observable", {a.target_observable, b.target_observable}}};
+  for (const auto& [name, v] : texts)
+    if (v.first != v.second) return std::string(name) + " " + v.first + ", not " + v.second;
+  return "";
+}
+
+void check_point_identity(const std::string& path, const PointRecord& rec, const PointIdentity& id) {
+  const std::string k = std::to_string(id.index);
+  if (const auto h = rec.provenance.find("scene_hash"); h != rec.provenance.end() && h->second != id.scene_hash)
+    throw PointFileError(path + ": a point of another scene (hash " + h->second + ", not " + id.scene_hash + ")");
+  if (const auto i = rec.provenance.find("point"); i != rec.provenance.end() && i->second != k)
+    throw PointFileError(path + ": the file of point " + i->second + ", not of point " + k);
+  if (const std::string d = inputs_mismatch(rec.params, id.params); !d.empty())
+    throw PointFileError(path + ": not point " + k + "'s inputs (" + d + ")");
+}
 
 void write_point_file(const std::string& path, const RunParams& p, const RunResult& r, const Provenance& prov) {
   write_h5(path, [&](H5::H5File& f, Checksum& sum) {
@@ -307,10 +366,12 @@ PointRecord read_point_file(const std::string& path) {
   });
 }
 
-void write_checkpoint(const std::string& path, const PointCheckpoint& c, const std::string& scene_hash) {
+void write_checkpoint(const std::string& path, const PointCheckpoint& c, const PointIdentity& id) {
   write_h5(path, [&](H5::H5File& f, Checksum& sum) {
+    write_params({f.createGroup("/inputs"), &sum}, id.params);
     Writer w{f.createGroup("/checkpoint"), &sum};
-    w.text("scene_hash", scene_hash);
+    w.text("scene_hash", id.scene_hash);
+    w.num("point", static_cast<double>(id.index));
     w.num("dim", c.dim);
     w.num("n", static_cast<double>(c.n));
     w.array("x", c.x);
@@ -347,11 +408,27 @@ void write_checkpoint(const std::string& path, const PointCheckpoint& c, const s
   });
 }
 
-PointCheckpoint read_checkpoint(const std::string& path, const std::string& scene_hash) {
+PointCheckpoint read_checkpoint(const std::string& path, const PointIdentity& id) {
   return read_h5(path, [&](H5::H5File& f, Checksum& sum) {
+    // Older checkpoints have no /inputs and no point index: scene hash alone.
+    const bool identified = f.nameExists("/inputs");
+    const RunParams inputs = identified ? read_params({f.openGroup("/inputs"), &sum}) : id.params;
     Reader r{f.openGroup("/checkpoint"), &sum};
     PointCheckpoint c;
-    if (r.text("scene_hash") != scene_hash) throw PointFileError(path + ": checkpoint of another scene");
+    if (r.text("scene_hash") != id.scene_hash) throw PointFileError(path + ": checkpoint of another scene");
+    if (identified) {
+      const long point = static_cast<long>(r.num("point"));
+      if (point != static_cast<long>(id.index))
+        throw PointFileError(path + ": the checkpoint of point " + std::to_string(point) + ", not of point " +
+                             std::to_string(id.index));
+      if (const std::string d = inputs_mismatch(inputs, id.params); !d.empty())
+        throw PointFileError(path + ": not point " + std::to_string(id.index) + "'s inputs (" + d + ")");
+      if (id.params.threads > 0 && inputs.threads != id.params.threads)
+        throw ThreadCountMismatch(path + ": run with --threads " + std::to_string(inputs.threads) + ", resumed with " +
+                                  std::to_string(id.params.threads) +
+                                  " (the thread count changes the trajectory): resume with --threads " +
+                                  std::to_string(inputs.threads) + ", or delete the checkpoint to start afresh");
+    }
     c.dim = static_cast<int>(r.num("dim"));
     c.n = static_cast<long>(r.num("n"));
     c.x = r.array("x");

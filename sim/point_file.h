@@ -28,11 +28,38 @@ struct PointRecord {
   Provenance provenance;
 };
 
+// A checkpoint run with another thread count than the resume asks for: the
+// thread count changes the trajectory (to round-off), so the two are not mixed.
+struct ThreadCountMismatch : PointFileError {
+  using PointFileError::PointFileError;
+};
+
+// Which point of which scene a file stands for: a file whose identity is not
+// the point's is never used (docs/data-format.md, "Identity").
+struct PointIdentity {
+  std::string scene_hash;
+  std::size_t index = 0;
+  RunParams params;  // the point's inputs, threads included
+};
+
+// Empty where the recorded inputs FILE are EXPECTED's (every physics input;
+// threads and g(r) bins apart), else the first difference, e.g.
+// "phi 0.84, not 0.845".
+std::string inputs_mismatch(const RunParams& file, const RunParams& expected);
+
+// Point files record their inputs (threads and g(r) settings included) and,
+// in the provenance, "scene_hash" and "point" (the index).
 void write_point_file(const std::string& path, const RunParams& p, const RunResult& r, const Provenance& prov);
 PointRecord read_point_file(const std::string& path);
+// PointFileError unless REC is point ID.index of ID's scene with its inputs.
+void check_point_identity(const std::string& path, const PointRecord& rec, const PointIdentity& id);
 
-// Checkpoints are tied to the scene (its hash) and the point's parameters.
-void write_checkpoint(const std::string& path, const PointCheckpoint& c, const std::string& scene_hash);
-PointCheckpoint read_checkpoint(const std::string& path, const std::string& scene_hash);
+// Checkpoints record the identity and are refused (PointFileError naming the
+// difference) unless it is the expected one; ThreadCountMismatch where only
+// the thread count differs (not checked where the expected params.threads is
+// 0: any). Checkpoints written before identities were
+// recorded are checked by scene hash alone.
+void write_checkpoint(const std::string& path, const PointCheckpoint& c, const PointIdentity& id);
+PointCheckpoint read_checkpoint(const std::string& path, const PointIdentity& expected);
 
 }  // namespace jamscale

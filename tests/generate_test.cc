@@ -339,7 +339,7 @@ TEST(Generate, SecondProcessOnTheSameDirectoryRefuses) {
   const Outcome o = sh(gen(scene, d));
   ::close(fd);
   EXPECT_NE(o.status, 0);
-  EXPECT_NE(o.out.find("in use by another jamscale generate"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("in use by another jamscale process"), std::string::npos) << o.out;
   EXPECT_FALSE(fs::exists(d + "/table.csv"));
   // A different scene on a used directory is refused too: never a mixed table.
   ASSERT_EQ(sh(gen(scene, d, "--quiet")).status, 0);
@@ -528,7 +528,7 @@ TEST(Campaign, PackThenGenerateFromResumesWithoutRecomputing) {
   {
     auto run = PointRun::start(sc.point(1));
     run->advance(3000);
-    write_checkpoint(checkpoint_path(a, 1), run->checkpoint(), scene_hash(simulation_identity(sc)));
+    write_checkpoint(checkpoint_path(a, 1), run->checkpoint(), {scene_hash(simulation_identity(sc)), 1, sc.point(1)});
   }
   const Outcome p = sh(std::string(JAMSCALE_BINARY) + " pack " + a + " " + packed + " --rows 32 --checkpoints");
   ASSERT_EQ(p.status, 0) << p.out;
@@ -549,6 +549,153 @@ TEST(Campaign, PackThenGenerateFromResumesWithoutRecomputing) {
   const Outcome bad = sh(gen(scene, tmpdir("camp_bad"), "--from " + tmpdir("camp_none")));
   EXPECT_NE(bad.status, 0);
   EXPECT_NE(bad.out.find("--from"), std::string::npos) << bad.out;
+}
+
+
+// --- foreign files, races, debris -----------------------------------------
+
+// A reference scan of kSmall, and a copy of its scene for other directories.
+struct Reference {
+  std::string scene, dir;
+};
+const Reference& small_reference() {
+  static const Reference r = [] {
+    Reference x{write_scene(tmpdir("ref_scene"), kSmall), tmpdir("ref")};
+    EXPECT_EQ(sh(gen(x.scene, x.dir, "--quiet")).status, 0);
+    return x;
+  }();
+  return r;
+}
+
+TEST(Generate, ACheckpointOfAnotherPointIsNamedAndNotResumed) {
+  const Reference& ref = small_reference();
+  const std::string d = tmpdir("foreign_ckpt");
+  const Scene sc = load_scene(ref.scene);
+  fs::create_directories(d + "/checkpoints");
+  {
+    auto run = PointRun::start(sc.point(1));
+    run->advance(500);
+    // Point 1's checkpoint under point 0's name.
+    write_checkpoint(checkpoint_path(d, 0), run->checkpoint(), {scene_hash(simulation_identity(sc)), 1, sc.point(1)});
+  }
+  const Outcome o = sh(gen(ref.scene, d));
+  ASSERT_EQ(o.status, 0) << o.out;
+  EXPECT_NE(o.out.find("point_0000.h5: the checkpoint of point 1, not of point 0; restarting point 0"),
+            std::string::npos) << o.out;
+  EXPECT_EQ(data_rows(d + "/table.csv"), data_rows(ref.dir + "/table.csv"));
+}
+
+TEST(Generate, APointFileCopiedOverAnotherIsNamedAndRecomputedAndMergeRefusesIt) {
+  const Reference& ref = small_reference();
+  const std::string d = tmpdir("foreign_point");
+  fs::copy(ref.dir, d, fs::copy_options::recursive);
+  fs::copy_file(point_path(d, 1), point_path(d, 0), fs::copy_options::overwrite_existing);
+  const Outcome m = sh(std::string(JAMSCALE_BINARY) + " merge " + d);
+  EXPECT_NE(m.status, 0) << m.out;
+  EXPECT_NE(m.out.find("point_0000.h5: the file of point 1, not of point 0"), std::string::npos) << m.out;
+  EXPECT_NE(m.out.find("table incomplete: 1 of 6 points"), std::string::npos) << m.out;
+  const Outcome o = sh(gen(ref.scene, d));
+  ASSERT_EQ(o.status, 0) << o.out;
+  EXPECT_NE(o.out.find("recomputing point 0"), std::string::npos) << o.out;
+  EXPECT_EQ(data_rows(d + "/table.csv"), data_rows(ref.dir + "/table.csv"));
+}
+
+TEST(Generate, ACheckpointRunWithAnotherThreadCountIsRefusedAndKept) {
+  const Reference& ref = small_reference();
+  const std::string d = tmpdir("threads_ckpt");
+  const Scene sc = load_scene(ref.scene);
+  fs::create_directories(d + "/checkpoints");
+  RunParams p = sc.point(0);
+  p.threads = 2;
+  {
+    auto run = PointRun::start(p);
+    run->advance(500);
+    write_checkpoint(checkpoint_path(d, 0), run->checkpoint(), {scene_hash(simulation_identity(sc)), 0, p});
+  }
+  const Outcome o = sh(gen(ref.scene, d, "--threads 1"));
+  EXPECT_NE(o.status, 0) << o.out;
+  EXPECT_NE(o.out.find("point_0000.h5: run with --threads 2, resumed with 1"), std::string::npos) << o.out;
+  EXPECT_TRUE(fs::exists(checkpoint_path(d, 0)));
+  const Outcome again = sh(gen(ref.scene, d, "--threads 2 --quiet"));
+  EXPECT_EQ(again.status, 0) << again.out;
+}
+
+// generate locks DIR before it writes anything there: a second generate with
+// another scene, started while the first is between its lock and its
+// scene.toml (held there by the test hook), is refused and changes nothing.
+TEST(Generate, ASecondSceneInTheFirstOnesWindowIsRefusedAndWritesNothing) {
+  const std::string d = tmpdir("race");
+  const std::string hold = tmpdir("race_hold");
+  const std::string first = write_scene(d + "_scene1", kSmall);
+  std::string other_text = kSmall;
+  other_text.replace(other_text.find("n = 200"), 7, "n = 256");
+  const std::string second = write_scene(d + "_scene2", other_text);
+  Outcome a;
+  std::thread t([&] { a = sh("JAMSCALE_TEST_HOLD_PREPARE=" + hold + " " + gen(first, d, "--quiet")); });
+  for (int i = 0; i < 3000 && !fs::exists(hold); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(fs::exists(hold)) << "the first generate never reached its window";
+  const Outcome b = sh(gen(second, d, "--quiet"));
+  const bool scene_written_meanwhile = fs::exists(d + "/scene.toml");
+  fs::remove(hold);
+  t.join();
+  EXPECT_NE(b.status, 0);
+  EXPECT_NE(b.out.find("in use by another jamscale process"), std::string::npos) << b.out;
+  EXPECT_FALSE(scene_written_meanwhile);
+  ASSERT_EQ(a.status, 0) << a.out;
+  std::ifstream in(d + "/scene.toml");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), std::string(kSmall));
+  const Table t1 = read_table(d + "/table.h5");
+  EXPECT_EQ(t1.column("N")[0], 200);
+}
+
+TEST(Merge, RefusesADirectoryInUseAndWritesNoTable) {
+  const Reference& ref = small_reference();
+  const std::string d = tmpdir("merge_locked");
+  fs::copy(ref.dir, d, fs::copy_options::recursive);
+  fs::remove(d + "/table.csv");
+  fs::remove(d + "/table.h5");
+  const int fd = ::open((d + "/.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const Outcome m = sh(std::string(JAMSCALE_BINARY) + " merge " + d);
+  ::close(fd);
+  EXPECT_NE(m.status, 0);
+  EXPECT_NE(m.out.find("in use by another jamscale process"), std::string::npos) << m.out;
+  EXPECT_FALSE(fs::exists(d + "/table.csv"));
+  EXPECT_EQ(sh(std::string(JAMSCALE_BINARY) + " merge " + d).status, 0);
+  EXPECT_EQ(data_rows(d + "/table.csv"), data_rows(ref.dir + "/table.csv"));
+}
+
+// A kill while table.h5, table.csv or scene.toml is written leaves its
+// temporary in DIR itself: the next run removes it (a live process's stays).
+TEST(Generate, TemporariesOfTheTableAndSceneAreRemovedOnTheNextRun) {
+  const Reference& ref = small_reference();
+  const std::string d = tmpdir("tmp_top");
+  fs::copy(ref.dir, d, fs::copy_options::recursive);
+  const std::string dead = ".tmp.2000000000.1";  // above any pid_max: no such process
+  const std::string stale[] = {d + "/table.h5" + dead, d + "/table.csv" + dead, d + "/scene.toml" + dead,
+                               d + "/checkpoints/point_0004.h5" + dead};
+  for (const auto& f : stale) std::ofstream(f) << "half a file";
+  const std::string live = d + "/table.csv.tmp." + std::to_string(getpid()) + ".1";
+  std::ofstream(live) << "being written";
+  ASSERT_EQ(sh(gen(ref.scene, d, "--quiet")).status, 0);
+  for (const auto& f : stale) EXPECT_FALSE(fs::exists(f)) << f;
+  EXPECT_TRUE(fs::exists(live));
+}
+
+TEST(Fit, ADamagedTableIsRefusedByNameAndFitsNothing) {
+  const Reference& ref = small_reference();
+  const std::string d = tmpdir("fit_damaged");
+  fs::create_directories(d);
+  for (const std::string f : {"table.h5", "table.csv"}) {
+    std::ifstream in(ref.dir + "/" + f, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    bytes[bytes.size() - 40] ^= 4;  // one bit of a number
+    std::ofstream(d + "/" + f, std::ios::binary) << bytes;
+    const Outcome o = sh(std::string(JAMSCALE_BINARY) + " fit " + d + "/" + f + " --bootstrap 0");
+    EXPECT_EQ(o.status, 2) << o.out;
+    EXPECT_NE(o.out.find(d + "/" + f + ": damaged (checksum"), std::string::npos) << o.out;
+    EXPECT_EQ(o.out.find("phi_J"), std::string::npos) << o.out;
+  }
 }
 
 }  // namespace

@@ -136,8 +136,9 @@ TEST(SeriesBlocks, PointFilesAndCheckpointsKeepTheBlocks) {
   const std::string dir = ::testing::TempDir();
   auto run = PointRun::start(p);
   run->advance(2357);
-  write_checkpoint(dir + "/blocks.ckpt.h5", run->checkpoint(), "h");
-  const PointCheckpoint c = read_checkpoint(dir + "/blocks.ckpt.h5", "h");
+  const PointIdentity id{"h", 0, p};
+  write_checkpoint(dir + "/blocks.ckpt.h5", run->checkpoint(), id);
+  const PointCheckpoint c = read_checkpoint(dir + "/blocks.ckpt.h5", id);
   EXPECT_GT(c.series.block, 1);
   EXPECT_EQ(c.series.measurements, 236);
   auto resumed = PointRun::resume(p, &c);

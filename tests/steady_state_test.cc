@@ -168,9 +168,10 @@ TEST(Checkpoint, GOfRSurvivesACheckpointFileBitForBit) {
   first->advance(1301);  // strain 2.6: in steady state, g(r) chunks under way
   ASSERT_FALSE(first->finished());
   const std::string path = ::testing::TempDir() + "/gr_checkpoint.h5";
-  write_checkpoint(path, first->checkpoint(), "hash");
+  const PointIdentity id{"hash", 0, p};
+  write_checkpoint(path, first->checkpoint(), id);
   first.reset();
-  const PointCheckpoint c = read_checkpoint(path, "hash");
+  const PointCheckpoint c = read_checkpoint(path, id);
   EXPECT_GT(c.gr_configurations, 0);
   auto second = PointRun::resume(p, &c);
   while (!second->advance(997)) {

@@ -1,0 +1,195 @@
+// The integrity layer (fit/atomic_file.h): every file jamscale writes and
+// reads back (point files, checkpoints, table.h5, table.csv) carries a
+// checksum over its bytes, checked before anything parses it. A damaged file
+// is refused by name; none crashes or hangs a reader. Also the temporaries'
+// clean-up.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iterator>
+#include <string>
+
+#include "atomic_file.h"
+#include "point_file.h"
+#include "run.h"
+#include "table.h"
+
+namespace jamscale {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string temp(const std::string& name) {
+  return ::testing::TempDir() + "/integrity_" + std::to_string(getpid()) + "_" + name;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+void spit(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+RunParams tiny_point() {
+  RunParams p;
+  p.n = 64;
+  p.phi = 0.80;
+  p.gdot = 1e-2;
+  p.strain = 0.6;
+  p.discard_strain = 0.1;
+  p.series_rows = 16;
+  return p;
+}
+
+// Flips one bit of every byte (or of every STRIDE-th one past the first 600)
+// of the file at PATH in turn. READ must throw or give back what it gave for
+// the intact file (SAME); it throws for every byte the checksum covers.
+// Returns how many flips were caught.
+std::size_t flip_every_byte(const std::string& path, std::size_t stride, const std::function<void()>& read,
+                            const std::function<bool()>& same) {
+  const std::string good = slurp(path);
+  const std::size_t header = good.compare(0, 15, "jamscale-crc32 ") == 0 ? good.find('\n') + 1 : 0;
+  std::size_t caught = 0, tried = 0;
+  for (std::size_t i = 0; i < good.size(); i += i < 600 ? 1 : stride) {
+    std::string bad = good;
+    bad[i] = static_cast<char>(bad[i] ^ (1 << (i % 8)));
+    spit(path, bad);
+    ++tried;
+    bool threw = false;
+    try {
+      read();
+    } catch (const std::runtime_error&) {
+      threw = true;
+    }
+    caught += threw;
+    // The zero padding of the 512-byte block is the only part outside the checksum.
+    const bool covered = header == 0 || i < header || i >= kH5UserBlock;
+    if (covered) {
+      EXPECT_TRUE(threw) << path << ": a flip of byte " << i << " of " << good.size() << " was not caught";
+    } else if (!threw) {
+      EXPECT_TRUE(same()) << path << ": a flip of padding byte " << i << " changed what was read";
+    }
+  }
+  spit(path, good);
+  EXPECT_GE(tried, std::min<std::size_t>(500, good.size()));
+  return caught;
+}
+
+TEST(Integrity, EveryFlippedByteOfAPointFileIsRefusedByName) {
+  const RunParams p = tiny_point();
+  const RunResult r = run_state_point(p);
+  const std::string path = temp("point.h5");
+  write_point_file(path, p, r, {{"scene_hash", "h"}, {"point", "0"}});
+  PointRecord back;
+  const std::size_t caught = flip_every_byte(
+      path, 7, [&] { back = read_point_file(path); },
+      [&] { return back.result.S.value == r.S.value && back.result.series.size() == r.series.size(); });
+  EXPECT_GT(caught, 0u);
+  // And the message names the file and says what is wrong.
+  std::string bad = slurp(path);
+  bad[bad.size() / 2] ^= 1;
+  spit(path, bad);
+  try {
+    read_point_file(path);
+    FAIL() << "a damaged point file was read";
+  } catch (const PointFileError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": damaged (checksum"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Integrity, EveryFlippedByteOfACheckpointIsRefused) {
+  const RunParams p = tiny_point();
+  auto run = PointRun::start(p);
+  run->advance(200);
+  const std::string path = temp("checkpoint.h5");
+  const PointIdentity id{"h", 3, p};
+  write_checkpoint(path, run->checkpoint(), id);
+  const PointCheckpoint good = read_checkpoint(path, id);
+  PointCheckpoint back;
+  flip_every_byte(
+      path, 11, [&] { back = read_checkpoint(path, id); }, [&] { return back.x == good.x && back.v == good.v; });
+}
+
+Table small_table() {
+  Table t;
+  t.metadata = {{"format", "jamscale table 1"}, {"scene", "s"}, {"delta", "1"}};
+  t.add_column("phi", {0.83, 0.84, 0.85});
+  t.add_column("gdot", {1e-4, 1e-4, 1e-4});
+  t.add_column("S", {1.5e-4, 2.5e-4, 3.5e-3});
+  t.add_column("S_err", {1e-6, 2e-6, 3e-5});
+  return t;
+}
+
+TEST(Integrity, EveryFlippedByteOfATableIsRefused) {
+  const Table t = small_table();
+  for (const std::string ext : {"h5", "csv"}) {
+    const std::string path = temp("table." + ext);
+    if (ext == "h5")
+      write_table_h5(path, t);
+    else
+      write_table_csv(path, t);
+    Table back;
+    flip_every_byte(
+        path, 3, [&] { back = read_table(path); }, [&] { return back.data == t.data && back.metadata == t.metadata; });
+  }
+}
+
+TEST(Integrity, FilesWrittenBeforeChecksumsStillRead) {
+  // Such a file is the HDF5 image without the block: what jamscale wrote before.
+  const RunParams p = tiny_point();
+  const RunResult r = run_state_point(p);
+  const std::string path = temp("old_point.h5");
+  write_point_file(path, p, r, {{"scene_hash", "h"}});
+  spit(path, slurp(path).substr(kH5UserBlock));
+  const PointRecord back = read_point_file(path);
+  EXPECT_EQ(back.result.S.value, r.S.value);
+  EXPECT_EQ(back.result.series.size(), r.series.size());
+}
+
+TEST(Integrity, CsvTableOfJamscaleNeedsItsChecksumLineAUsersOwnDoesNot) {
+  const std::string path = temp("checked.csv");
+  write_table_csv(path, small_table());
+  const std::string text = slurp(path);
+  ASSERT_NE(text.find("\n# checksum: crc32 "), std::string::npos);
+  EXPECT_EQ(read_table(path).data, small_table().data);
+  // Without its last line (a truncated copy) it is refused, naming the file.
+  spit(path, text.substr(0, text.rfind("# checksum")));
+  try {
+    read_table(path);
+    FAIL() << "a jamscale table without its checksum line was read";
+  } catch (const TableError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": no checksum line"), std::string::npos) << e.what();
+  }
+  // A user's own CSV has neither the format line nor a checksum: read as it is.
+  spit(path, "phi,gdot,S,S_err\n0.84,1e-4,2e-4,1e-6\n");
+  EXPECT_EQ(read_table(path).column("S")[0], 2e-4);
+}
+
+TEST(Temporaries, ThoseOfADeadProcessGoThoseOfALiveOneStay) {
+  const std::string d = temp("temporaries");
+  fs::remove_all(d);
+  fs::create_directories(d);
+  const long dead = 2000000000;  // above any pid_max: no such process
+  ASSERT_NE(::kill(static_cast<pid_t>(dead), 0), 0);
+  const std::string stale[] = {d + "/table.h5.tmp." + std::to_string(dead) + ".140211",
+                               d + "/scene.toml.tmp." + std::to_string(dead) + ".scene",
+                               d + "/point_0003.h5.tmp.pack"};  // a name from before PIDs were in every one
+  const std::string live = temporary_name(d + "/table.csv", "1");
+  for (const auto& f : stale) spit(f, "x");
+  spit(live, "x");
+  spit(d + "/table.csv", "kept");
+  EXPECT_EQ(remove_stale_temporaries(d), 3u);
+  for (const auto& f : stale) EXPECT_FALSE(fs::exists(f)) << f;
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_TRUE(fs::exists(d + "/table.csv"));
+}
+
+}  // namespace
+}  // namespace jamscale
