@@ -119,6 +119,15 @@ std::string plus_minus(const Estimate& e) {
   return os.str();
 }
 
+void probe_writable(const std::string& option, const std::string& path) {
+  if (path.empty()) return;
+  const std::string tmp = temporary_name(path, "probe");
+  std::FILE* f = std::fopen(tmp.c_str(), "w");
+  if (!f) reject(option, path, "a path in a writable directory");
+  std::fclose(f);
+  std::remove(tmp.c_str());
+}
+
 void write_json_atomic(const std::string& path, const nlohmann::json& j) {
   try {
     write_file_atomically(path, j.dump(2) + "\n");

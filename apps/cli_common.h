@@ -43,6 +43,10 @@ nlohmann::json to_json(const Estimate& e);
 // "1.2345(67)e-03"-free plain form: "1.2345e-03 +- 6.7e-06"
 std::string plus_minus(const Estimate& e);
 
+// Fails (one line naming OPTION) unless a file can be written at PATH: run
+// before the work whose result goes there. An empty PATH passes.
+void probe_writable(const std::string& option, const std::string& path);
+
 // Writes to PATH.tmp.PID, then renames: a reader never sees half a file.
 void write_json_atomic(const std::string& path, const nlohmann::json& j);
 

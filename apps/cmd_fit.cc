@@ -100,6 +100,7 @@ void print_window_test(const WindowTest& t) {
 }
 
 void run_fit(const FitOptions& o) {
+  probe_writable("--json", o.json);
   const Table t = load_table(o.table);
   const FitRun run = compute_fit(o, t, o.table);
   const FitResult& r = run.result;
@@ -127,8 +128,10 @@ void run_fit(const FitOptions& o) {
 }
 
 void run_compare(const FitOptions& o) {
+  probe_writable("--json", o.json);
   const Table t = load_table(o.table);
   const double delta = table_delta(t, o.delta);
+  make_spec(o, delta);  // every option checked before anything is printed
   const auto obs = observables_of(o.observable);
   if (obs.size() != 1) reject("--observable", o.observable, "T, S, P or omega (one observable)");
   const CollapseData d = load_observable(t, o.table, obs[0], o.relative_error);
@@ -185,6 +188,9 @@ void run_compare(const FitOptions& o) {
     std::printf("  verdict: %s\n", verdict.c_str());
     jw["verdict"] = verdict;
     j["windows"].push_back(jw);
+    if (&w == &wins.front() && !std::isfinite(aic_mf) && !std::isfinite(aic_h))
+      throw InvalidValue(o.table + ": no verdict: neither fixed-exponent fit succeeded on all " +
+                         std::to_string(d.size()) + " rows (too few points for the collapse?); no JSON written");
   }
   if (!o.json.empty()) write_json_atomic(o.json, j);
 }

@@ -4,7 +4,6 @@
 #include <iostream>
 #include <memory>
 
-#include "atomic_file.h"
 #include "cli_common.h"
 #include "commands.h"
 #include "dispersion.h"
@@ -68,16 +67,8 @@ nlohmann::json structure_json(const RunParams& p, const RunResult& r) {
 
 void run(const SimulateOptions& o) {
   const RunParams p = validate_simulate(o);
-  auto probe = [](const char* option, const std::string& path) {  // fail before the run, not after it
-    if (path.empty()) return;
-    const std::string tmp = temporary_name(path, "probe");
-    std::FILE* f = std::fopen(tmp.c_str(), "w");
-    if (!f) reject(option, path, "a path in a writable directory");
-    std::fclose(f);
-    std::remove(tmp.c_str());
-  };
-  probe("--json", o.json);
-  probe("--structure", o.structure);
+  probe_writable("--json", o.json);  // fail before the run, not after it
+  probe_writable("--structure", o.structure);
   ProgressLine bar("strain");
   const RunResult r = run_state_point(p, [&](double done, double total) { bar.update(done, total); });
   bar.finish();
@@ -147,7 +138,10 @@ void add_simulate(CLI::App& root) {
       ->capture_default_str();
   sub->add_option("--target-observable", o->target_observable, "Observable for --target-error: S, P, T or Z")
       ->capture_default_str();
-  sub->add_option("--seed", o->seed, "Random seed (same inputs and seed give identical results)")
+  sub->add_option("--seed", o->seed, "Random seed, 0 to 2^64-1 (same inputs and seed give identical results)")
+      ->check(CLI::Validator(  // CLI11 itself would wrap -3 to 2^64 - 3
+          [](std::string& v) { return v.find('-') == std::string::npos ? std::string() : "-3 and the like wrap around: give 0 to 18446744073709551615"; },
+          "UINT64"))
       ->capture_default_str();
   sub->add_option("--sample-every", o->sample_every, "Steps between measurements (0: auto, from gdot: every 10 steps above gdot = 3.1e-5, 30 at 1e-5, 110 at 1e-6; 10 with g(r))")
       ->capture_default_str();

@@ -11,7 +11,6 @@ namespace jamscale::cli {
 MergeSummary merge_directory(const std::string& dir, const Scene& scene, const Provenance& prov) {
   MergeSummary s;
   s.total = scene.points();
-  const std::string hash = scene_hash(simulation_identity(scene));
   std::vector<PointRecord> recs;
   for (std::size_t k = 0; k < scene.points(); ++k) {
     const std::string path = point_path(dir, k);
@@ -22,7 +21,7 @@ MergeSummary merge_directory(const std::string& dir, const Scene& scene, const P
     try {
       PointRecord rec = read_point_file(path);
       // A file copied over another point's is named, not used.
-      check_point_identity(path, rec, {hash, k, scene.point(k)});
+      check_point_identity(path, rec, {"", k, scene.point(k)});
       recs.push_back(std::move(rec));
     } catch (const PointFileError& e) {
       s.problems.push_back(e.what());

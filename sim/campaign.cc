@@ -87,12 +87,11 @@ SeedSummary seed_points(const std::string& dir, const std::string& from, const S
     if (fs::exists(dst)) continue;
     RunParams expected = scene.point(k);
     expected.threads = 0;
-    const PointIdentity identity{hash, k, expected};
+    const PointIdentity identity{hash, k, expected, scene_hash(legacy_simulation_identity(scene))};
     try {
       if (fs::exists(src)) {
         try {
           const PointRecord rec = read_point_file(src);
-          if (!rec.provenance.count("scene_hash")) throw PointFileError(src + ": a point of no recorded scene");
           check_point_identity(src, rec, identity);
           copy_in(src, dst);
           std::error_code ec;

@@ -190,6 +190,7 @@ GridReport run_grid(const Scene& scene, const GridOptions& opt) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   const std::string hash = scene_hash(simulation_identity(scene));
+  const std::string legacy_hash = scene_hash(legacy_simulation_identity(scene));
   const double checkpoint_seconds = opt.checkpoint_seconds > 0 ? opt.checkpoint_seconds : scene.checkpoint_seconds;
   const std::vector<std::size_t> mine = shard_points(scene, opt.shard_index, opt.shard_count, opt.cheap_first);
 
@@ -237,7 +238,7 @@ GridReport run_grid(const Scene& scene, const GridOptions& opt) {
       remove_temporaries_of(ppath);
       remove_temporaries_of(cpath);
       try {
-        const PointIdentity identity{hash, *k, p};
+        const PointIdentity identity{hash, *k, p, legacy_hash};
         if (fs::exists(ppath)) {
           try {
             check_point_identity(ppath, read_point_file(ppath), identity);

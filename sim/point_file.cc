@@ -260,8 +260,6 @@ std::string inputs_mismatch(const RunParams& a, const RunParams& b) {
 
 void check_point_identity(const std::string& path, const PointRecord& rec, const PointIdentity& id) {
   const std::string k = std::to_string(id.index);
-  if (const auto h = rec.provenance.find("scene_hash"); h != rec.provenance.end() && h->second != id.scene_hash)
-    throw PointFileError(path + ": a point of another scene (hash " + h->second + ", not " + id.scene_hash + ")");
   if (const auto i = rec.provenance.find("point"); i != rec.provenance.end() && i->second != k)
     throw PointFileError(path + ": the file of point " + i->second + ", not of point " + k);
   if (const std::string d = inputs_mismatch(rec.params, id.params); !d.empty())
@@ -415,7 +413,9 @@ PointCheckpoint read_checkpoint(const std::string& path, const PointIdentity& id
     const RunParams inputs = identified ? read_params({f.openGroup("/inputs"), &sum}) : id.params;
     Reader r{f.openGroup("/checkpoint"), &sum};
     PointCheckpoint c;
-    if (r.text("scene_hash") != id.scene_hash) throw PointFileError(path + ": checkpoint of another scene");
+    const std::string hash = r.text("scene_hash");
+    if (!identified && hash != id.scene_hash && (id.legacy_scene_hash.empty() || hash != id.legacy_scene_hash))
+      throw PointFileError(path + ": checkpoint of another scene");
     if (identified) {
       const long point = static_cast<long>(r.num("point"));
       if (point != static_cast<long>(id.index))

@@ -37,9 +37,10 @@ struct ThreadCountMismatch : PointFileError {
 // Which point of which scene a file stands for: a file whose identity is not
 // the point's is never used (docs/data-format.md, "Identity").
 struct PointIdentity {
-  std::string scene_hash;
+  std::string scene_hash;  // recorded; checked only for checkpoints without inputs (below)
   std::size_t index = 0;
-  RunParams params;  // the point's inputs, threads included
+  RunParams params;        // the point's inputs, threads included
+  std::string legacy_scene_hash = "";  // legacy_simulation_identity's hash, for those checkpoints
 };
 
 // Empty where the recorded inputs FILE are EXPECTED's (every physics input;
@@ -51,14 +52,15 @@ std::string inputs_mismatch(const RunParams& file, const RunParams& expected);
 // in the provenance, "scene_hash" and "point" (the index).
 void write_point_file(const std::string& path, const RunParams& p, const RunResult& r, const Provenance& prov);
 PointRecord read_point_file(const std::string& path);
-// PointFileError unless REC is point ID.index of ID's scene with its inputs.
+// PointFileError unless REC is point ID.index with its inputs (the index
+// where the file records it: files before did not).
 void check_point_identity(const std::string& path, const PointRecord& rec, const PointIdentity& id);
 
 // Checkpoints record the identity and are refused (PointFileError naming the
 // difference) unless it is the expected one; ThreadCountMismatch where only
 // the thread count differs (not checked where the expected params.threads is
-// 0: any). Checkpoints written before identities were
-// recorded are checked by scene hash alone.
+// 0: any). Checkpoints written before identities were recorded are checked
+// by scene hash alone (scene_hash or legacy_scene_hash).
 void write_checkpoint(const std::string& path, const PointCheckpoint& c, const PointIdentity& id);
 PointCheckpoint read_checkpoint(const std::string& path, const PointIdentity& expected);
 

@@ -54,6 +54,14 @@ struct Reader {
     if (n->is_integer()) return static_cast<long>(*n->value<std::int64_t>());
     fail(where + "." + key, shown(*n), "range: an integer");
   }
+  // An integer checked against [lo, hi] as the 64-bit value written, before
+  // it is narrowed: n = 4294967360 must not run as N = 64.
+  int bounded(const toml::table& t, const std::string& where, const char* key, long def, long lo, long hi,
+              const std::string& range) const {
+    const long v = integer(t, where, key, def);
+    if (v < lo || v > hi) fail(where + "." + key, shown(*t.get(key)), "range: " + range);
+    return static_cast<int>(v);
+  }
   std::string string(const toml::table& t, const std::string& where, const char* key, const std::string& def) const {
     const toml::node* n = t.get(key);
     if (!n) return def;
@@ -109,6 +117,13 @@ struct Reader {
       fail(where + list_key, "(missing)", "range: a list " + std::string(list_key) + " = [...] or " + range_key);
     }
     if (out.empty()) fail(where + list_key, "[]", "range: at least one value");
+    // A value twice would run the same point twice and give duplicate rows;
+    // replicas are scenes of their own, with other seeds.
+    std::vector<double> sorted = out;
+    std::sort(sorted.begin(), sorted.end());
+    if (const auto twice = std::adjacent_find(sorted.begin(), sorted.end()); twice != sorted.end())
+      fail(where + (l ? list_key : range_key), format_number(*twice) + " given twice",
+           "range: distinct values (replicas: one scene per seed)");
     if (out.size() > 10000) fail(where + list_key, std::to_string(out.size()) + " values", "range: at most 10000");
     return out;
   }
@@ -188,12 +203,12 @@ Scene parse_scene_text(const std::string& text, const std::string& path) {
   s.name = rd.string(meta, "scene", "name", path);
   s.description = rd.string(meta, "scene", "description", "");
   RunParams& p = s.base;
-  p.dim = static_cast<int>(rd.integer(sys, "system", "dim", 2));
+  p.dim = rd.bounded(sys, "system", "dim", 2, 2, 4, "2, 3 or 4");
   const std::string disp = rd.string(sys, "system", "dispersion", "poly");
   const auto d = parse_dispersion(disp);
   if (!d) rd.fail("system.dispersion", "\"" + disp + "\"", "range: poly, bi or mono");
   p.dispersion = *d;
-  p.n = static_cast<int>(rd.integer(sys, "system", "n", 500));
+  p.n = rd.bounded(sys, "system", "n", 500, 1, 50'000'000, "1 to 50000000");
 
   const std::string law = rd.string(con, "contact", "law", "power");
   const auto l = parse_law(law);
@@ -217,7 +232,7 @@ Scene parse_scene_text(const std::string& text, const std::string& path) {
   const long seed = rd.integer(run, "run", "seed", 1);
   if (seed < 0) rd.fail("run.seed", std::to_string(seed), "range: seed >= 0");
   p.seed = static_cast<std::uint64_t>(seed);
-  p.sample_every = static_cast<int>(rd.integer(run, "run", "sample_every", 0));
+  p.sample_every = rd.bounded(run, "run", "sample_every", 0, 0, 1'000'000, "0 (automatic) to 1000000 steps");
   p.skin = rd.number(run, "run", "skin", 0.3);
   s.checkpoint_seconds = rd.number(run, "run", "checkpoint_seconds", 300.0);
   if (!(s.checkpoint_seconds > 0.0))
@@ -230,7 +245,7 @@ Scene parse_scene_text(const std::string& text, const std::string& path) {
     p.gr_r_max = rd.number(*st, "structure", "r_max", 2.5);
     p.gr_dr = rd.number(*st, "structure", "dr", 0.01);
     p.gr_r_min = rd.number(*st, "structure", "r_min", 0.0);
-    p.gr_every = static_cast<int>(rd.integer(*st, "structure", "every", 10));
+    p.gr_every = rd.bounded(*st, "structure", "every", 10, 1, 1'000'000, "1 to 1000000 measurements");
   }
   if (const toml::table* an = rd.table(root, "analysis")) {
     rd.only_keys(*an, "analysis", {"kinds", "phi_J", "x_max"});
@@ -317,7 +332,7 @@ std::string scene_to_toml(const Scene& s, const std::string& comment) {
   return os.str();
 }
 
-std::string simulation_identity(const Scene& s) {
+std::string legacy_simulation_identity(const Scene& s) {
   Scene c = s;
   c.analyses.clear();
   c.analysis_phi_J = NAN;
@@ -325,14 +340,33 @@ std::string simulation_identity(const Scene& s) {
   return scene_to_toml(c, "");
 }
 
-std::optional<Collection> load_collection(const std::string& path) {
+std::string simulation_identity(const Scene& s) {
+  Scene c = s;
+  c.checkpoint_seconds = 300.0;  // how often a run is saved, not what it computes
+  return legacy_simulation_identity(c);
+}
+
+namespace {
+
+std::string read_scene_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw SceneError("scene " + path + ": a directory, not a scene file (a scan directory's scene is " + path +
+                     "/scene.toml)");
   std::ifstream in(path);
   if (!in) throw SceneError("scene " + path + ": cannot read the file");
   std::stringstream ss;
   ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+std::optional<Collection> load_collection(const std::string& path) {
+  const std::string text = read_scene_file(path);
   toml::table root;
   try {
-    root = toml::parse(ss.str(), path);
+    root = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
     os << "scene " << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
@@ -345,7 +379,7 @@ std::optional<Collection> load_collection(const std::string& path) {
   rd.only_keys(*c, "collection", {"scenes", "analysis"});
   Collection col;
   col.path = path;
-  col.text = ss.str();
+  col.text = text;
   const toml::table empty;
   const toml::table& meta = rd.table(root, "scene") ? *rd.table(root, "scene") : empty;
   rd.only_keys(meta, "scene", {"name", "description"});
@@ -371,12 +405,6 @@ std::optional<Collection> load_collection(const std::string& path) {
   return col;
 }
 
-Scene load_scene(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw SceneError("scene " + path + ": cannot read the file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_scene_text(ss.str(), path);
-}
+Scene load_scene(const std::string& path) { return parse_scene_text(read_scene_file(path), path); }
 
 }  // namespace jamscale

@@ -68,9 +68,14 @@ std::string scene_to_toml(const Scene& s, const std::string& comment);
 // FNV-1a hash of the scene text, hex: identifies a scene across runs.
 std::string scene_hash(const std::string& text);
 
-// What decides the points' results: the scene less its [analysis] table and
-// comments, as canonical TOML. Two scenes with the same identity share a scan
-// directory and its checkpoints (so analyses can be added to a finished scan).
+// What decides the points' results: the scene less its [analysis] table,
+// its comments and run.checkpoint_seconds, as canonical TOML. Two scenes with
+// the same identity share a scan directory and its checkpoints (so analyses
+// can be added to a finished scan, and the checkpoint interval changed).
 std::string simulation_identity(const Scene& s);
+// The identity as checkpoints written before their point and inputs were
+// recorded hashed it (checkpoint_seconds included): such checkpoints are
+// recognised by this alone.
+std::string legacy_simulation_identity(const Scene& s);
 
 }  // namespace jamscale

@@ -80,6 +80,60 @@ TEST(Cli, RejectsUnknownOptionsAndBadTypes) {
   EXPECT_NE(o.err.find("phi"), std::string::npos) << o.err;
 }
 
+// What a careful user met (issue: damaged files, races and wrapped integers):
+// each is one line naming what was wrong, a non-zero exit, and no output file.
+void expect_refused(const std::string& args, const std::string& needle, bool quiet_before = true) {
+  const std::string json = ::testing::TempDir() + "/never_" + std::to_string(getpid()) + ".json";
+  std::filesystem::remove(json);
+  const Outcome o = run(args + " --json " + json);
+  EXPECT_NE(o.status, 0) << args << ": " << o.err;
+  EXPECT_EQ(lines(o.err), 1) << args << ": " << o.err;
+  EXPECT_NE(o.err.find(needle), std::string::npos) << args << ": " << o.err;
+  EXPECT_FALSE(std::filesystem::exists(json)) << args;
+  if (quiet_before) {
+    EXPECT_EQ(o.out.find("mode "), std::string::npos) << args << ": printed results before the error: " << o.out;
+  }
+}
+
+TEST(Cli, FitAndCompareRefuseBadOptionsBeforeAnyWork) {
+  const std::string t = std::string(JAMSCALE_SOURCE_DIR) + "/data/tables/poly2d_delta1_n1000/table.h5";
+  expect_refused("fit " + t + " --fix phi_J=2", "--fix phi_J=2");
+  expect_refused("fit " + t + " --fix phi_J=-0.5", "--fix phi_J=-0.5");
+  expect_refused("fit " + t + " --fix phi_J=0.5", "within the table's phi, 0.826 to 0.856");
+  expect_refused("fit " + t + " --threads -1", "--threads -1");
+  expect_refused("fit " + t + " --relative-error -0.1", "--relative-error -0.1");
+  expect_refused("compare " + t + " --knots 2", "--knots 2");
+  // An unwritable --json is found before the fit, not after it.
+  const Outcome o = run("fit " + t + " --json /nonexistent-dir/fit.json");
+  EXPECT_NE(o.status, 0);
+  EXPECT_NE(o.err.find("--json /nonexistent-dir/fit.json"), std::string::npos) << o.err;
+  EXPECT_EQ(o.out.find("phi_J"), std::string::npos) << o.out;
+}
+
+TEST(Cli, CompareWithoutAVerdictExitsNonZeroAndWritesNoJson) {
+  const std::string csv = ::testing::TempDir() + "/three_rows_" + std::to_string(getpid()) + ".csv";
+  std::ofstream(csv) << "phi,gdot,S,S_err\n0.83,1e-4,1e-4,1e-6\n0.84,1e-4,2e-4,2e-6\n0.85,1e-4,3e-3,3e-5\n";
+  expect_refused("compare " + csv, "no verdict", false);  // after the attempts it printed
+}
+
+TEST(Cli, NegativeSeedIsRefusedNotWrapped) { expect_refused("simulate --n 64 --seed -3", "--seed"); }
+
+TEST(Cli, ControlBytesOfAnInputFileAreNeverPrintedRaw) {
+  const std::string csv = ::testing::TempDir() + "/escape_" + std::to_string(getpid()) + ".csv";
+  std::ofstream(csv) << "phi,gdot,S,S_err\n0.84,\x1b[31m1e-3,1,0.1\n";
+  const Outcome o = run("fit " + csv);
+  EXPECT_NE(o.status, 0);
+  EXPECT_EQ(o.err.find('\x1b'), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("\\x1b[31m1e-3"), std::string::npos) << o.err;
+}
+
+TEST(Cli, ADirectoryGivenAsTheSceneIsNamedAsSuch) {
+  const Outcome o = run("generate " + std::string(JAMSCALE_SOURCE_DIR) + "/data --out " + ::testing::TempDir() +
+                        "/never_dir_scene --dry-run");
+  EXPECT_NE(o.status, 0);
+  EXPECT_NE(o.err.find("a directory, not a scene file"), std::string::npos) << o.err;
+}
+
 TEST(Cli, HelpExplainsUnitsAndDefaults) {
   const Outcome o = run("simulate --help");
   EXPECT_EQ(o.status, 0);

@@ -138,6 +138,41 @@ TEST(Scene, ErrorsNameTheKeyTheValueAndTheRange) {
   EXPECT_NE(scene_error("[contact]\ndelta = 0\n[grid]\nphi = [0.8]\ngdot = [1e-3]\n").find("contact.delta = 0"), std::string::npos);
 }
 
+// Integers are checked as the 64-bit values written, before they are
+// narrowed: n = 4294967360 would otherwise run with N = 64.
+TEST(Scene, LargeIntegersAreRefusedAsWrittenNotWrapped) {
+  const std::string grid = "[grid]\nphi = [0.8]\ngdot = [1e-3]\n";
+  for (const auto& [text, shown] : std::vector<std::pair<std::string, std::string>>{
+           {"[system]\nn = 4294967360\n", "system.n = 4294967360"},
+           {"[system]\nn = 100000000000\n", "system.n = 100000000000"},
+           {"[system]\ndim = 4294967298\n", "system.dim = 4294967298"},
+           {"[run]\nsample_every = 4294967306\n", "run.sample_every = 4294967306"},
+           {"[structure]\nevery = -4294967295\n", "structure.every = -4294967295"},
+           {"[run]\nseed = -3\n", "run.seed = -3"}}) {
+    const std::string e = scene_error(text + grid);
+    EXPECT_NE(e.find(shown), std::string::npos) << text << ": " << e;
+    EXPECT_NE(e.find("accepted range"), std::string::npos) << e;
+  }
+}
+
+TEST(Scene, AGridValueGivenTwiceIsRefused) {
+  const std::string e = scene_error("[grid]\nphi = [0.84, 0.85, 0.84]\ngdot = [1e-3]\n");
+  EXPECT_NE(e.find("grid.phi = 0.84 given twice"), std::string::npos) << e;
+}
+
+// The checkpoint interval is how often, not what: changing it resumes the scan.
+TEST(Generate, ChangingOnlyTheCheckpointIntervalResumes) {
+  const std::string d = tmpdir("ckpt_interval");
+  const std::string first = write_scene(d + "_scene1", kSmall);
+  ASSERT_EQ(sh(gen(first, d, "--quiet")).status, 0);
+  std::string text = kSmall;
+  text.replace(text.find("discard_strain = 0.5"), 20, "discard_strain = 0.5\ncheckpoint_seconds = 7");
+  const std::string second = write_scene(d + "_scene2", text);
+  const Outcome o = sh(gen(second, d));
+  ASSERT_EQ(o.status, 0) << o.out;
+  EXPECT_NE(o.out.find("6 already done"), std::string::npos) << o.out;
+}
+
 TEST(Scene, AnalysisAndStructureTables) {
   const std::string grid = "[grid]\nphi = [0.8]\ngdot = [1e-3]\n";
   const Scene s = parse_scene_text(grid + "[analysis]\nkinds = [\"viscosity\", \"g0\"]\nphi_J = 0.84285\n"
