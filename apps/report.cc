@@ -79,11 +79,11 @@ std::string write_collection_report(const std::string& dir, const nlohmann::json
      << parts.str() << sec.md << "## Provenance\n\n" << provenance.str();
   write_file_atomically(dir + "/report.md", md.str());
   embed_figures(sec, fig_dir);
-  html << "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>jamscale report: " << name
+  html << "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>jamscale report: " << html_escape(name)
        << "</title>\n<style>body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse}"
           "td,th{border:1px solid #ccc;padding:3px 6px}img{max-width:100%}</style></head><body>\n<h1>jamscale report: "
-       << name << "</h1>\n<h2>Parts</h2><pre>" << parts.str() << "</pre>\n" << sec.html << "<h2>Provenance</h2><pre>"
-       << provenance.str() << "</pre>\n</body></html>\n";
+       << html_escape(name) << "</h1>\n<h2>Parts</h2><pre>" << html_escape(parts.str()) << "</pre>\n" << sec.html
+       << "<h2>Provenance</h2><pre>" << html_escape(provenance.str()) << "</pre>\n</body></html>\n";
   write_file_atomically(dir + "/report.html", html.str());
   return dir + "/report.html";
 }
@@ -490,10 +490,11 @@ std::string write_report(const std::string& dir) {
   write_file_atomically(dir + "/report.md", md.str());
 
   std::ostringstream html;
-  html << "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>jamscale report: " << an.value("scene", std::string("scan"))
+  const std::string scene_name = html_escape(an.value("scene", std::string("scan")));
+  html << "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>jamscale report: " << scene_name
        << "</title>\n<style>body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse}"
           "td,th{border:1px solid #ccc;padding:3px 6px}td.num{text-align:right;font-family:monospace}img{max-width:100%}"
-          "</style></head><body>\n<h1>jamscale report: " << an.value("scene", std::string("scan")) << "</h1>\n"
+          "</style></head><body>\n<h1>jamscale report: " << scene_name << "</h1>\n"
        << "<p id='figure-check'>figures not checked (JavaScript off)</p>\n" << answer.html
        << "<h2>Figures</h2>\n";
   for (const auto& f : figures)
@@ -502,7 +503,7 @@ std::string write_report(const std::string& dir) {
   html << extra.html;
   html << "<details id='parameters'><summary><b>Full parameter table</b> (every fit, every parameter)</summary>\n" << rows.str()
        << "</details>\n";
-  std::string prov_html = provenance_md.str();
+  const std::string prov_html = html_escape(provenance_md.str());
   html << "<h2>Provenance</h2><pre>" << prov_html << "</pre>\n"
        << "<script>window.addEventListener('load',function(){var im=document.images,ok=0;for(var i=0;i<im.length;i++)"
           "if(im[i].complete&&im[i].naturalWidth>0)ok++;document.getElementById('figure-check').textContent="

@@ -1,4 +1,5 @@
 #include "report_analyses.h"
+#include "report_tools.h"
 
 #include <algorithm>
 #include <cmath>
@@ -21,12 +22,6 @@ nlohmann::json finite_array(const std::vector<double>& v) {
   nlohmann::json a = nlohmann::json::array();
   for (double x : v) a.push_back(std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr));
   return a;
-}
-
-std::string html_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
-  return o;
 }
 
 // A markdown table cell: '|' would end it.

@@ -10,6 +10,25 @@
 
 namespace jamscale::cli {
 
+// Text from input files (scene names, descriptions, command lines) in HTML:
+// markup characters escaped, control bytes (terminal escapes) shown as \xNN.
+inline std::string html_escape(const std::string& s) {
+  std::string o;
+  for (const unsigned char c : s) {
+    if (c == '<') o += "&lt;";
+    else if (c == '>') o += "&gt;";
+    else if (c == '&') o += "&amp;";
+    else if ((c < 0x20 && c != '\n' && c != '\t') || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      o += buf;
+    } else {
+      o += static_cast<char>(c);
+    }
+  }
+  return o;
+}
+
 inline std::string num(double x, int digits = 4) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*g", digits, x);
