@@ -59,15 +59,19 @@ add_subdirectory(apps)
 # cmake --install: the command, the libraries jamscale::sim, ::table and ::fit
 # with their headers, the scenes, and a CMake package for find_package(jamscale).
 include(CMakePackageConfigHelpers)
+# Two components, two Debian packages (cmake/package.cmake): runtime (the
+# command, the scenes, the Python module) and dev (libraries, headers, the
+# CMake package).
 install(TARGETS jamscale_sim jamscale_table jamscale_fit EXPORT jamscaleTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/jamscale)
-install(EXPORT jamscaleTargets NAMESPACE jamscale:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/jamscale)
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/jamscale)
+install(EXPORT jamscaleTargets NAMESPACE jamscale:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/jamscale COMPONENT dev)
 configure_package_config_file(cmake/jamscaleConfig.cmake.in ${CMAKE_BINARY_DIR}/jamscaleConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/jamscale)
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/jamscaleConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/jamscaleConfig.cmake ${CMAKE_BINARY_DIR}/jamscaleConfigVersion.cmake
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/jamscale)
-install(DIRECTORY data/scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/jamscale)
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/jamscale COMPONENT dev)
+install(DIRECTORY data/scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/jamscale COMPONENT runtime)
 include(cmake/package.cmake)
 
 enable_testing()

@@ -33,7 +33,7 @@ add_dependencies(jamscale jamscale_version)
 # the checkout's data/ (apps/cmd_pipeline.cc).
 target_compile_definitions(jamscale PRIVATE JAMSCALE_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
                                             JAMSCALE_INSTALL_DATA_DIR="${CMAKE_INSTALL_DATADIR}/jamscale")
-install(TARGETS jamscale RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS jamscale RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 
 # The default scene, embedded so that `jamscale pipeline --out DIR` runs
 # without any file (scripts/demo).

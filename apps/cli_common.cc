@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <mutex>
 #include <sstream>
 
 #include "atomic_file.h"
@@ -17,6 +18,8 @@
 namespace jamscale::cli {
 
 namespace {
+// Set by main() once, by the Python module per call (while fits run on other threads).
+std::mutex g_command_line_mutex;
 std::string g_command_line;
 }
 
@@ -83,6 +86,7 @@ nlohmann::json law_json(const LawParams& law) {
 }
 
 void set_command_line(int argc, char** argv) {
+  const std::lock_guard<std::mutex> lock(g_command_line_mutex);
   g_command_line.clear();
   for (int i = 0; i < argc; ++i) {
     if (i) g_command_line += ' ';
@@ -91,6 +95,11 @@ void set_command_line(int argc, char** argv) {
 }
 
 nlohmann::json provenance() {
+  std::string command_line;
+  {
+    const std::lock_guard<std::mutex> lock(g_command_line_mutex);
+    command_line = g_command_line;
+  }
   char host[256] = {0};
   gethostname(host, sizeof host - 1);
   const std::time_t now = std::time(nullptr);
@@ -99,7 +108,7 @@ nlohmann::json provenance() {
   return {{"program", "jamscale"},
           {"version", JAMSCALE_VERSION},
           {"git_commit", JAMSCALE_GIT_COMMIT},
-          {"command_line", g_command_line},
+          {"command_line", command_line},
           {"host", host},
           {"date", date}};
 }

@@ -140,7 +140,11 @@ void add_simulate(CLI::App& root) {
       ->capture_default_str();
   sub->add_option("--seed", o->seed, "Random seed, 0 to 2^64-1 (same inputs and seed give identical results)")
       ->check(CLI::Validator(  // CLI11 itself would wrap -3 to 2^64 - 3
-          [](std::string& v) { return v.find('-') == std::string::npos ? std::string() : "-3 and the like wrap around: give 0 to 18446744073709551615"; },
+          [](std::string& v) {
+            return v.find('-') == std::string::npos
+                       ? std::string()
+                       : "a negative seed (" + v + ") would wrap around: give 0 to 18446744073709551615";
+          },
           "UINT64"))
       ->capture_default_str();
   sub->add_option("--sample-every", o->sample_every, "Steps between measurements (0: auto, from gdot: every 10 steps above gdot = 3.1e-5, 30 at 1e-5, 110 at 1e-6; 10 with g(r))")

@@ -17,4 +17,4 @@ target_link_libraries(jamscale_fit PUBLIC Ceres::ceres Eigen3::Eigen GSL::gsl ja
 set_target_properties(jamscale_table PROPERTIES EXPORT_NAME table POSITION_INDEPENDENT_CODE ON)
 set_target_properties(jamscale_fit PROPERTIES EXPORT_NAME fit POSITION_INDEPENDENT_CODE ON)
 file(GLOB jamscale_fit_headers ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
-install(FILES ${jamscale_fit_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/jamscale)
+install(FILES ${jamscale_fit_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/jamscale COMPONENT dev)

@@ -23,7 +23,13 @@ namespace jamscale {
 namespace {
 
 // The first line of every CSV table jamscale writes (merge.cc's metadata).
-const char kFormatLine[] = "# format: jamscale table";
+// Format 1 had no checksum line; from 2 on, the line is required. One flipped
+// bit cannot turn a '2' into a '1'.
+const char kFormatLine[] = "# format: jamscale table ";
+bool needs_checksum(const std::string& text) {
+  if (text.rfind(kFormatLine, 0) != 0) return false;  // a user's own CSV
+  return text.compare(sizeof kFormatLine - 1, 2, "1\n") != 0;
+}
 
 std::vector<std::string> split_csv(const std::string& line) {
   std::vector<std::string> out;
@@ -106,7 +112,7 @@ Table read_table_csv(const std::string& path) {
   const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
   // A table jamscale wrote must carry its checksum; a user's own CSV need not.
   try {
-    check_checksum_line(path, text, text.rfind(kFormatLine, 0) == 0);
+    check_checksum_line(path, text, needs_checksum(text));
   } catch (const FileIntegrityError& e) {
     throw TableError(e.what());
   }

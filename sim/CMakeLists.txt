@@ -21,4 +21,4 @@ endif()
 # independent so that the Python module can link it.
 set_target_properties(jamscale_sim PROPERTIES EXPORT_NAME sim POSITION_INDEPENDENT_CODE ON)
 file(GLOB jamscale_sim_headers ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
-install(FILES ${jamscale_sim_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/jamscale)
+install(FILES ${jamscale_sim_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/jamscale COMPONENT dev)

@@ -119,7 +119,7 @@ TEST(Integrity, EveryFlippedByteOfACheckpointIsRefused) {
 
 Table small_table() {
   Table t;
-  t.metadata = {{"format", "jamscale table 1"}, {"scene", "s"}, {"delta", "1"}};
+  t.metadata = {{"format", "jamscale table 2"}, {"scene", "s"}, {"delta", "1"}};
   t.add_column("phi", {0.83, 0.84, 0.85});
   t.add_column("gdot", {1e-4, 1e-4, 1e-4});
   t.add_column("S", {1.5e-4, 2.5e-4, 3.5e-3});
@@ -167,6 +167,11 @@ TEST(Integrity, CsvTableOfJamscaleNeedsItsChecksumLineAUsersOwnDoesNot) {
   } catch (const TableError& e) {
     EXPECT_NE(std::string(e.what()).find(path + ": no checksum line"), std::string::npos) << e.what();
   }
+  // A table of format 1 (before checksums) is read as it was written.
+  std::string old = text.substr(0, text.rfind("# checksum"));
+  old.replace(old.find("jamscale table 2"), 16, "jamscale table 1");
+  spit(path, old);
+  EXPECT_EQ(read_table(path).data, small_table().data);
   // A user's own CSV has neither the format line nor a checksum: read as it is.
   spit(path, "phi,gdot,S,S_err\n0.84,1e-4,2e-4,1e-6\n");
   EXPECT_EQ(read_table(path).column("S")[0], 2e-4);

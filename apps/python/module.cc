@@ -29,10 +29,9 @@ namespace {
 using Column = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 // Provenance names the Python call, as the command's names its command line.
-void set_caller(const char* name) {
-  std::string s = std::string("python3: jamscale.") + name;
-  char* argv[] = {s.data()};
-  cli::set_command_line(1, argv);
+nlohmann::json with_caller(nlohmann::json j, const char* name) {
+  j["provenance"]["command_line"] = std::string("python3: jamscale.") + name;
+  return j;
 }
 
 Table table_of(const std::map<std::string, Column>& columns, const std::vector<std::string>& order) {
@@ -79,9 +78,8 @@ std::string fit(const std::map<std::string, Column>& columns, const std::vector<
   o.shared_alpha = shared_alpha;
   o.relative_error = relative_error;
   o.threads = threads;
-  set_caller("fit");
   py::gil_scoped_release released;  // the fit (bootstrap threads included) runs without the GIL
-  return cli::compute_fit(o, t, "jamscale.fit").json.dump();
+  return with_caller(cli::compute_fit(o, t, "jamscale.fit").json, "fit").dump();
 }
 
 py::tuple read_table(const std::string& path) {
@@ -124,13 +122,12 @@ std::string simulate(int dim, double phi, double gdot, int n, double strain, dou
   o.skin = skin;
   o.threads = threads;
   const RunParams p = cli::validate_simulate(o);
-  set_caller("simulate");
   RunResult r;
   {
     py::gil_scoped_release released;  // other Python threads run meanwhile
     r = run_state_point(p);
   }
-  return cli::simulate_json(p, r).dump();
+  return with_caller(cli::simulate_json(p, r), "simulate").dump();
 }
 
 }  // namespace

@@ -12,9 +12,10 @@ prefix=$work/prefix
 fail() { echo "install test: $*" >&2; exit 1; }
 
 cmake --install "$build" --prefix "$prefix" > "$work/install.log"
+libdir=$(sed -n 's/^CMAKE_INSTALL_LIBDIR:PATH=//p' "$build/CMakeCache.txt")
 for f in bin/jamscale include/jamscale/run.h include/jamscale/collapse.h include/jamscale/table.h \
-         lib/libjamscale_sim.a lib/libjamscale_table.a lib/libjamscale_fit.a \
-         lib/cmake/jamscale/jamscaleConfig.cmake lib/cmake/jamscale/jamscaleTargets.cmake \
+         "$libdir"/libjamscale_sim.a "$libdir"/libjamscale_table.a "$libdir"/libjamscale_fit.a \
+         "$libdir"/cmake/jamscale/jamscaleConfig.cmake "$libdir"/cmake/jamscale/jamscaleTargets.cmake \
          share/jamscale/scenes/demo.toml; do
   [ -e "$prefix/$f" ] || fail "cmake --install left out $f"
 done

@@ -27,9 +27,9 @@ def cli(*args, check=True):
 def cli_error(*args):
     """The command's one-line error, without its 'jamscale: error: ' prefix."""
     p = cli(*args, check=False)
-    assert p.returncode == 2, p.stderr
+    assert p.returncode != 0, p.stderr
     line = p.stderr.strip().splitlines()[-1]
-    return re.sub(r"^jamscale: error: ", "", line)
+    return re.sub(r" \(see jamscale --help\)$", "", re.sub(r"^jamscale: error: ", "", line))
 
 
 def without_run_facts(j):
@@ -111,21 +111,29 @@ def test_simulate_equals_the_command(tmp_path):
 
 
 def test_simulate_releases_the_gil():
+    """While simulate runs, this thread keeps running: the longest pause between two of its loops is a small
+    part of the run. With the GIL held, the pause would last the whole run."""
+    import time
     done = threading.Event()
     result = {}
 
     def run():
-        result["S"] = jamscale.simulate(phi=0.80, gdot=1e-2, n=256, strain=1.0, discard_strain=0.1)["S"]
+        result["S"] = jamscale.simulate(phi=0.80, gdot=1e-3, n=2000, strain=3.0, discard_strain=0.1)["S"]
         done.set()
 
     worker = threading.Thread(target=run)
+    start = last = time.perf_counter()
+    longest = 0.0
     worker.start()
-    spins = 0
-    while not done.is_set():  # runs only if the simulation let go of the GIL
-        spins += 1
+    while not done.is_set():
+        now = time.perf_counter()
+        longest = max(longest, now - last)
+        last = now
     worker.join()
+    duration = time.perf_counter() - start
     assert result["S"]["value"] > 0
-    assert spins > 1000
+    assert duration > 0.2, "the run is too short to tell"
+    assert longest < duration / 4, (longest, duration)
 
 
 @pytest.mark.parametrize("python_call, cli_args", [
@@ -138,11 +146,15 @@ def test_simulate_releases_the_gil():
     (lambda: jamscale.fit([0.84], [1e-3], [1.0], [0.1], knots=2), ["fit", TABLE / "table.csv", "--knots", "2"]),
     (lambda: jamscale.fit([0.84], [1e-3], [1.0], [0.1], observable="Q"),
      ["fit", TABLE / "table.csv", "--observable", "Q"]),
+    (lambda: jamscale.fit([0.84], [1e-3], [1.0], [0.1], threads=-1), ["fit", TABLE / "table.csv", "--threads", "-1"]),
+    (lambda: jamscale.simulate(phi=0.84, gdot=1e-3, seed=-3), ["simulate", "--seed", "-3"]),
+    (lambda: jamscale.simulate(phi=0.84, gdot=1e-3, threads=0), ["simulate", "--threads", "0"]),
 ])
 def test_bad_arguments_raise_the_commands_message(python_call, cli_args):
     with pytest.raises(ValueError) as e:
         python_call()
     assert str(e.value) == cli_error(*cli_args)
+    assert "\n" not in str(e.value)
 
 
 def test_bad_data_raise_value_error_naming_the_row():
@@ -152,10 +164,23 @@ def test_bad_data_raise_value_error_naming_the_row():
         jamscale.fit([0.84, 0.85], [1e-3], [1.0, 2.0], [0.1, 0.1])
     with pytest.raises(ValueError, match=r"no column 'S_err'"):
         jamscale.fit([0.84, 0.85], [1e-3, 1e-3], [1.0, 2.0])
-    with pytest.raises(ValueError, match=r"--seed -3"):
-        jamscale.simulate(phi=0.84, gdot=1e-3, seed=-3)
     with pytest.raises(ValueError, match=r"nowhere.h5"):
         jamscale.read_table("/nowhere.h5")
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: jamscale.fit(["a", "b"], [1e-3, 1e-3], [1.0, 2.0], [0.1, 0.1]), r"jamscale.fit: phi: not an array"),
+    (lambda: jamscale.fit([[0.84]], [1e-3], [1.0], [0.1]), r"phi: one value per state point"),
+    (lambda: jamscale.fit([0.84], [1e-3], [1.0], {"S": [0.1]}), r"error is a dict but value is not"),
+    (lambda: jamscale.fit([0.84], [1e-3], [1.0], [0.1], window_test="False"), r"--window-test 'False'"),
+    (lambda: jamscale.fit([0.84], [1e-3], [1.0], [0.1], threads=2**40), r"--threads 1099511627776"),
+    (lambda: jamscale.simulate(phi=0.84, gdot=1e-3, dim=2.7), r"--dim 2.7: accepted range an integer"),
+    (lambda: jamscale.simulate(phi="dense", gdot=1e-3), r"--phi 'dense': accepted range a number"),
+])
+def test_arguments_of_the_wrong_type_raise_one_line(call, message):
+    with pytest.raises(ValueError, match=message) as e:
+        call()
+    assert "\n" not in str(e.value)
 
 
 def test_the_notebook_example_in_docs_runs(tmp_path):

@@ -25,6 +25,50 @@ OBSERVABLES = ("T", "S", "P", "omega")
 __all__ = ["fit", "read_table", "simulate", "Table", "OBSERVABLES"]
 
 
+# Arguments are checked here as strictly as the command line checks its
+# options: 2.7 is not an integer and "False" is not a boolean. Each failure
+# is one line naming the argument, as a ValueError.
+def _array(name, x):
+    import numpy
+    try:
+        a = numpy.asarray(x, dtype=float)
+    except (TypeError, ValueError) as e:
+        raise ValueError(f"jamscale.fit: {name}: not an array of numbers ({e})") from None
+    if a.ndim != 1:
+        raise ValueError(f"jamscale.fit: {name}: one value per state point (got an array of shape {a.shape})")
+    return a
+
+
+def _int(option, x, lo=-2**31, hi=2**31 - 1):
+    """An integer the C++ side can hold; its own range is checked there, in the command's words."""
+    import numbers
+    if isinstance(x, bool) or not isinstance(x, numbers.Integral):
+        raise ValueError(f"{option} {x!r}: accepted range an integer")
+    if not lo <= int(x) <= hi:
+        raise ValueError(f"{option} {x}: accepted range {lo} to {hi}")
+    return int(x)
+
+
+def _real(option, x):
+    import numbers
+    if isinstance(x, bool) or not isinstance(x, numbers.Real):
+        raise ValueError(f"{option} {x!r}: accepted range a number")
+    return float(x)
+
+
+def _bool(option, x):
+    import numpy
+    if not isinstance(x, (bool, numpy.bool_)):
+        raise ValueError(f"{option} {x!r}: accepted range True or False")
+    return bool(x)
+
+
+def _str(option, x):
+    if not isinstance(x, str):
+        raise ValueError(f"{option} {x!r}: accepted range a string")
+    return x
+
+
 class Table(dict):
     """A table's columns by name (numpy arrays of float64), in file order.
 
@@ -71,6 +115,10 @@ def fit(phi, gdot, value, error=None, observable="S", mode="free", delta=1.0, fi
     value and error are dicts keyed by observable. Without error bars, give
     ``relative_error``.
 
+    delta: Delta of the contact law, which the mean-field and Hatano exponents
+    depend on. The command reads it from a table's metadata; here give it:
+    ``delta=float(t.metadata["delta"])`` for a table t of ``read_table``.
+
     mode: "free", "mean-field" or "hatano"; fix: {"phi_J": 0.84285, ...};
     knots: 0 chooses the master curve's knots by AICc; corrections: "auto",
     "on" or "off" (leading correction to scaling); threads: 0 uses all cores.
@@ -80,28 +128,39 @@ def fit(phi, gdot, value, error=None, observable="S", mode="free", delta=1.0, fi
     ...}, chi2, chi2_per_dof, aic, identifiable, notes, predictions
     (z-scores against the mean-field and Hatano exponents), ...
     """
-    columns = {"phi": phi, "gdot": gdot}
+    columns = {"phi": _array("phi", phi), "gdot": _array("gdot", gdot)}
     order = ["phi", "gdot"]
+    observable = _str("--observable", observable)
     if isinstance(value, Mapping):
+        if error is not None and not isinstance(error, Mapping):
+            raise ValueError("jamscale.fit: value is a dict of observables, so error must be one too")
         for name, v in value.items():
-            columns[name] = v
+            columns[name] = _array(name, v)
             order.append(name)
             if error is not None:
-                if not isinstance(error, Mapping) or name not in error:
+                if name not in error:
                     raise ValueError(f"jamscale.fit: error must be a dict with the keys of value (no {name!r})")
-                columns[name + "_err"] = error[name]
+                columns[name + "_err"] = _array(name + "_err", error[name])
                 order.append(name + "_err")
     else:
         if observable == "all":
             raise ValueError("jamscale.fit: observable all needs value (and error) as dicts {observable: values}")
-        columns[observable] = value
+        if isinstance(error, Mapping):
+            raise ValueError("jamscale.fit: error is a dict but value is not")
+        columns[observable] = _array(observable, value)
         order.append(observable)
         if error is not None:
-            columns[observable + "_err"] = error
+            columns[observable + "_err"] = _array(observable + "_err", error)
             order.append(observable + "_err")
-    text = _jamscale.fit(columns, order, observable, mode, float(delta), dict(fix or {}), float(gdot_min),
-                         float(gdot_max), float(dphi_max), int(bootstrap), int(knots), corrections,
-                         bool(window_test), bool(scan), bool(shared_alpha), float(relative_error), int(threads))
+    fixed = {}
+    for k, v in dict(fix or {}).items():
+        fixed[_str("--fix", k)] = _real(f"--fix {k}=", v)
+    text = _jamscale.fit(columns, order, observable, _str("--mode", mode), _real("--delta", delta), fixed,
+                         _real("--gdot-min", gdot_min), _real("--gdot-max", gdot_max), _real("--dphi-max", dphi_max),
+                         _int("--bootstrap", bootstrap), _int("--knots", knots),
+                         _str("--corrections", corrections), _bool("--window-test", window_test),
+                         _bool("--scan", scan), _bool("--shared-alpha", shared_alpha),
+                         _real("--relative-error", relative_error), _int("--threads", threads))
     return json.loads(text)
 
 
@@ -117,10 +176,15 @@ def simulate(*, phi, gdot, dim=2, n=500, strain=10.0, discard_strain=1.0, target
     one standard error, the inputs, the strain run and the provenance. The GIL
     is released while the simulation runs.
     """
-    if int(seed) < 0 or int(seed) >= 2**64:
-        raise ValueError(f"--seed {seed}: accepted range 0 to 18446744073709551615")
-    text = _jamscale.simulate(int(dim), float(phi), float(gdot), int(n), float(strain), float(discard_strain),
-                              float(target_error), target_observable, int(seed), int(sample_every),
-                              None if dt is None else float(dt), dispersion, law, damping, float(delta),
-                              float(k), float(eta), float(epsilon), float(skin), int(threads))
+    import numbers
+    if isinstance(seed, numbers.Integral) and not isinstance(seed, bool) and int(seed) < 0:
+        raise ValueError(f"--seed: a negative seed ({seed}) would wrap around: give 0 to 18446744073709551615")
+    text = _jamscale.simulate(_int("--dim", dim), _real("--phi", phi), _real("--gdot", gdot),
+                              _int("--n", n), _real("--strain", strain),
+                              _real("--discard-strain", discard_strain), _real("--target-error", target_error),
+                              _str("--target-observable", target_observable), _int("--seed", seed, 0, 2**64 - 1),
+                              _int("--sample-every", sample_every), None if dt is None else _real("--dt", dt),
+                              _str("--dispersion", dispersion), _str("--law", law), _str("--damping", damping),
+                              _real("--delta", delta), _real("--k", k), _real("--eta", eta),
+                              _real("--epsilon", epsilon), _real("--skin", skin), _int("--threads", threads))
     return json.loads(text)
