@@ -65,8 +65,12 @@ struct Reader {
   std::string string(const toml::table& t, const std::string& where, const char* key, const std::string& def) const {
     const toml::node* n = t.get(key);
     if (!n) return def;
-    if (n->is_string()) return *n->value<std::string>();
-    fail(where + "." + key, shown(*n), "range: a string");
+    if (!n->is_string()) fail(where + "." + key, shown(*n), "range: a string");
+    const std::string v = *n->value<std::string>();
+    // Names and descriptions are printed and put in reports: no terminal escapes.
+    for (const unsigned char c : v)
+      if ((c < 0x20 && c != '\t') || c == 0x7f) fail(where + "." + key, shown(*n), "range: printable text (no control bytes)");
+    return v;
   }
   const toml::table* table(const toml::table& root, const char* key) const {
     const toml::node* n = root.get(key);

@@ -155,6 +155,12 @@ TEST(Scene, LargeIntegersAreRefusedAsWrittenNotWrapped) {
   }
 }
 
+TEST(Scene, ControlBytesInANameAreRefused) {
+  const std::string e = scene_error("[scene]\nname = \"a\\u001b[31mb\"\n[grid]\nphi = [0.8]\ngdot = [1e-3]\n");
+  EXPECT_NE(e.find("scene.name"), std::string::npos) << e;
+  EXPECT_NE(e.find("printable text"), std::string::npos) << e;
+}
+
 TEST(Scene, AGridValueGivenTwiceIsRefused) {
   const std::string e = scene_error("[grid]\nphi = [0.84, 0.85, 0.84]\ngdot = [1e-3]\n");
   EXPECT_NE(e.find("grid.phi = 0.84 given twice"), std::string::npos) << e;
@@ -376,6 +382,7 @@ TEST(Generate, SecondProcessOnTheSameDirectoryRefuses) {
   EXPECT_NE(o.status, 0);
   EXPECT_NE(o.out.find("in use by another jamscale process"), std::string::npos) << o.out;
   EXPECT_FALSE(fs::exists(d + "/table.csv"));
+  EXPECT_FALSE(fs::exists(d + "/scene.toml"));  // refused before it wrote anything into DIR
   // A different scene on a used directory is refused too: never a mixed table.
   ASSERT_EQ(sh(gen(scene, d, "--quiet")).status, 0);
   std::string other = kSmall;
@@ -383,6 +390,14 @@ TEST(Generate, SecondProcessOnTheSameDirectoryRefuses) {
   const Outcome o2 = sh(gen(write_scene(d + "_other", other), d));
   EXPECT_NE(o2.status, 0);
   EXPECT_NE(o2.out.find("holds another scene"), std::string::npos) << o2.out;
+  // And one refused by the lock leaves the running scan's scene.toml as it was.
+  const int fd2 = ::open((d + "/.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_EQ(::flock(fd2, LOCK_EX | LOCK_NB), 0);
+  const Outcome o3 = sh(gen(write_scene(d + "_other", other), d));
+  ::close(fd2);
+  EXPECT_NE(o3.out.find("in use by another jamscale process"), std::string::npos) << o3.out;
+  std::ifstream in(d + "/scene.toml");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), std::string(kSmall));
 }
 
 TEST(Generate, UnwritableOrFullDiskGivesAClearErrorAndKeepsFinishedPoints) {
