@@ -182,6 +182,13 @@ nlohmann::json result_json(const FitResult& r, double delta) {
     nlohmann::json curve;
     curve["knots_zeta"] = f.knots;
     curve["spline"] = f.spline;
+    // x = gdot / |Phi|^(a/b), the 16th and 84th percentiles of X / |Phi|^a over the bootstrap.
+    for (const auto& [key, band] : {std::pair{"band_jammed", &f.band_jammed}, std::pair{"band_unjammed", &f.band_unjammed}})
+      if (!band->empty()) {
+        nlohmann::json rows = nlohmann::json::array();
+        for (const BandPoint& q : *band) rows.push_back({q.x, q.lo, q.hi});
+        curve[key] = rows;
+      }
     j["master_curve"][to_string(f.observable)] = curve;
   }
   j["chi2"] = r.chi2;

@@ -264,12 +264,19 @@ std::string write_report(const std::string& dir) {
       if (!(std::isfinite(phi_J) && std::isfinite(a) && std::isfinite(b))) continue;
       const std::string name = (mode == "free" ? "collapse_" : "collapse_mf_") + obs_name;
       std::ofstream dat(fig_dir + "/" + name + ".dat");
-      dat << "# gdot/|Phi|^(a/b)  X/|Phi|^a  err; block 0 jammed (Phi > 0), block 1 unjammed (Phi < 0)\n";
+      // With a fitted correction to scaling, X = (scaling form) (1 + c (r gdot)^w): the data are divided by
+      // that factor, so that they lie on the master curves, which are drawn without it.
+      const double corr_c = value("correction", 0.0), corr_w = value("correction_exponent", NAN);
+      const double corr_r = value("rate_scale", NAN);
+      const bool corrected = corr_c != 0.0 && std::isfinite(corr_w) && std::isfinite(corr_r);
+      auto correction = [&](double gdot) { return corrected ? 1.0 + corr_c * std::pow(corr_r * gdot, corr_w) : 1.0; };
+      dat << "# gdot/|Phi|^(a/b)  X/|Phi|^a  err" << (corrected ? " (X divided by 1 + c (r gdot)^w)" : "")
+          << "; block 0 jammed (Phi > 0), block 1 unjammed (Phi < 0)\n";
       for (int branch : {1, -1}) {
         for (std::size_t i = 0; i < d.size(); ++i) {
           const double Phi = d.phi[i] - phi_J;
           if (Phi * branch <= 0) continue;
-          const double s = std::pow(std::abs(Phi), a);
+          const double s = std::pow(std::abs(Phi), a) * correction(d.gdot[i]);
           dat << exact(d.gdot[i] / std::pow(std::abs(Phi), a / b)) << " " << exact(d.value[i] / s) << " "
               << exact(d.err[i] / s) << "\n";
         }
@@ -305,6 +312,15 @@ std::string write_report(const std::string& dir) {
           dat << "\n\n";
         }
       }
+      // The curves' 16-84 % band over the bootstrap replicas (blocks 4 jammed, 5 unjammed).
+      const bool band = curve && fit["master_curve"][obs_name].contains("band_jammed") &&
+                        fit["master_curve"][obs_name].contains("band_unjammed");
+      if (band)
+        for (const char* key : {"band_jammed", "band_unjammed"}) {
+          for (const auto& q : fit["master_curve"][obs_name][key])
+            dat << exact(q[0].get<double>()) << " " << exact(q[1].get<double>()) << " " << exact(q[2].get<double>()) << "\n";
+          dat << "\n\n";
+        }
       dat.close();
       // Guides for the zero-shear limits pass through each branch's point of
       // smallest scaled rate. The critical guide takes the fitted amplitude
@@ -334,7 +350,12 @@ std::string write_report(const std::string& dir) {
          << "set title 'phi\\_J = " << num(phi_J, 6) << ", " << esc(nm.phi) << " = " << num(a) << ", " << esc(nm.gamma)
          << " = " << num(b) << "'.\"\\n\".'" << (mode == "free" ? "(free fit)" : "(mean-field exponents, phi\\_J fitted)") << "'\n"
          << "crit(x) = " << exact(crit_amplitude) << " * x**" << exact(b) << "\n"
-         << "plot '" << name << ".dat' index 0 using 1:2:3 with yerrorbars pt 7 title 'jammed (phi > phi_J)', \\\n"
+         << "plot " << (band ? "'" + name + ".dat' index 4 using 1:2:3 with filledcurves fs transparent solid 0.2 noborder "
+                                   "lc 'red' title 'master curve, 16-84 % of the bootstrap', '" + name +
+                                   ".dat' index 5 using 1:2:3 with filledcurves fs transparent solid 0.2 noborder lc 'blue' "
+                                   "notitle, \\\n     "
+                             : std::string())
+         << "'" << name << ".dat' index 0 using 1:2:3 with yerrorbars pt 7 title 'jammed (phi > phi_J)', \\\n"
          << "     '" << name << ".dat' index 1 using 1:2:3 with yerrorbars pt 6 title 'unjammed (phi < phi_J)', \\\n"
          << "     crit(x) with lines lw 2 lc 'black' title 'gdot^{" << num(b) << "} (critical)'";
       if (curve)
@@ -350,7 +371,11 @@ std::string write_report(const std::string& dir) {
       gp.close();
       if (gnuplot(fig_dir, name))
         figures.push_back({name, (mode == "free" ? std::string("collapse of ") : "collapse with the mean-field exponents (chi2/dof " + num(fit.value("chi2_per_dof", NAN), 3) + ") of ") + obs_name + ", Eq. (" + obs_name + ":scale) in the paper's two-branch form, "
-                                 "with guide lines proportional to gdot^" + nm.gamma + " and the unjammed and jammed limits"});
+                                 "with guide lines proportional to gdot^" + nm.gamma + " and the unjammed and jammed limits" +
+                                 (band ? "; the fitted master curves with their 16-84 % band over the bootstrap replicas" : "") +
+                                 (corrected ? "; the data divided by the fitted correction to scaling 1 + c (r gdot)^w (c = " +
+                                                  num(corr_c, 3) + ", w = " + num(corr_w, 3) + ")"
+                                            : "")});
     }
     // 3. Residuals of the free fit.
     if (oa.contains("residuals")) {

@@ -605,6 +605,7 @@ std::vector<std::vector<double>> refit_windows(const std::vector<Prepared>& data
 struct BootstrapStage {
   std::vector<std::vector<double>> headline;                // per slot, the replicas' values
   std::vector<std::vector<std::vector<double>>> window_diff;  // per window, per slot: window - full
+  std::vector<State> states;                                 // the replicas' fits (for the master-curve band)
 };
 
 BootstrapStage bootstrap_stage(const Core& c, const std::vector<Mask>& windows, const FitSpec& spec, std::size_t nh) {
@@ -615,6 +616,7 @@ BootstrapStage bootstrap_stage(const Core& c, const std::vector<Mask>& windows, 
   struct Rep {
     std::vector<double> h;
     std::vector<std::vector<double>> w;
+    State s;
   };
   std::vector<Rep> reps(spec.bootstrap);
   auto worker = [&](int t) {
@@ -628,6 +630,7 @@ BootstrapStage bootstrap_stage(const Core& c, const std::vector<Mask>& windows, 
       if (!refit(d, c, s)) continue;
       reps[r].h = headline(s);
       reps[r].w = refit_windows(d, c, windows);
+      reps[r].s = s;
     }
   };
   std::vector<std::thread> pool;
@@ -636,6 +639,7 @@ BootstrapStage bootstrap_stage(const Core& c, const std::vector<Mask>& windows, 
   for (auto& th : pool) th.join();
   for (const auto& r : reps) {
     if (r.h.empty()) continue;
+    out.states.push_back(r.s);
     for (std::size_t h = 0; h < nh; ++h) out.headline[h].push_back(r.h[h]);
     for (std::size_t w = 0; w < windows.size(); ++w)
       if (!r.w[w].empty())
@@ -667,6 +671,56 @@ std::vector<double> systematic_variance(const std::vector<double>& best, const s
   if (used > 0)
     for (auto& x : sys2) x /= used;
   return sys2;
+}
+
+// The spline values of block b at every knot (zero at the knot u = 0).
+std::vector<double> knot_values(const Block& b, const Prepared& d) {
+  std::vector<double> y(d.spline->knots().size(), 0.0);
+  for (int k = 0, j = 0; k < static_cast<int>(y.size()) - 1; ++k)
+    if (k != d.zero_knot) y[k] = b.s[j++];
+  return y;
+}
+
+// X / |Phi|^a of block b at collapse abscissa x = gdot / |Phi|^(a/b) on one
+// branch: with u = (r x)^(-b/a), A u^(-a) H(branch u), as the report draws it.
+double scaled_curve(const Block& b, const Prepared& d, const std::vector<double>& y, const Asymptotes& as, int branch,
+                    double x) {
+  const double r = std::exp(b.lnr), u = std::pow(r * x, -b.b / b.a);
+  const double jp = b.a * (1 - as.c_jammed / b.b), jm = b.a * (1 - as.c_unjammed / b.b);
+  return std::exp(b.lnA) * std::pow(u, -b.a) * std::exp(log_master_curve(branch * u, jp, jm, *d.spline, y.data()));
+}
+
+// The 16-84 % band of the master curve over the bootstrap replicas, on 60
+// points spanning the data's x on one branch (x from the best fit).
+std::vector<BandPoint> master_curve_band(const Core& c, std::size_t o, const std::vector<State>& replicas, int branch) {
+  std::vector<BandPoint> band;
+  if (replicas.size() < 10) return band;
+  const Prepared& d = c.data[o];
+  const Block& best = c.best.blocks[o];
+  double lo = INFINITY, hi = 0;
+  for (std::size_t i = 0; i < d.phi.size(); ++i) {
+    const double Phi = d.phi[i] - c.best.phi_J;
+    if (Phi * branch <= 0) continue;
+    const double x = std::exp(d.ln_gdot[i]) / std::pow(std::abs(Phi), best.a / best.b);
+    lo = std::min(lo, x), hi = std::max(hi, x);
+  }
+  if (!(hi > lo)) return band;
+  const Asymptotes as = asymptotes(d.obs);
+  std::vector<std::vector<double>> ys;
+  for (const State& s : replicas) ys.push_back(knot_values(s.blocks[o], d));
+  for (int k = 0; k < 60; ++k) {
+    const double x = lo * std::pow(hi / lo, k / 59.0);
+    std::vector<double> v;
+    for (std::size_t r = 0; r < replicas.size(); ++r) {
+      const double y = scaled_curve(replicas[r].blocks[o], d, ys[r], as, branch, x);
+      if (std::isfinite(y)) v.push_back(y);
+    }
+    if (v.size() < 10) continue;
+    std::sort(v.begin(), v.end());
+    auto pct = [&](double q) { return v[static_cast<std::size_t>(std::lround(q * (v.size() - 1)))]; };
+    band.push_back({x, pct(0.16), pct(0.84)});
+  }
+  return band;
 }
 
 // One parameter's value and error parts from the stages; jac converts a
@@ -953,9 +1007,9 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
     }
     for (const auto& p : f.params) res.identifiable = res.identifiable && p.identifiable;
     f.knots = c.data[o].spline->knots();
-    f.spline.assign(f.knots.size(), 0.0);
-    for (int k = 0, j = 0; k < static_cast<int>(f.knots.size()) - 1; ++k)
-      if (k != c.data[o].zero_knot) f.spline[k] = b.s[j++];
+    f.spline = knot_values(b, c.data[o]);
+    f.band_jammed = master_curve_band(c, o, boot.states, 1);
+    f.band_unjammed = master_curve_band(c, o, boot.states, -1);
     f.n_points = c.data[o].phi.size();
     f.used = c.data[o].index;
     const Asymptotes as = asymptotes(f.observable);

@@ -68,10 +68,20 @@ struct CurveSample {  // the fitted master curve, for plots
   double u, log_H;
 };
 
+// The master curve's uncertainty at one point of the collapse plot: x =
+// gdot / |Phi|^(a/b), and the 16th and 84th percentiles of X / |Phi|^a over
+// the bootstrap replicas, each curve in its own replica's exponents (the
+// correction to scaling left out, as in the plot).
+struct BandPoint {
+  double x, lo, hi;
+};
+
 struct ObservableFit {
   Observable observable;
   std::vector<FitParam> params;  // a, b (paper names), A, rate_scale; with a correction, its amplitude "correction"
   std::vector<double> knots, spline;  // master-curve spline
+  // The band of each branch over the data's range of x (empty without a bootstrap).
+  std::vector<BandPoint> band_jammed, band_unjammed;
   double chi2 = 0;
   std::size_t n_points = 0;
   std::vector<double> residuals;  // normalised, per used point

@@ -96,6 +96,47 @@ TEST(Collapse, OneSigmaCoversTheTruthAboutTwoThirdsOfTheTime) {
 // spread for about 40 degrees of freedom is +- 0.22). Twelve fixed knots
 // are too stiff for such precise data (chi2/dof 1.5 to 1.8); the knots
 // chosen by AICc are not.
+// The master curve's bootstrap band (drawn in the report's collapse figures):
+// it holds the true curve, X / |Phi|^a = A (r x)^b H(+-(r x)^(-b/a)) at x =
+// gdot / |Phi|^(a/b), and its width follows the data's error bars.
+TEST(Collapse, TheMasterCurveBandHoldsTheTrueCurveAndNarrowsWithTheErrors) {
+  const Truth t;
+  auto truth = [&](double x, int branch) {
+    const double rx = t.r * x;
+    return t.A * std::pow(rx, t.b) * std::exp(true_log_H(t, branch * std::pow(rx, -t.b / t.a)));
+  };
+  auto mean_log_width = [&](double rel, unsigned seed, double* inside) {
+    FitSpec s = quick();
+    s.bootstrap = 60;
+    s.threads = 2;
+    const FitResult r = fit_collapse({synthetic(t, rel, rel, seed)}, s);
+    const ObservableFit& f = r.fits[0];
+    double width = 0, held = 0, n = 0;
+    for (const auto& [band, branch] : {std::pair{&f.band_jammed, 1}, std::pair{&f.band_unjammed, -1}}) {
+      EXPECT_GE(band->size(), 40u);
+      for (const BandPoint& q : *band) {
+        EXPECT_LE(q.lo, q.hi);
+        const double y = truth(q.x, branch), half = 0.5 * std::log(q.hi / q.lo);
+        // Within three half-widths (the 16-84 % band is one standard error each side). The band is the
+        // bootstrap's, statistical only: one realisation's fit lies up to 2 of its errors from the truth
+        // (seeds 1-7 of this test), and the band with it.
+        held += std::abs(std::log(y) - 0.5 * std::log(q.hi * q.lo)) <= 3 * half + 1e-12;
+        width += std::log(q.hi / q.lo);
+        ++n;
+      }
+    }
+    *inside = held / n;
+    return width / n;
+  };
+  double inside_wide = 0, inside_narrow = 0;
+  const double wide = mean_log_width(0.02, 3, &inside_wide), narrow = mean_log_width(0.005, 3, &inside_narrow);
+  EXPECT_GT(inside_wide, 0.9);
+  EXPECT_GT(inside_narrow, 0.9);
+  EXPECT_GT(narrow, 0);
+  // Four times smaller error bars: a band about four times narrower.
+  EXPECT_NEAR(wide / narrow, 4.0, 1.5);
+}
+
 TEST(Collapse, KnotsChosenByTheDataGiveChi2PerDofNearOne) {
   const Truth t;
   for (unsigned seed : {1u, 2u, 3u}) {

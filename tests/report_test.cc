@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <sstream>
 #include <string>
 
 #include "shell.h"
@@ -70,7 +71,19 @@ gdot_log = { from = 3e-3, to = 3e-2, per_decade = 4 }
     const std::string data((std::istreambuf_iterator<char>(dat)), {});
     std::size_t blocks = 0;
     for (std::size_t at = data.find("\n\n\n"); at != std::string::npos; at = data.find("\n\n\n", at + 3)) ++blocks;
-    EXPECT_EQ(blocks, 4u) << name << ": jammed and unjammed data, then the two curves";
+    EXPECT_EQ(blocks, 6u) << name << ": jammed and unjammed data, the two curves, then their bootstrap bands";
+    // The bands (blocks 4, 5) are drawn, and each row's lower edge is below its upper one.
+    EXPECT_NE(text.find("index 4 using 1:2:3 with filledcurves"), std::string::npos) << name;
+    std::size_t band_start = 0;
+    for (int k = 0; k < 4; ++k) band_start = data.find("\n\n\n", band_start) + 3;
+    std::istringstream band(data.substr(band_start));
+    double x = 0, lo = 0, hi = 0;
+    int rows = 0;
+    while (band >> x >> lo >> hi) {
+      EXPECT_LE(lo, hi) << name << " at x = " << x;
+      ++rows;
+    }
+    EXPECT_GE(rows, 40) << name;
     ++collapses;
   }
   EXPECT_GE(collapses, 2) << "free and mean-field collapses of S at least";
