@@ -54,7 +54,8 @@ void check_second_order(const Elastic& elastic) {
 }
 
 TEST(Energy, LinearSpringConservesEnergyToSecondOrder) { check_second_order(LinearSpring{1.0}); }
-TEST(Energy, HertzSpringConservesEnergyToSecondOrder) { check_second_order(PowerLaw{1.0, 1.5}); }
+TEST(Energy, HertzSpringConservesEnergyToSecondOrder) { check_second_order(HertzSpring{1.0}); }
+TEST(Energy, PowerLawOfDeltaThreeHalvesConservesEnergyToSecondOrder) { check_second_order(PowerLaw{1.0, 1.5}); }
 
 }  // namespace
 }  // namespace jamscale
