@@ -63,10 +63,15 @@ nlohmann::json analyse(const std::string& dir, const Scene& scene, int bootstrap
   an["scene_hash"] = scene_hash(scene.text);
   an["provenance"] = provenance();
   double cpu = 0;
-  for (std::size_t k = 0; k < scene.points(); ++k) try {
-      cpu += read_point_file(point_path(dir, k)).result.wall_seconds;
-    } catch (const std::exception&) {
+  for (std::size_t k = 0; k < scene.points(); ++k) {
+    const std::string path = point_path(dir, k);
+    if (!std::filesystem::exists(path)) continue;  // not run (a budget, a shard): the table says which
+    try {
+      cpu += read_point_file(path).result.wall_seconds;
+    } catch (const PointFileError& e) {  // named, not dropped silently
+      std::fprintf(stderr, "jamscale: warning: %s (its CPU time is left out of the report's cost)\n", e.what());
     }
+  }
   an["simulation_cpu_seconds"] = cpu;
   FitSpec base;
   base.delta = delta;

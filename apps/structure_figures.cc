@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <set>
 #include <sstream>
 
@@ -26,11 +27,16 @@ Analysis structure_analysis(const std::string& dir, const Scene& scene, double p
   a.kind = "structure";
   a.title = "Pair correlation g(r) and structure factor S(k) (Figs. gr_all, sk_all, gr_ga)";
   std::vector<PointRecord> recs;
-  for (std::size_t k = 0; k < scene.points(); ++k) try {
-      PointRecord r = read_point_file(point_path(dir, k));
+  for (std::size_t k = 0; k < scene.points(); ++k) {
+    const std::string path = point_path(dir, k);
+    if (!std::filesystem::exists(path)) continue;  // not run
+    try {
+      PointRecord r = read_point_file(path);
       if (r.result.pair_correlation && r.result.pair_correlation->g.size() > 1) recs.push_back(std::move(r));
-    } catch (const std::exception&) {
+    } catch (const PointFileError& e) {  // named in the report, not dropped silently
+      a.skipped.push_back(std::string(e.what()) + ": left out of g(r) and S(k)");
     }
+  }
   if (recs.empty()) {
     a.skipped.push_back("no point with g(r) (give the scene a [structure] table)");
     return a;

@@ -1,6 +1,6 @@
 // The master curve of a collapse, as a templated function so that Ceres'
 // automatic differentiation reaches its coefficients (ceres::CubicInterpolator
-// cannot differentiate with respect to its grid values; STYLE.md, 5).
+// cannot differentiate with respect to its grid values).
 //
 // In the single-variable form X = A (r gdot)^b H(u), u = Phi / (r gdot)^(b/a)
 // (smooth through phi_J), with Phi = phi - phi_J, the curve is
@@ -19,6 +19,7 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 

@@ -61,8 +61,6 @@ class LeesEdwardsBox {
     offset_ = offset - L_[0] * std::floor(offset * inv_L_[0]);
     assert(offset_ >= 0.0 && offset_ < L_[0] + 1e-12);
   }
-  // Advance the boundary by time dt: the images above slide by gdot L_y dt.
-  void advance(double dt) { set_offset(offset_ + gdot_ * L_[1] * dt); }
   // The boundary at time t since the start of the shear: offset gdot L_y t.
   // The one expression used everywhere, so that a restored run is identical.
   void set_time(double t) { set_offset(gdot_ * L_[1] * t); }

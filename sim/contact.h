@@ -1,4 +1,4 @@
-// Contact laws as small value types (see STYLE.md, 1). A law maps the overlap
+// Contact laws as small value types. A law maps the overlap
 // xi = sigma_ij - r_ij >= 0 of a pair and its normal relative velocity
 // v_n = (v_i - v_j) . r_ij / r_ij to the normal force magnitudes; a positive
 // force pushes the pair apart. One generic pair loop (pair_loop.h) applies it.

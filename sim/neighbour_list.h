@@ -3,7 +3,7 @@
 // A half Verlet list: the pairs (i, j), j > i, whose separation was below
 // sigma_ij + skin when the list was built. The fast
 // builder bins particles into cells; its slow, obviously correct twin checks
-// all N(N-1)/2 pairs (STYLE.md, 3). Both use the box's sheared minimum image.
+// all N(N-1)/2 pairs. Both use the box's sheared minimum image.
 //
 // It keeps apart the pairs whose nearest image at the build was j itself
 // (interior pairs, 97 % of them in 2D at N = 2000), in compressed rows, and

@@ -1,7 +1,6 @@
 // The one generic pair loop: applies any contact law (contact.h) to the pairs
 // of a neighbour list under the box's sheared minimum image. Newton's third
-// law, the image velocity and the virial live here once for every law
-// (STYLE.md, 1).
+// law, the image velocity and the virial live here once for every law.
 #pragma once
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 // Validation of a state point's parameters, shared by the command line and
-// scene files (STYLE.md, 7): the edge checks once, the core assumes.
+// scene files: the edge checks once, the core assumes.
 #pragma once
 
 #include <optional>

@@ -1,4 +1,4 @@
-// Particle state in structure-of-arrays form (STYLE.md, 6): the pair loop
+// Particle state in structure-of-arrays form: the pair loop
 // streams x[d][i] and v[d][i] and touches nothing else.
 #pragma once
 

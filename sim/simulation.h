@@ -79,7 +79,6 @@ class Simulation {
   double strain() const { return box_.gdot() * time_; }
   long steps() const { return steps_; }
   const ContactSums<D>& last_contact_sums() const { return csum_; }
-  const SimOptions& options() const { return options_; }
   const StepParts& parts() const { return parts_; }
   void reset_parts() { parts_ = {}; }
 

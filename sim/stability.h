@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
 
 #include "contact.h"
 
@@ -33,7 +34,7 @@ inline double reference_damping(const HertzDashpot& d) { return d.eta * std::sqr
 inline double reference_damping(const NoDashpot&) { return 0.0; }
 
 // Largest stable dt for x'' = -w0^2 x - 2 g x' when the leap-frog evaluates
-// the damping with the half-step velocity (integrator.h): the recursion
+// the damping with the half-step velocity (simulation.h): the recursion
 // x+ = (2 - w0^2 h^2 - 2 g h) x - (1 - 2 g h) x- is stable iff
 // w0^2 h^2 + 4 g h < 4, i.e. h < 2 (sqrt(g^2 + w0^2) - g) / w0^2.
 inline double leapfrog_dt_bound(double omega0_sq, double gamma) {

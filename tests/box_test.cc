@@ -107,10 +107,12 @@ TEST(LeesEdwardsBox, RelativeVelocityAcrossTheBoundaryIncludesTheImageVelocity) 
 
 TEST(LeesEdwardsBox, OffsetStaysInRangeAfterManyWraps) {
   LeesEdwardsBox<2> box({9.0, 11.0}, 0.1);
-  for (int k = 0; k < 100000; ++k) box.advance(0.7);
-  EXPECT_GE(box.offset(), 0.0);
-  EXPECT_LT(box.offset(), 9.0);
-  EXPECT_NEAR(box.offset(), std::fmod(0.1 * 11.0 * 0.7 * 100000, 9.0), 1e-6);
+  for (int k = 1; k <= 100000; k += 999) {
+    box.set_time(0.7 * k);
+    EXPECT_GE(box.offset(), 0.0);
+    EXPECT_LT(box.offset(), 9.0);
+    EXPECT_NEAR(box.offset(), std::fmod(0.1 * 11.0 * 0.7 * k, 9.0), 1e-9);
+  }
 }
 
 }  // namespace
