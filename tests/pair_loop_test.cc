@@ -2,6 +2,8 @@
 // and the fast list against the all-pairs reference kernel.
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <algorithm>
 #include <cmath>
 
@@ -148,9 +150,38 @@ TEST(Stress, TensorIsSymmetricAndSAndPArePositiveInADenseShearedSystem) {
       sim.step();
       continue;
     }
+    // The elastic virial against an independent sum over all N(N-1)/2 pairs at the positions the
+    // step measures at (forces come before the move), each pair at its nearest image found by trying
+    // the neighbouring periods (the image j + n_y (offset, L_y) + n_x (L_x, 0)), not by the box's folding.
+    const Particles<2> before = sim.particles();
+    const double offset = sim.box().offset(), Lx = sim.box().length(0), Ly = sim.box().length(1);
     const Sample m = sim.step_measured();
-    const auto& v = sim.last_contact_sums().virial;
-    EXPECT_LE(std::abs(v[0 * 2 + 1] - v[1 * 2 + 0]), 1e-12 * (std::abs(v[1]) + std::abs(v[0]))) << "step " << s;
+    if (s % 1000 == 0) {
+      std::array<double, 4> w{};
+      for (std::size_t i = 0; i < before.size(); ++i)
+        for (std::size_t j = i + 1; j < before.size(); ++j) {
+          const double dx0 = before.x[0][i] - before.x[0][j], dy0 = before.x[1][i] - before.x[1][j];
+          const double ny0 = std::round(dy0 / Ly);
+          double best = INFINITY, bx = 0, by = 0;
+          for (double ny = ny0 - 1; ny <= ny0 + 1; ++ny) {
+            const double dy = dy0 - ny * Ly, dxs = dx0 - ny * offset, nx0 = std::round(dxs / Lx);
+            for (double nx = nx0 - 1; nx <= nx0 + 1; ++nx) {
+              const double dx = dxs - nx * Lx;
+              if (dx * dx + dy * dy < best) best = dx * dx + dy * dy, bx = dx, by = dy;
+            }
+          }
+          const double r = std::sqrt(best), sij = 0.5 * (before.sigma[i] + before.sigma[j]);
+          if (r >= sij) continue;
+          const double f_over_r = 1.0 * (sij - r) / r;  // Eq. (elastic:force), Delta = 1, k = 1
+          const double d[2] = {bx, by};
+          for (int a = 0; a < 2; ++a)
+            for (int b = 0; b < 2; ++b) w[a * 2 + b] += d[a] * f_over_r * d[b];
+        }
+      const auto& v = sim.last_contact_sums().virial_elastic;
+      ASSERT_GT(w[0], 0.0) << "a dense packing has contacts";
+      for (int k = 0; k < 4; ++k) EXPECT_NEAR(v[k], w[k], 1e-10 * std::abs(w[0])) << "step " << s << ", component " << k;
+      EXPECT_NEAR(v[1], v[2], 1e-10 * std::abs(w[0])) << "step " << s;
+    }
     if (s > 10000) {  // strain > 2
       S += m.S;
       P += m.P;
