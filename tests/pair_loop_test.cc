@@ -2,9 +2,8 @@
 // and the fast list against the all-pairs reference kernel.
 #include <gtest/gtest.h>
 
-#include <array>
-
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "contact.h"
