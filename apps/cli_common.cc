@@ -27,6 +27,20 @@ void reject(const std::string& option, const std::string& value, const std::stri
   throw InvalidValue(option + " " + value + ": accepted range " + range);
 }
 
+std::string printable(const std::string& s, bool keep_layout) {
+  std::string out;
+  for (const unsigned char c : s) {
+    if ((c < 0x20 && !(keep_layout && (c == '\n' || c == '\t'))) || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out;
+}
+
 std::string str(double x) {
   std::ostringstream os;
   os << std::setprecision(10) << x;

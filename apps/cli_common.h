@@ -23,6 +23,11 @@ struct InvalidValue : std::runtime_error {
 [[noreturn]] void reject(const std::string& option, const std::string& value, const std::string& range);
 std::string str(double x);
 
+// Text quoted from input files (a CSV field, a scene value) with its control
+// bytes, terminal escapes included, shown as \xNN; newlines and tabs kept
+// where KEEP_LAYOUT.
+std::string printable(const std::string& s, bool keep_layout = false);
+
 struct LawOptions {
   std::string law = "power";
   std::string damping = "linear";

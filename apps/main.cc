@@ -14,26 +14,6 @@
 #include "simulation.h"
 #include "version.h"
 
-namespace {
-
-// Messages quote input files (a CSV field, a scene value): their control
-// bytes, terminal escapes included, are shown as \xNN, never sent raw.
-std::string printable(const std::string& s) {
-  std::string out;
-  for (const unsigned char c : s) {
-    if (c < 0x20 || c == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", c);
-      out += buf;
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  return out;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   using namespace jamscale;
   cli::set_command_line(argc, argv);
@@ -68,16 +48,16 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "jamscale: error: %s (see jamscale --help)\n", printable(e.what()).c_str());
+    std::fprintf(stderr, "jamscale: error: %s (see jamscale --help)\n", cli::printable(e.what()).c_str());
     return e.get_exit_code() ? e.get_exit_code() : 2;
   } catch (const cli::InvalidValue& e) {
-    std::fprintf(stderr, "jamscale: error: %s\n", printable(e.what()).c_str());
+    std::fprintf(stderr, "jamscale: error: %s\n", cli::printable(e.what()).c_str());
     return 2;
   } catch (const BlowUp& e) {
-    std::fprintf(stderr, "jamscale: error: %s\n", printable(e.what()).c_str());
+    std::fprintf(stderr, "jamscale: error: %s\n", cli::printable(e.what()).c_str());
     return 3;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "jamscale: error: %s\n", printable(e.what()).c_str());
+    std::fprintf(stderr, "jamscale: error: %s\n", cli::printable(e.what()).c_str());
     return 1;
   }
   return 0;

@@ -8,24 +8,15 @@
 #include <sstream>
 #include <string>
 
+#include "cli_common.h"
+
 namespace jamscale::cli {
 
 // Text from input files (scene names, descriptions, command lines) in HTML:
-// markup characters escaped, control bytes (terminal escapes) shown as \xNN.
+// control bytes (terminal escapes) shown as \xNN, markup characters escaped.
 inline std::string html_escape(const std::string& s) {
   std::string o;
-  for (const unsigned char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if ((c < 0x20 && c != '\n' && c != '\t') || c == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", c);
-      o += buf;
-    } else {
-      o += static_cast<char>(c);
-    }
-  }
+  for (const char c : cli::printable(s, true)) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
   return o;
 }
 
