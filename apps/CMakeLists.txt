@@ -15,6 +15,8 @@ add_executable(jamscale
   cmd_fit.cc
   cmd_generate.cc
   cmd_pipeline.cc
+  cmd_report.cc
+  cmd_scenes.cc
   report.cc
   report_analyses.cc
   structure_figures.cc

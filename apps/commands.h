@@ -17,7 +17,9 @@ void add_bench(CLI::App& root);
 void add_blocking(CLI::App& root);  // error bars of any series file
 void add_generate(CLI::App& root);  // generate and merge
 void add_fit(CLI::App& root);       // fit and compare
-void add_pipeline(CLI::App& root);  // pipeline and report
+void add_pipeline(CLI::App& root);
+void add_scenes(CLI::App& root);    // the shipped scenes and their costs
+void add_report(CLI::App& root);    // the report, redrawn from analysis.json
 
 // generate SCENE --out DIR, for the pipeline; farm_rank() is 0 off MPI.
 void generate_scan(const std::string& scene, const std::string& out, int jobs, bool quiet);

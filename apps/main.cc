@@ -39,6 +39,8 @@ int main(int argc, char** argv) {
   cli::add_generate(app);
   cli::add_fit(app);
   cli::add_pipeline(app);
+  cli::add_scenes(app);
+  cli::add_report(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
