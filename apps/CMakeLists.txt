@@ -14,6 +14,7 @@ add_executable(jamscale
   cmd_blocking.cc
   cmd_fit.cc
   cmd_generate.cc
+  budget.cc
   cmd_pipeline.cc
   cmd_report.cc
   cmd_scenes.cc
