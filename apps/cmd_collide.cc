@@ -5,6 +5,7 @@
 #include "cli_common.h"
 #include "collide.h"
 #include "commands.h"
+#include "params_check.h"
 #include "run.h"
 
 namespace jamscale::cli {

@@ -1,6 +1,7 @@
 add_library(jamscale_sim
   campaign.cc
   collide.cc
+  contact.cc
   dispersion.cc
   params_check.cc
   grid.cc

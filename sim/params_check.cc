@@ -5,7 +5,36 @@
 #include <iomanip>
 #include <sstream>
 
+#include "dispersion.h"
+#include "stability.h"
+
 namespace jamscale {
+
+std::string check_box(const RunParams& p) {
+  const auto sigma = make_diameters(p.dispersion, p.n);
+  const double side = box_side(p.dim, sigma, p.phi);
+  const double sigma_max = *std::max_element(sigma.begin(), sigma.end());
+  const double need = 2.0 * (sigma_max + p.skin);
+  if (side > need) return {};
+  // Smallest N (a multiple of the species count) whose box is large enough.
+  const int species = static_cast<int>(species_diameters(p.dispersion).size());
+  int n_min = p.n;
+  while (true) {
+    n_min += species;
+    if (box_side(p.dim, make_diameters(p.dispersion, n_min), p.phi) > need) break;
+  }
+  return "--n " + std::to_string(p.n) + ": the box side " + std::to_string(side) +
+         " must exceed 2 (sigma_max + skin) = " + std::to_string(need) + "; use --n >= " +
+         std::to_string(n_min);
+}
+
+double dt_bound(const LawParams& law, bool* exact) {
+  return with_contact_law(law, [&](auto contact) {
+    using Law = decltype(contact);
+    if (exact) *exact = pair_dt_bound_is_exact<Law>();
+    return pair_dt_bound(contact, 1.0);
+  });
+}
 
 std::string format_number(double x) {
   std::ostringstream os;

@@ -19,6 +19,14 @@ struct ParamError {
 
 std::string format_number(double x);
 
+// Checks that the box can hold the list: every side above 2 (sigma_max + skin).
+// Returns an empty string or a one-line explanation naming --n.
+std::string check_box(const RunParams& p);
+
+// The single-pair leap-frog dt bound for the law (stability.h), and whether
+// it is exact for it.
+double dt_bound(const LawParams& law, bool* exact);
+
 // The contact law's constants.
 std::optional<ParamError> check_law(const LawParams& law);
 

@@ -14,45 +14,6 @@
 
 namespace jamscale {
 
-std::string to_string(ElasticLaw law) { return law == ElasticLaw::lj ? "lj" : "power"; }
-std::string to_string(Damping damping) { return damping == Damping::hertz ? "hertz" : "linear"; }
-std::optional<ElasticLaw> parse_law(const std::string& name) {
-  if (name == "power") return ElasticLaw::power;
-  if (name == "lj") return ElasticLaw::lj;
-  return std::nullopt;
-}
-std::optional<Damping> parse_damping(const std::string& name) {
-  if (name == "linear") return Damping::linear;
-  if (name == "hertz") return Damping::hertz;
-  return std::nullopt;
-}
-
-std::string check_box(const RunParams& p) {
-  const auto sigma = make_diameters(p.dispersion, p.n);
-  const double side = box_side(p.dim, sigma, p.phi);
-  const double sigma_max = *std::max_element(sigma.begin(), sigma.end());
-  const double need = 2.0 * (sigma_max + p.skin);
-  if (side > need) return {};
-  // Smallest N (a multiple of the species count) whose box is large enough.
-  const int species = static_cast<int>(species_diameters(p.dispersion).size());
-  int n_min = p.n;
-  while (true) {
-    n_min += species;
-    if (box_side(p.dim, make_diameters(p.dispersion, n_min), p.phi) > need) break;
-  }
-  return "--n " + std::to_string(p.n) + ": the box side " + std::to_string(side) +
-         " must exceed 2 (sigma_max + skin) = " + std::to_string(need) + "; use --n >= " +
-         std::to_string(n_min);
-}
-
-double dt_bound(const LawParams& law, bool* exact) {
-  return with_contact_law(law, [&](auto contact) {
-    using Law = decltype(contact);
-    if (exact) *exact = pair_dt_bound_is_exact<Law>();
-    return pair_dt_bound(contact, 1.0);
-  });
-}
-
 Estimate omega_estimate(double gdot, double number_density, const std::vector<double>& S,
                         const std::vector<double>& T, const Estimate& S_mean, const Estimate& T_mean) {
   const double omega = gdot * S_mean.value / (number_density * T_mean.value);

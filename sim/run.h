@@ -72,14 +72,6 @@ struct RunResult {
 // Progress: strain done, strain planned (the cap for target-error runs).
 using Progress = std::function<void(double strain_done, double strain_planned)>;
 
-// Checks that the box can hold the list: every side above 2 (sigma_max + skin).
-// Returns an empty string or a one-line explanation naming --n.
-std::string check_box(const RunParams& p);
-
-// The single-pair leap-frog dt bound for the law (stability.h), and whether
-// it is exact for it.
-double dt_bound(const LawParams& law, bool* exact);
-
 RunResult run_state_point(const RunParams& params, const Progress& progress = {});
 
 // Everything needed to continue a run bit for bit (positions, velocities,

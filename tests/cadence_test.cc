@@ -107,8 +107,10 @@ TEST(StrainCost, PartsAddUpAndTheCostIsPerUnitStrain) {
   const StrainCost c = measure_strain_cost(p, 100, 900);
   EXPECT_EQ(c.sample_every, 30);
   EXPECT_NEAR(c.lists + c.forces + c.measured_forces + c.measure + c.update, 1.0, 1e-12);
-  // The clocks cover the step: nothing big happens outside the parts.
-  EXPECT_GT(c.clocked, 0.9);
+  // The clocks cover the step: nothing big happens outside the parts. (Wall clocks: on a loaded machine, a
+  // time slice lost between two laps counts outside, and this run lasts only a few of them; 0.9 failed there
+  // once in ctest -j2 beside a campaign on both cores.)
+  EXPECT_GT(c.clocked, 0.5);
   EXPECT_LE(c.clocked, 1.0);
   EXPECT_GT(c.forces, c.measured_forces);  // 29 plain steps to one measuring one
   EXPECT_GT(c.measured_forces, 0.0);
