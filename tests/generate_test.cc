@@ -475,7 +475,8 @@ TEST(Pipeline, BudgetScalesTheSceneDownAndSaysWhatChanged) {
   const std::string d = tmpdir("budget");
   std::string text = kSmall;
   text.replace(text.find("strain = 3.0"), 12, "strain = 40.0");
-  text.replace(text.find("gdot = [1e-2, 3e-3]"), 19, "gdot = [3e-2, 2e-2, 1e-2, 5e-3, 3e-3, 1e-3]");
+  // S alone: the budget and the reuse are the point here, not the fits of every observable.
+  text.replace(text.find("gdot = [1e-2, 3e-3]"), 19, "gdot = [3e-2, 2e-2, 1e-2, 5e-3, 3e-3, 1e-3]\nobservables = [\"S\"]");
   const std::string scene = write_scene(d + "_scene", text);
   const Outcome o = sh(std::string(JAMSCALE_BINARY) + " pipeline " + scene + " --out " + d + " --budget 2s --bootstrap 0 --jobs 2");
   ASSERT_EQ(o.status, 0) << o.out;
