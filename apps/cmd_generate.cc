@@ -262,6 +262,7 @@ void pack(const PackOptions& o) {
       reject("DEST", o.dest, "a folder packed from the same scene (its scene.toml differs in more than [analysis])");
   }
   std::filesystem::create_directories(o.dest);
+  for (const char* sub : {"", "/points", "/checkpoints"}) remove_stale_temporaries(o.dest + sub);  // an earlier pack killed
   write_file_atomically(o.dest + "/scene.toml", scene.text);
   const PackSummary s = pack_points(o.dir, o.dest, scene, static_cast<std::size_t>(o.rows), o.checkpoints);
   const MergeSummary m = merge_directory(o.dest, scene, provenance_map());

@@ -28,13 +28,17 @@ std::string temporary_name(const std::string& path, const std::string& tag) {
   return path + ".tmp." + std::to_string(::getpid()) + "." + tag;
 }
 
-std::size_t remove_stale_temporaries(const std::string& folder) {
+namespace {
+
+// The stale temporaries in FOLDER whose names start with PREFIX (all: "").
+std::size_t remove_stale(const std::string& folder, const std::string& prefix) {
   namespace fs = std::filesystem;
   std::error_code ec;
   std::vector<fs::path> stale;
-  for (const auto& e : fs::directory_iterator(folder, ec)) {
+  for (const auto& e : fs::directory_iterator(folder.empty() ? "." : folder, ec)) {
     const std::string name = e.path().filename().string();
-    const auto at = name.find(".tmp.");
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    const auto at = name.find(".tmp.", prefix.empty() ? 0 : prefix.size() - 5);
     if (at == std::string::npos) continue;
     // PID then '.' or the end; a name without one is from before this scheme: stale.
     const char* digits = name.c_str() + at + 5;
@@ -49,7 +53,14 @@ std::size_t remove_stale_temporaries(const std::string& folder) {
   return removed;
 }
 
+}  // namespace
+
+std::size_t remove_stale_temporaries(const std::string& folder) { return remove_stale(folder, ""); }
+
 void write_file_atomically(const std::string& path, const std::string& bytes) {
+  // A kill during an earlier write of this file left its temporary: gone with this write.
+  const std::filesystem::path target(path);
+  remove_stale(target.parent_path().string(), target.filename().string() + ".tmp.");
   std::ostringstream tag;
   tag << std::hash<std::thread::id>{}(std::this_thread::get_id());
   const std::string tmp = temporary_name(path, tag.str());

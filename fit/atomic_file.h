@@ -18,6 +18,7 @@ struct FileWriteError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A stale temporary of PATH (a dead writer's) is removed first.
 void write_file_atomically(const std::string& path, const std::string& bytes);
 
 // Temporaries (docs/data-format.md, "Temporary files"): every temporary

@@ -190,7 +190,12 @@ TEST(Temporaries, ThoseOfADeadProcessGoThoseOfALiveOneStay) {
   for (const auto& f : stale) spit(f, "x");
   spit(live, "x");
   spit(d + "/table.csv", "kept");
-  EXPECT_EQ(remove_stale_temporaries(d), 3u);
+  // Writing a file removes its own stale temporary first, and no other file's.
+  write_file_atomically(d + "/table.h5", "new");
+  EXPECT_FALSE(fs::exists(stale[0]));
+  EXPECT_TRUE(fs::exists(stale[1]));
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_EQ(remove_stale_temporaries(d), 2u);
   for (const auto& f : stale) EXPECT_FALSE(fs::exists(f)) << f;
   EXPECT_TRUE(fs::exists(live));
   EXPECT_TRUE(fs::exists(d + "/table.csv"));
