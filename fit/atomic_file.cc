@@ -7,6 +7,7 @@
 #include <zlib.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -30,22 +31,29 @@ std::string temporary_name(const std::string& path, const std::string& tag) {
 
 namespace {
 
-// The stale temporaries in FOLDER whose names start with PREFIX (all: "").
+// The stale temporaries in FOLDER whose names start with PREFIX (all: ""):
+// named NAME.tmp.PID.TAG (TAG without dots), PID not a live process of this
+// host, and older than a minute. The age keeps another host's live writer's
+// temporary (shards on a shared file system; a write takes well under a
+// second), whose PID means nothing here. A name not of that form is not ours.
 std::size_t remove_stale(const std::string& folder, const std::string& prefix) {
   namespace fs = std::filesystem;
   std::error_code ec;
   std::vector<fs::path> stale;
+  const auto minute_ago = fs::file_time_type::clock::now() - std::chrono::minutes(1);
   for (const auto& e : fs::directory_iterator(folder.empty() ? "." : folder, ec)) {
     const std::string name = e.path().filename().string();
     if (name.compare(0, prefix.size(), prefix) != 0) continue;
-    const auto at = name.find(".tmp.", prefix.empty() ? 0 : prefix.size() - 5);
-    if (at == std::string::npos) continue;
-    // PID then '.' or the end; a name without one is from before this scheme: stale.
+    const auto at = name.rfind(".tmp.");
+    if (at == std::string::npos || at + 5 < prefix.size()) continue;
     const char* digits = name.c_str() + at + 5;
     char* end = nullptr;
     const long pid = std::strtol(digits, &end, 10);
-    const bool has_pid = end != digits && (*end == '.' || *end == '\0') && pid > 0;
-    if (has_pid && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM)) continue;  // alive
+    if (end == digits || *end != '.' || pid <= 0 || std::strchr(end + 1, '.') != nullptr) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM) continue;  // alive
+    std::error_code age_ec;
+    const auto written = fs::last_write_time(e.path(), age_ec);
+    if (age_ec || written > minute_ago) continue;
     stale.push_back(e.path());
   }
   std::size_t removed = 0;
@@ -173,6 +181,7 @@ void check_checksum_line(const std::string& path, const std::string& text, bool 
   unsigned crc = 0;
   char tail = 0;
   if (std::sscanf(text.c_str() + line + m, "%8x%c", &crc, &tail) != 2 || tail != '\n' || end - line != m + 8 ||
+      line + m + 9 != text.size() ||  // one newline after it, nothing the checksum does not cover
       text.compare(line + m, 8, hex8(crc)) != 0)  // byte for byte: 'A' reads as 'a' in hex
     throw FileIntegrityError(path + ": damaged checksum line");
   const std::uint32_t got = crc32_of(text.data(), line);

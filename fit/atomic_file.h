@@ -24,9 +24,10 @@ void write_file_atomically(const std::string& path, const std::string& bytes);
 // Temporaries (docs/data-format.md, "Temporary files"): every temporary
 // jamscale writes is named PATH.tmp.PID.TAG, PID the writing process.
 std::string temporary_name(const std::string& path, const std::string& tag);
-// Removes the temporaries in FOLDER (not below) whose process is gone: a kill
-// during a write leaves one behind; a live process's are kept. Returns how
-// many were removed.
+// Removes the temporaries in FOLDER (not below) whose process is gone (not
+// alive on this host, and older than a minute: another host's live writer is
+// seconds old at most): a kill during a write leaves one behind. Names not of
+// the form PATH.tmp.PID.TAG are left alone. Returns how many were removed.
 std::size_t remove_stale_temporaries(const std::string& folder);
 
 // A file that is not as jamscale wrote it: truncated, damaged on disk, or

@@ -30,7 +30,7 @@ namespace fs = std::filesystem;
 namespace {
 
 int lock_file(const std::string& path, bool shared, const std::string& what) {
-  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT, 0644);
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) throw GridError(path + ": cannot create the lock file (" + std::strerror(errno) + ")");
   if (::flock(fd, (shared ? LOCK_SH : LOCK_EX) | LOCK_NB) != 0) {
     char buf[64] = {0};
@@ -102,9 +102,13 @@ void test_hold() {
 // A blocking exclusive flock, released with the object.
 struct PrepareLock {
   int fd;
-  explicit PrepareLock(const std::string& path) : fd(::open(path.c_str(), O_RDWR | O_CREAT, 0644)) {
+  explicit PrepareLock(const std::string& path) : fd(::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644)) {
     if (fd < 0) throw GridError(path + ": cannot create the lock file (" + std::strerror(errno) + ")");
-    while (::flock(fd, LOCK_EX) != 0 && errno == EINTR) {
+    while (::flock(fd, LOCK_EX) != 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);  // never go on without the lock
+      throw GridError(path + ": cannot lock (" + std::strerror(err) + "; a file system without flock?)");
     }
   }
   ~PrepareLock() { ::close(fd); }
@@ -292,7 +296,13 @@ GridReport run_grid(const Scene& scene, const GridOptions& opt) {
         auto last_ckpt = clock::now();
         long reported = run->steps();
         while (!run->advance(slice)) {
-          if (stop) return;
+          if (stop) {  // another point failed: keep this one's progress for the rerun
+            try {
+              write_checkpoint(cpath, run->checkpoint(), identity);
+            } catch (const std::exception&) {
+            }
+            return;
+          }
           {
             std::lock_guard<std::mutex> lock(mu);
             progress.steps_left -= static_cast<double>(run->steps() - reported);

@@ -6,6 +6,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -168,9 +169,10 @@ RunParams read_params(Reader r) {
   p.seed = static_cast<std::uint64_t>(r.num("seed"));
   p.sample_every = static_cast<int>(r.num("sample_every"));
   p.skin = r.num("skin");
-  // Files before these were recorded: the defaults they ran with.
+  // Files before these were recorded: the thread count they ran with, and
+  // g(r) settings unknown (NaN: inputs_mismatch does not compare them).
   p.threads = static_cast<int>(r.num_or("threads", 1));
-  p.gr_r_max = r.num_or("gr_r_max", 0.0);
+  p.gr_r_max = r.num_or("gr_r_max", NAN);
   p.gr_dr = r.num_or("gr_dr", 0.01);
   p.gr_r_min = r.num_or("gr_r_min", 0.0);
   p.gr_every = static_cast<int>(r.num_or("gr_every", 10));
@@ -248,6 +250,16 @@ std::string inputs_mismatch(const RunParams& a, const RunParams& b) {
       {"skin", {a.skin, b.skin}}};
   for (const auto& [name, v] : nums)
     if (v.first != v.second) return std::string(name) + " " + num_text(v.first) + ", not " + num_text(v.second);
+  // g(r) changes the cadence and what the file holds; compared where the file records it.
+  if (!std::isnan(a.gr_r_max)) {
+    if (a.gr_r_max != b.gr_r_max) return "gr_r_max " + num_text(a.gr_r_max) + ", not " + num_text(b.gr_r_max);
+    if (a.gr_r_max > 0) {
+      const std::pair<const char*, std::pair<double, double>> gr[] = {
+          {"gr_dr", {a.gr_dr, b.gr_dr}}, {"gr_r_min", {a.gr_r_min, b.gr_r_min}}, {"gr_every", {a.gr_every, b.gr_every}}};
+      for (const auto& [name, v] : gr)
+        if (v.first != v.second) return std::string(name) + " " + num_text(v.first) + ", not " + num_text(v.second);
+    }
+  }
   const std::pair<const char*, std::pair<std::string, std::string>> texts[] = {
       {"dispersion", {to_string(a.dispersion), to_string(b.dispersion)}},
       {"law", {to_string(a.law.law), to_string(b.law.law)}},

@@ -43,9 +43,9 @@ struct PointIdentity {
   std::string legacy_scene_hash = "";  // legacy_simulation_identity's hash, for those checkpoints
 };
 
-// Empty where the recorded inputs FILE are EXPECTED's (every physics input;
-// threads and g(r) bins apart), else the first difference, e.g.
-// "phi 0.84, not 0.845".
+// Empty where the recorded inputs FILE are EXPECTED's (every physics input and
+// the g(r) settings where FILE records them, NaN gr_r_max where not; threads
+// apart), else the first difference, e.g. "phi 0.84, not 0.845".
 std::string inputs_mismatch(const RunParams& file, const RunParams& expected);
 
 // Point files record their inputs (threads and g(r) settings included) and,

@@ -725,9 +725,14 @@ TEST(Generate, TemporariesOfTheTableAndSceneAreRemovedOnTheNextRun) {
   const std::string dead = ".tmp.2000000000.1";  // above any pid_max: no such process
   const std::string stale[] = {d + "/table.h5" + dead, d + "/table.csv" + dead, d + "/scene.toml" + dead,
                                d + "/checkpoints/point_0004.h5" + dead};
-  for (const auto& f : stale) std::ofstream(f) << "half a file";
+  const auto two_minutes_ago = fs::file_time_type::clock::now() - std::chrono::minutes(2);
+  for (const auto& f : stale) {
+    std::ofstream(f) << "half a file";
+    fs::last_write_time(f, two_minutes_ago);  // a minute at least: younger ones may be another host's writer's
+  }
   const std::string live = d + "/table.csv.tmp." + std::to_string(getpid()) + ".1";
   std::ofstream(live) << "being written";
+  fs::last_write_time(live, two_minutes_ago);
   ASSERT_EQ(sh(gen(ref.scene, d, "--quiet")).status, 0);
   for (const auto& f : stale) EXPECT_FALSE(fs::exists(f)) << f;
   EXPECT_TRUE(fs::exists(live));

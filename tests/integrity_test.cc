@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -49,13 +50,10 @@ RunParams tiny_point() {
 }
 
 // Flips one bit of every byte (or of every STRIDE-th one past the first 600)
-// of the file at PATH in turn. READ must throw or give back what it gave for
-// the intact file (SAME); it throws for every byte the checksum covers.
-// Returns how many flips were caught.
-std::size_t flip_every_byte(const std::string& path, std::size_t stride, const std::function<void()>& read,
-                            const std::function<bool()>& same) {
+// of the file at PATH in turn: READ must throw each time, and neither crash
+// nor hang. Returns how many flips were caught.
+std::size_t flip_every_byte(const std::string& path, std::size_t stride, const std::function<void()>& read) {
   const std::string good = slurp(path);
-  const std::size_t header = good.compare(0, 15, "jamscale-crc32 ") == 0 ? good.find('\n') + 1 : 0;
   std::size_t caught = 0, tried = 0;
   for (std::size_t i = 0; i < good.size(); i += i < 600 ? 1 : stride) {
     std::string bad = good;
@@ -69,13 +67,8 @@ std::size_t flip_every_byte(const std::string& path, std::size_t stride, const s
       threw = true;
     }
     caught += threw;
-    // The zero padding of the 512-byte block is the only part outside the checksum.
-    const bool covered = header == 0 || i < header || i >= kH5UserBlock;
-    if (covered) {
-      EXPECT_TRUE(threw) << path << ": a flip of byte " << i << " of " << good.size() << " was not caught";
-    } else if (!threw) {
-      EXPECT_TRUE(same()) << path << ": a flip of padding byte " << i << " changed what was read";
-    }
+    // Every byte counts: the block is compared whole (its zero padding too), the rest by its CRC.
+    EXPECT_TRUE(threw) << path << ": a flip of byte " << i << " of " << good.size() << " was not caught";
   }
   spit(path, good);
   EXPECT_GE(tried, std::min<std::size_t>(500, good.size()));
@@ -88,9 +81,7 @@ TEST(Integrity, EveryFlippedByteOfAPointFileIsRefusedByName) {
   const std::string path = temp("point.h5");
   write_point_file(path, p, r, {{"scene_hash", "h"}, {"point", "0"}});
   PointRecord back;
-  const std::size_t caught = flip_every_byte(
-      path, 7, [&] { back = read_point_file(path); },
-      [&] { return back.result.S.value == r.S.value && back.result.series.size() == r.series.size(); });
+  const std::size_t caught = flip_every_byte(path, 7, [&] { back = read_point_file(path); });
   EXPECT_GT(caught, 0u);
   // And the message names the file and says what is wrong.
   std::string bad = slurp(path);
@@ -111,10 +102,7 @@ TEST(Integrity, EveryFlippedByteOfACheckpointIsRefused) {
   const std::string path = temp("checkpoint.h5");
   const PointIdentity id{"h", 3, p};
   write_checkpoint(path, run->checkpoint(), id);
-  const PointCheckpoint good = read_checkpoint(path, id);
-  PointCheckpoint back;
-  flip_every_byte(
-      path, 11, [&] { back = read_checkpoint(path, id); }, [&] { return back.x == good.x && back.v == good.v; });
+  flip_every_byte(path, 11, [&] { read_checkpoint(path, id); });
 }
 
 Table small_table() {
@@ -135,9 +123,7 @@ TEST(Integrity, EveryFlippedByteOfATableIsRefused) {
       write_table_h5(path, t);
     else
       write_table_csv(path, t);
-    Table back;
-    flip_every_byte(
-        path, 3, [&] { back = read_table(path); }, [&] { return back.data == t.data && back.metadata == t.metadata; });
+    flip_every_byte(path, 3, [&] { read_table(path); });
   }
 }
 
@@ -184,20 +170,26 @@ TEST(Temporaries, ThoseOfADeadProcessGoThoseOfALiveOneStay) {
   const long dead = 2000000000;  // above any pid_max: no such process
   ASSERT_NE(::kill(static_cast<pid_t>(dead), 0), 0);
   const std::string stale[] = {d + "/table.h5.tmp." + std::to_string(dead) + ".140211",
-                               d + "/scene.toml.tmp." + std::to_string(dead) + ".scene",
-                               d + "/point_0003.h5.tmp.pack"};  // a name from before PIDs were in every one
+                               d + "/scene.toml.tmp." + std::to_string(dead) + ".scene"};
   const std::string live = temporary_name(d + "/table.csv", "1");
-  for (const auto& f : stale) spit(f, "x");
-  spit(live, "x");
+  const std::string fresh = d + "/table.h5.tmp." + std::to_string(dead) + ".2";  // another host's, being written
+  const std::string not_ours = d + "/notes.tmp.txt";
+  const auto two_minutes_ago = fs::file_time_type::clock::now() - std::chrono::minutes(2);
+  for (const auto& f : {stale[0], stale[1], live, not_ours}) {
+    spit(f, "x");
+    fs::last_write_time(f, two_minutes_ago);
+  }
+  spit(fresh, "x");
   spit(d + "/table.csv", "kept");
   // Writing a file removes its own stale temporary first, and no other file's.
   write_file_atomically(d + "/table.h5", "new");
   EXPECT_FALSE(fs::exists(stale[0]));
   EXPECT_TRUE(fs::exists(stale[1]));
-  EXPECT_TRUE(fs::exists(live));
-  EXPECT_EQ(remove_stale_temporaries(d), 2u);
-  for (const auto& f : stale) EXPECT_FALSE(fs::exists(f)) << f;
-  EXPECT_TRUE(fs::exists(live));
+  EXPECT_EQ(remove_stale_temporaries(d), 1u);
+  EXPECT_FALSE(fs::exists(stale[1]));
+  EXPECT_TRUE(fs::exists(live)) << "a live process's";
+  EXPECT_TRUE(fs::exists(fresh)) << "seconds old: perhaps another host's writer";
+  EXPECT_TRUE(fs::exists(not_ours)) << "not named as jamscale names its temporaries";
   EXPECT_TRUE(fs::exists(d + "/table.csv"));
 }
 
