@@ -307,6 +307,8 @@ TEST(Generate, KillNineThenResumeLosesNothingAndGivesTheSameTable) {
 
   std::map<std::string, std::pair<ino_t, long>> finished;
   for (const auto& e : fs::directory_iterator(d + "/points")) {
+    // A kill during a write leaves a temporary, not a finished point: the rerun removes it.
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) continue;
     struct stat st {};
     stat(e.path().c_str(), &st);
     finished[e.path().filename()] = {st.st_ino, st.st_mtim.tv_nsec + 1000000000L * (st.st_mtim.tv_sec % 1000)};
