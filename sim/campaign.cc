@@ -49,8 +49,18 @@ PackSummary pack_points(const std::string& dir, const std::string& dest, const S
     if (fs::exists(src)) {
       ++s.points;
       if (fs::exists(dst)) {
-        fs::remove(checkpoint_path(dest, k), ec);
-        continue;  // a finished point does not change
+        bool ours = true;  // a finished point does not change, if DEST's file is that point's
+        try {
+          RunParams expected = scene.point(k);
+          expected.threads = 0;
+          check_point_identity(dst, read_point_file(dst), {"", k, expected});
+        } catch (const PointFileError&) {
+          ours = false;  // damaged or another point's: packed again from DIR below
+        }
+        if (ours) {
+          fs::remove(checkpoint_path(dest, k), ec);
+          continue;
+        }
       }
       PointRecord rec = read_point_file(src);
       shorten(rec.result, series_rows);

@@ -587,6 +587,11 @@ TEST(Campaign, PackThenGenerateFromResumesWithoutRecomputing) {
   ASSERT_EQ(p.status, 0) << p.out;
   EXPECT_NE(p.out.find("2 new of 2 finished points"), std::string::npos) << p.out;
   EXPECT_NE(p.out.find("1 checkpoint;"), std::string::npos) << p.out;
+  // A packed file copied over another point's is packed again from DIR, not kept.
+  fs::copy_file(point_path(packed, 3), point_path(packed, 0), fs::copy_options::overwrite_existing);
+  const Outcome again = sh(std::string(JAMSCALE_BINARY) + " pack " + a + " " + packed + " --rows 32");
+  ASSERT_EQ(again.status, 0) << again.out;
+  EXPECT_NE(again.out.find("1 new of 2 finished points"), std::string::npos) << again.out;
   const PointRecord full = read_point_file(point_path(a, 0)), small = read_point_file(point_path(packed, 0));
   EXPECT_LE(small.result.series.size(), 32u);
   EXPECT_GT(full.result.series.size(), 32u);
