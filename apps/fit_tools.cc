@@ -111,8 +111,6 @@ FitSpec make_spec(const FitOptions& o, double delta) {
   if (o.threads < 0 || o.threads > 256) reject("--threads", std::to_string(o.threads), "0 (all cores) to 256");
   if (!(o.relative_error >= 0 && o.relative_error < 1))
     reject("--relative-error", str(o.relative_error), "0 < X < 1 (a fraction of the value; 0: the table's errors)");
-  if (const auto f = s.fixed.find("phi_J"); f != s.fixed.end() && !(f->second > 0 && f->second < 1))
-    reject("--fix", "phi_J=" + str(f->second), "0 < phi_J < 1 (and within the table's phi)");
   s.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   return s;
 }
@@ -250,7 +248,7 @@ FitRun compute_fit(const FitOptions& o, const Table& t, const std::string& sourc
   run.spec = make_spec(o, run.delta);
   for (Observable ob : observables_of(o.observable)) run.data.push_back(load_observable(t, source, ob, o.relative_error));
   if (const auto f = run.spec.fixed.find("phi_J"); f != run.spec.fixed.end()) {
-    // A phi_J outside every phi of the table is extrapolation, not a fit.
+    // A phi_J outside every phi of the table is extrapolation, not a fit (the table's phi are in (0, 1)).
     const auto [lo, hi] = std::minmax_element(run.data[0].phi.begin(), run.data[0].phi.end());
     if (!(f->second >= *lo && f->second <= *hi))
       reject("--fix", "phi_J=" + str(f->second), "within the table's phi, " + str(*lo) + " to " + str(*hi));

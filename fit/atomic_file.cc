@@ -178,11 +178,11 @@ void check_checksum_line(const std::string& path, const std::string& text, bool 
     if (required) throw FileIntegrityError(path + ": no checksum line at its end (truncated or damaged)");
     return;
   }
+  // The last line, 8 hex digits and one '\n': nothing after it that the checksum does not cover, and the digits
+  // byte for byte as written ('A' reads as 'a' in hex).
   unsigned crc = 0;
-  char tail = 0;
-  if (std::sscanf(text.c_str() + line + m, "%8x%c", &crc, &tail) != 2 || tail != '\n' || end - line != m + 8 ||
-      line + m + 9 != text.size() ||  // one newline after it, nothing the checksum does not cover
-      text.compare(line + m, 8, hex8(crc)) != 0)  // byte for byte: 'A' reads as 'a' in hex
+  if (line + m + 9 != text.size() || text.back() != '\n' || std::sscanf(text.c_str() + line + m, "%8x", &crc) != 1 ||
+      text.compare(line + m, 8, hex8(crc)) != 0)
     throw FileIntegrityError(path + ": damaged checksum line");
   const std::uint32_t got = crc32_of(text.data(), line);
   if (got != crc) throw FileIntegrityError(path + ": damaged (checksum " + hex8(got) + ", written " + hex8(crc) + ")");

@@ -117,9 +117,7 @@ struct PrepareLock {
 }  // namespace
 
 bool prepare_directory(const std::string& dir, const Scene& scene) {
-  std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
-    throw GridError("--out " + dir + ": exists and is not a directory");
+  std::error_code ec;  // DIR exists: open_scan_directory made it
   fs::create_directories(fs::path(dir) / "points", ec);
   if (!ec) fs::create_directories(fs::path(dir) / "checkpoints", ec);
   if (ec) throw GridError("--out " + dir + ": cannot create the directory (" + ec.message() + ")");

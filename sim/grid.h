@@ -42,7 +42,7 @@ class DirLock {
 // another scene. Returns true when DIR already held this scene. Runs under an
 // exclusive lock of DIR/.lock.prepare that every process takes (shards
 // included), and removes the stale temporaries of DIR, DIR/points and
-// DIR/checkpoints. Call it holding DIR's DirLock (open_scan_directory).
+// DIR/checkpoints. Called by open_scan_directory, holding DIR's DirLock.
 bool prepare_directory(const std::string& dir, const Scene& scene);
 
 // A generate's way into DIR: creates DIR, locks it (before anything else is
