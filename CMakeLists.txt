@@ -56,13 +56,13 @@ add_subdirectory(sim)
 add_subdirectory(fit)
 add_subdirectory(apps)
 
-# cmake --install: the command, the libraries jamscale::sim, ::table and ::fit
-# with their headers, the scenes, and a CMake package for find_package(jamscale).
+# cmake --install: the command, the libraries jamscale::physics (header-only),
+# ::run, ::sim, ::table and ::fit with their headers (sim/CMakeLists.txt), the scenes, and a CMake package for find_package(jamscale).
 include(CMakePackageConfigHelpers)
 # Two components, two Debian packages (cmake/package.cmake): runtime (the
 # command, the scenes, the Python module) and dev (libraries, headers, the
 # CMake package).
-install(TARGETS jamscale_sim jamscale_table jamscale_fit EXPORT jamscaleTargets
+install(TARGETS jamscale_physics jamscale_run jamscale_sim jamscale_table jamscale_fit EXPORT jamscaleTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/jamscale)
 install(EXPORT jamscaleTargets NAMESPACE jamscale:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/jamscale COMPONENT dev)

@@ -74,7 +74,7 @@ std::vector<BenchCase> strain_cost_cases() {
 }
 
 void strain_costs(const BenchOptions& o, nlohmann::json& j) {
-  std::printf("\nCPU seconds per unit strain (one thread; the production cadence, sim/cadence.h, and lists; %ld timed steps\n"
+  std::printf("\nCPU seconds per unit strain (one thread; the production cadence, sim/run/cadence.h, and lists; %ld timed steps\n"
               "after min(%ld steps, 1 strain) of shear) and the share of each part of the step:\n",
               o.cost_steps, o.cost_warm_steps);
   std::printf("  %-26s %7s %6s %12s %9s %7s %8s %10s %8s %7s %6s\n", "system", "gdot", "every", "CPU s/strain",

@@ -71,7 +71,7 @@ MergeSummary merge_directory(const std::string& dir, const Scene& scene, const P
   });
 
   const RunParams& b = scene.base;
-  t.metadata = {{"format", "jamscale table 2"},  // 2: with its checksum line (fit/table.cc)
+  t.metadata = {{"format", "jamscale table 2"},  // 2: with its checksum line (sim/table/table.cc)
                 {"scene", scene.name},
                 {"scene_description", scene.description},
                 {"scene_hash", scene_hash(scene.text)},

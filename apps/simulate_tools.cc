@@ -91,8 +91,8 @@ nlohmann::json simulate_json(const RunParams& p, const RunResult& r) {
   j["steps"] = r.steps;
   j["discarded_strain"] = r.discarded_strain;
   j["samples_used"] = r.samples_used;
-  j["series_block"] = r.series_block;  // measurements per stored series row (sim/series_blocks.h)
-  j["sample_every_used"] = r.sample_every;  // the cadence run (sim/cadence.h resolves sample_every = 0)
+  j["series_block"] = r.series_block;  // measurements per stored series row (sim/run/series_blocks.h)
+  j["sample_every_used"] = r.sample_every;  // the cadence run (sim/run/cadence.h resolves sample_every = 0)
   j["correlation_steps"] = r.correlation_steps;  // shortest statistical inefficiency of T, S, P
   j["target_reached"] = r.target_reached;
   j["wall_seconds"] = r.wall_seconds;

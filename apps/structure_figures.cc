@@ -82,7 +82,7 @@ Analysis structure_analysis(const std::string& dir, const Scene& scene, double p
 
   AnalysisFigure all{"gr_all", "g(r) at phi nearest phi_J - 0.01, phi_J, phi_J + 0.01 for the largest and smallest gdot (Fig. gr_all)",
                      "r / sigma_0", "g(r)", false, true};
-  AnalysisFigure sk{"sk_all", "S(k) from g(r) by the Hankel transform with J_{D/2-1} (sim/pair_correlation.h), same points as gr_all "
+  AnalysisFigure sk{"sk_all", "S(k) from g(r) by the Hankel transform with J_{D/2-1} (sim/run/pair_correlation.h), same points as gr_all "
                               "(Fig. sk_all); the transform is cut at r_max, so k below 2 pi / r_max rings",
                     "k sigma_0", "S(k)", false, false};
   thinned_to = 1;

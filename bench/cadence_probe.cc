@@ -4,7 +4,7 @@
 // have taken (a measuring step moves the grains as a plain one does,
 // tests/cadence_test.cc). For each k this prints the means and standard
 // errors of T, S and P and their statistical inefficiency in steps, so that
-// the cadence rule (sim/cadence.h) can be checked against the measured
+// the cadence rule (sim/run/cadence.h) can be checked against the measured
 // correlation times.
 //
 //   cadence_probe PHI GDOT N STRAIN [DISCARD]

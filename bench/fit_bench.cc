@@ -3,16 +3,16 @@
 #include <benchmark/benchmark.h>
 
 #include "collapse.h"
-#include "fit_synthetic.h"
+#include "synthetic.h"
 
 namespace {
 
 jamscale::CollapseData hundred_points() {
-  jamscale::testing::Truth t;
+  jamscale::synthetic::Truth t;
   // 0.79 .. 0.92 in 14 steps x 7 rates = 98 points, plus two: 100.
-  auto d = jamscale::testing::synthetic(t, 0.02, 0.02, 3, 0.79, 0.92);
+  auto d = jamscale::synthetic::make_table(t, 0.02, 0.02, 3, 0.79, 0.92);
   d.phi.resize(100, 0.85), d.gdot.resize(100, 1e-4), d.value.resize(100, d.value.back()), d.err.resize(100, d.err.back());
-  d.value[98] = jamscale::testing::true_value(t, 0.85, 1e-4), d.err[98] = 0.02 * d.value[98];
+  d.value[98] = jamscale::synthetic::true_value(t, 0.85, 1e-4), d.err[98] = 0.02 * d.value[98];
   d.value[99] = d.value[98], d.err[99] = d.err[98];
   return d;
 }

@@ -7,13 +7,13 @@
 #include <cstdlib>
 
 #include "collapse.h"
-#include "fit_synthetic.h"
+#include "synthetic.h"
 
 int main(int argc, char** argv) {
   using namespace jamscale;
   const int tables = argc > 1 ? std::atoi(argv[1]) : 100;
   const int bootstrap = argc > 2 ? std::atoi(argv[2]) : 200;
-  const testing::Truth t;
+  const synthetic::Truth t;
   FitSpec s;
   s.bootstrap = bootstrap;
   s.threads = 2;
@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   int cover[3] = {0, 0, 0}, cover_cov[3] = {0, 0, 0}, cover_boot[3] = {0, 0, 0};
   double pull2[3] = {0, 0, 0};
   for (int k = 0; k < tables; ++k) {
-    const FitResult r = fit_collapse({testing::synthetic(t, 0.02, 0.02, 10000 + k)}, s);
+    const FitResult r = fit_collapse({synthetic::make_table(t, 0.02, 0.02, 10000 + k)}, s);
     for (int p = 0; p < 3; ++p) {
       const FitParam* q = r.find(names[p]);
       const double d = std::abs(q->value - truth[p]);

@@ -1,5 +1,5 @@
 // Collapse methods side by side on synthetic tables with a known truth
-// (tests/fit_synthetic.h): our spline collapse (Ceres, fit/collapse.h), the
+// (fit/synthetic.h): our spline collapse (Ceres, fit/collapse.h), the
 // two-point local exponents of Eqs. (eq20)-(eq21) (given the true phi_J, at
 // the table's phi nearest to it), and the Houdayer-Hartmann quality function
 // minimised by Nelder-Mead (fit/quality_collapse.h).
@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "collapse.h"
-#include "fit_synthetic.h"
+#include "synthetic.h"
 #include "quality_collapse.h"
 
 namespace {
@@ -46,8 +46,8 @@ struct Outcome {
   double seconds = 0;
 };
 
-CollapseData table(const testing::Truth& t, const Condition& c, unsigned seed) {
-  CollapseData d = testing::synthetic(t, c.noise, c.noise, seed, c.phi_lo, c.phi_hi, c.phi_step);
+CollapseData table(const synthetic::Truth& t, const Condition& c, unsigned seed) {
+  CollapseData d = synthetic::make_table(t, c.noise, c.noise, seed, c.phi_lo, c.phi_hi, c.phi_step);
   CollapseData out;
   out.observable = d.observable;
   const double gdot_min = 1e-3 * std::pow(10.0, -c.decades) * (1 - 1e-9);
@@ -120,7 +120,7 @@ void sweep(const std::string& path, const std::vector<Condition>& conds, int rep
   }
   std::fprintf(f, "# x method bias_phiJ rms_phiJ bias_yg rms_yg cover_phiJ cover_yg fail_converge fail_wrong "
                   "fail_cover cpu_ms label\n");
-  const testing::Truth t;
+  const synthetic::Truth t;
   for (const Condition& c : conds) {
     for (int m = 0; m < 3; ++m) {
       double b_p = 0, r_p = 0, b_y = 0, r_y = 0, cpu = 0;

@@ -1,11 +1,6 @@
-# The table module: schema and CSV/HDF5 I/O shared by generate (apps) and fit.
-find_package(ZLIB REQUIRED)  # crc32 of the integrity checks (atomic_file.h)
-add_library(jamscale_table atomic_file.cc table.cc)
-target_include_directories(jamscale_table PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
-                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/jamscale>)
-target_link_libraries(jamscale_table PUBLIC hdf5::hdf5_cpp hdf5::hdf5 PRIVATE ZLIB::ZLIB)
-
 # The collapse-fitting library: Ceres, our own templated master-curve spline.
+# Of the simulator it knows only the table of state points (sim/table), which
+# the paper's analyses read.
 find_package(Ceres REQUIRED)
 find_package(Eigen3 REQUIRED)
 add_library(jamscale_fit collapse.cc consistency.cc window_stability.cc exponents.cc quality_collapse.cc power_law.cc
@@ -13,8 +8,7 @@ add_library(jamscale_fit collapse.cc consistency.cc window_stability.cc exponent
 target_include_directories(jamscale_fit PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/jamscale>)
 target_link_libraries(jamscale_fit PUBLIC Ceres::ceres Eigen3::Eigen GSL::gsl jamscale_table)
-# Installed as jamscale::table and jamscale::fit; position independent for the Python module.
-set_target_properties(jamscale_table PROPERTIES EXPORT_NAME table POSITION_INDEPENDENT_CODE ON)
+# Installed as jamscale::fit; position independent for the Python module.
 set_target_properties(jamscale_fit PROPERTIES EXPORT_NAME fit POSITION_INDEPENDENT_CODE ON)
 file(GLOB jamscale_fit_headers ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
 install(FILES ${jamscale_fit_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/jamscale COMPONENT dev)

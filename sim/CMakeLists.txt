@@ -1,25 +1,12 @@
-add_library(jamscale_sim
-  campaign.cc
-  collide.cc
-  contact.cc
-  dispersion.cc
-  params_check.cc
-  grid.cc
-  pair_correlation.cc
-  point_file.cc
-  run.cc
-  scene.cc
-  series_blocks.cc
-  statistics.cc
-)
-target_include_directories(jamscale_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
-                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/jamscale>)
-target_link_libraries(jamscale_sim PUBLIC GSL::gsl OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus jamscale_table)
-if(JAMSCALE_NATIVE)
-  target_compile_options(jamscale_sim PRIVATE -march=native)
-endif()
-# Installed as jamscale::sim (cmake/jamscaleConfig.cmake.in); position
-# independent so that the Python module can link it.
-set_target_properties(jamscale_sim PROPERTIES EXPORT_NAME sim POSITION_INDEPENDENT_CODE ON)
-file(GLOB jamscale_sim_headers ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
-install(FILES ${jamscale_sim_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/jamscale COMPONENT dev)
+# The simulator, in four rooms; each arrow points down:
+#   scan/  (jamscale_sim)    scenes, the grid of points, point files, campaigns: TOML, HDF5
+#     -> run/  (jamscale_run)    one state point: set-up, soft start, shear, measure, analyse; GSL
+#          -> core/ (jamscale_physics, header-only)  box, grains, contact laws, lists, pair loop, step
+#     -> table/ (jamscale_table)  the table of state points and atomic, checksummed files: HDF5, zlib
+# The fitter (fit/) uses table/ only. Headers are included by file name: each
+# library puts its own folder on the include path, and they install side by
+# side under include/jamscale.
+add_subdirectory(core)
+add_subdirectory(table)
+add_subdirectory(run)
+add_subdirectory(scan)

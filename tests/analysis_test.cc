@@ -7,7 +7,7 @@
 #include <random>
 
 #include "analysis.h"
-#include "fit_synthetic.h"
+#include "synthetic.h"
 #include "power_law.h"
 #include "scene.h"
 
@@ -256,9 +256,9 @@ TEST(Analysis, HatanoWindowsTellTheExponentSetsApart) {
   s.delta = 1.0;
   s.bootstrap = 0;  // chi2 is what is compared
   for (bool truth_mf : {true, false}) {
-    testing::Truth t;
+    synthetic::Truth t;
     if (!truth_mf) t.a = 1.2, t.b = 0.63;
-    const CollapseData d = testing::synthetic(t, 0.02, 0.02, 11, 0.80, 0.88, 0.01);
+    const CollapseData d = synthetic::make_table(t, 0.02, 0.02, 11, 0.80, 0.88, 0.01);
     Maker m;
     for (std::size_t i = 0; i < d.size(); ++i) {
       m.phi.push_back(d.phi[i]), m.gdot.push_back(d.gdot[i]);

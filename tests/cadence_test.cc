@@ -1,4 +1,4 @@
-// The automatic measuring cadence (sim/cadence.h): a measuring step moves the
+// The automatic measuring cadence (sim/run/cadence.h): a measuring step moves the
 // grains exactly as a plain one, so a sparser cadence samples the same
 // trajectory; and it keeps means and error bars.
 #include <gtest/gtest.h>

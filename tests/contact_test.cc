@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <type_traits>
 
 #include "contact.h"
@@ -96,6 +97,46 @@ TEST(Dashpots, OpposeTheNormalRelativeVelocity) {
   EXPECT_DOUBLE_EQ(lin.force(0.1, 0.2), -0.2);
   EXPECT_DOUBLE_EQ(her.force(0.04, -0.5), 0.5 * std::sqrt(0.04));
   EXPECT_DOUBLE_EQ(her.force(0.0, -0.5), 0.0);
+}
+
+// The dispatch is elastic part then dissipative part: every pair of names a
+// scene can give reaches a contact whose parts carry those names, and whose
+// traits are the laws' own (contact.h): the stiffness at the reference
+// overlap 0.1 (0.01 for Delta < 1), 72 eps / sigma^2 for LJ at contact.
+TEST(ContactLaw, DispatchReachesTheNamedPartsAndTheirTraits) {
+  struct Case {
+    ElasticLaw law;
+    double delta;
+    double stiffness;  // k Delta xi_ref^(Delta - 1), k = 2, or 72 eps with eps = 2
+  };
+  const Case cases[] = {{ElasticLaw::power, 1.0, 2.0},
+                        {ElasticLaw::power, 1.5, 2.0 * 1.5 * std::sqrt(0.1)},
+                        {ElasticLaw::power, 2.5, 2.0 * 2.5 * std::pow(0.1, 1.5)},
+                        {ElasticLaw::power, 1.2, 2.0 * 1.2 * std::pow(0.1, 0.2)},
+                        {ElasticLaw::power, 0.75, 2.0 * 0.75 * std::pow(0.01, -0.25)},
+                        {ElasticLaw::lj, 1.0, 144.0}};
+  for (const Case& c : cases)
+    for (Damping damping : {Damping::linear, Damping::hertz}) {
+      LawParams p;
+      p.law = c.law;
+      p.delta = c.delta;
+      p.damping = damping;
+      p.k = 2.0;
+      p.epsilon = 2.0;
+      p.eta = 3.0;
+      with_contact_law(p, [&](auto contact) {
+        using C = decltype(contact);
+        EXPECT_EQ(std::string(C::elastic_type::name), to_string(c.law)) << c.delta;
+        EXPECT_EQ(std::string(decltype(contact.dashpot)::name), to_string(damping)) << c.delta;
+        EXPECT_NEAR(contact.elastic.reference_stiffness(), c.stiffness, 1e-12 * c.stiffness) << c.delta;
+        // The soft start leaves LJ, whose force grows as r^-13, less overlap.
+        EXPECT_EQ(contact.elastic.soft_start_overlap(), c.law == ElasticLaw::lj ? 0.02 : 0.25);
+        EXPECT_DOUBLE_EQ(contact.dashpot.reference_damping(), damping == Damping::hertz ? 3.0 * std::sqrt(0.1) : 3.0);
+      });
+    }
+  for (ElasticLaw law : {ElasticLaw::power, ElasticLaw::lj}) EXPECT_EQ(parse_law(to_string(law)), law);
+  for (Damping d : {Damping::linear, Damping::hertz}) EXPECT_EQ(parse_damping(to_string(d)), d);
+  EXPECT_FALSE(parse_law("hooke").has_value());
 }
 
 }  // namespace

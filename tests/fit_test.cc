@@ -8,22 +8,22 @@
 #include <string>
 
 #include "collapse.h"
-#include "fit_synthetic.h"
+#include "synthetic.h"
 
 namespace jamscale {
 namespace {
 
-using testing::Truth;
-using testing::synthetic;
+using synthetic::Truth;
+using synthetic::make_table;
 
 // The cross-check of the observables' phi_J is tested on its own below.
-FitSpec quick() { return testing::covariance_only(); }
+FitSpec quick() { return synthetic::covariance_only(); }
 
 TEST(Collapse, NoiseFreeTableGivesTheTruth) {
   const Truth t;  // S, mean-field Delta = 1: y_phi = 1, y_gamma = 2/5
   FitSpec s = quick();
   s.knots = 14;
-  const FitResult r = fit_collapse({synthetic(t, 0.0, 0.02, 1)}, s);
+  const FitResult r = fit_collapse({make_table(t, 0.0, 0.02, 1)}, s);
   EXPECT_NEAR(r.phi_J.value, t.phi_J, 1e-5);
   EXPECT_NEAR(r.find("y_phi")->value, t.a, 1e-4);
   EXPECT_NEAR(r.find("y_gamma")->value, t.b, 1e-4);
@@ -39,7 +39,7 @@ TEST(Collapse, NoiseFreeTemperatureAndOmega) {
     t.a = mf.a;
     t.b = mf.b;
     t.bagnold = 0.0;
-    const FitResult r = fit_collapse({synthetic(t, 0.0, 0.02, 1)}, quick());
+    const FitResult r = fit_collapse({make_table(t, 0.0, 0.02, 1)}, quick());
     EXPECT_NEAR(r.phi_J.value, t.phi_J, 1e-5) << to_string(o);
     EXPECT_NEAR(r.fits[0].params[0].value, t.a, 1e-4) << to_string(o);
     EXPECT_NEAR(r.fits[0].params[1].value, t.b, 1e-4) << to_string(o);
@@ -60,7 +60,7 @@ TEST(Collapse, NoisyTablesAreWithinTwoSigmaNinetyPercentOfTheTime) {
   int ok_phi = 0, ok_a = 0, ok_b = 0;
   const int tables = 50;
   for (int k = 0; k < tables; ++k) {
-    const FitResult r = fit_collapse({synthetic(t, 0.02, 0.02, 100 + k)}, s);
+    const FitResult r = fit_collapse({make_table(t, 0.02, 0.02, 100 + k)}, s);
     ok_phi += std::abs(r.phi_J.value - t.phi_J) <= 2 * r.phi_J.err;
     ok_a += std::abs(r.find("y_phi")->value - t.a) <= 2 * r.find("y_phi")->err;
     ok_b += std::abs(r.find("y_gamma")->value - t.b) <= 2 * r.find("y_gamma")->err;
@@ -83,7 +83,7 @@ TEST(Collapse, OneSigmaCoversTheTruthAboutTwoThirdsOfTheTime) {
   int covered = 0;
   const int tables = 40;
   for (int k = 0; k < tables; ++k) {
-    const FitResult r = fit_collapse({synthetic(t, 0.02, 0.02, 500 + k)}, s);
+    const FitResult r = fit_collapse({make_table(t, 0.02, 0.02, 500 + k)}, s);
     covered += std::abs(r.phi_J.value - t.phi_J) <= r.phi_J.err;
   }
   const double frac = double(covered) / tables;
@@ -109,7 +109,7 @@ TEST(Collapse, TheMasterCurveBandHoldsTheTrueCurveAndNarrowsWithTheErrors) {
     FitSpec s = quick();
     s.bootstrap = 60;
     s.threads = 2;
-    const FitResult r = fit_collapse({synthetic(t, rel, rel, seed)}, s);
+    const FitResult r = fit_collapse({make_table(t, rel, rel, seed)}, s);
     const ObservableFit& f = r.fits[0];
     double width = 0, held = 0, n = 0;
     for (const auto& [band, branch] : {std::pair{&f.band_jammed, 1}, std::pair{&f.band_unjammed, -1}}) {
@@ -140,7 +140,7 @@ TEST(Collapse, TheMasterCurveBandHoldsTheTrueCurveAndNarrowsWithTheErrors) {
 TEST(Collapse, KnotsChosenByTheDataGiveChi2PerDofNearOne) {
   const Truth t;
   for (unsigned seed : {1u, 2u, 3u}) {
-    const CollapseData d = synthetic(t, 0.004, 0.004, seed);
+    const CollapseData d = make_table(t, 0.004, 0.004, seed);
     FitSpec fixed = quick();
     fixed.knots = 12;
     const FitResult stiff = fit_collapse({d}, fixed);
@@ -156,14 +156,14 @@ TEST(Collapse, KnotsChosenByTheDataGiveChi2PerDofNearOne) {
 TEST(Collapse, ConvergesWhenPhiJIsFarFromTheMiddleOfTheData) {
   Truth t;
   t.phi_J = 0.82285;  // 0.02 below the middle of the phi range
-  const FitResult r = fit_collapse({synthetic(t, 0.0, 0.02, 1)}, quick());
+  const FitResult r = fit_collapse({make_table(t, 0.0, 0.02, 1)}, quick());
   EXPECT_NEAR(r.phi_J.value, t.phi_J, 1e-4);
   EXPECT_NEAR(r.find("y_gamma")->value, t.b, 1e-3);
 }
 
 TEST(Collapse, MeanFieldDataPreferMeanFieldModeAndHatanoDataHatanoMode) {
   Truth mf;  // mean-field S exponents for Delta = 1
-  const auto data_mf = synthetic(mf, 0.02, 0.02, 11);
+  const auto data_mf = make_table(mf, 0.02, 0.02, 11);
   FitSpec s = quick();
   s.mode = FitMode::mean_field;
   const FitResult a = fit_collapse({data_mf}, s);
@@ -176,7 +176,7 @@ TEST(Collapse, MeanFieldDataPreferMeanFieldModeAndHatanoDataHatanoMode) {
   Truth ht;  // Hatano's S exponents for Delta = 1: y_phi = 1.2, y_gamma = 0.63
   ht.a = 1.2;
   ht.b = 0.63;
-  const auto data_h = synthetic(ht, 0.02, 0.02, 12);
+  const auto data_h = make_table(ht, 0.02, 0.02, 12);
   const FitResult c = fit_collapse({data_h}, s);
   s.mode = FitMode::mean_field;
   const FitResult d = fit_collapse({data_h}, s);
@@ -187,14 +187,14 @@ TEST(Collapse, MeanFieldDataPreferMeanFieldModeAndHatanoDataHatanoMode) {
 
 TEST(Collapse, OneSidedDataLeavePhiJNotIdentifiable) {
   const Truth t;
-  const FitResult r = fit_collapse({synthetic(t, 0.01, 0.01, 3, 0.85, 0.88)}, quick());
+  const FitResult r = fit_collapse({make_table(t, 0.01, 0.01, 3, 0.85, 0.88)}, quick());
   EXPECT_FALSE(r.phi_J.identifiable);
   EXPECT_FALSE(r.identifiable);
 }
 
 TEST(Collapse, TooFewPointsIsAClearError) {
   const Truth t;
-  CollapseData d = synthetic(t, 0.0, 0.02, 1);
+  CollapseData d = make_table(t, 0.0, 0.02, 1);
   d.phi.resize(8), d.gdot.resize(8), d.value.resize(8), d.err.resize(8);
   try {
     fit_collapse({d}, quick());
@@ -208,16 +208,16 @@ TEST(Collapse, FixedParametersStayFixedAndJointFitSharesPhiJ) {
   const Truth t;
   FitSpec s = quick();
   s.fixed["phi_J"] = 0.84285;
-  const FitResult r = fit_collapse({synthetic(t, 0.01, 0.01, 4)}, s);
+  const FitResult r = fit_collapse({make_table(t, 0.01, 0.01, 4)}, s);
   EXPECT_EQ(r.phi_J.value, 0.84285);
   EXPECT_TRUE(r.phi_J.fixed);
   Truth p = t;
   p.obs = Observable::P;
   p.A = 0.3;
-  const FitResult j = fit_collapse({synthetic(t, 0.01, 0.01, 5), synthetic(p, 0.01, 0.01, 6)}, quick());
+  const FitResult j = fit_collapse({make_table(t, 0.01, 0.01, 5), make_table(p, 0.01, 0.01, 6)}, quick());
   ASSERT_EQ(j.fits.size(), 2u);
   EXPECT_NEAR(j.phi_J.value, t.phi_J, 3 * j.phi_J.err);
-  EXPECT_LT(j.phi_J.err, fit_collapse({synthetic(t, 0.01, 0.01, 5)}, quick()).phi_J.err);
+  EXPECT_LT(j.phi_J.err, fit_collapse({make_table(t, 0.01, 0.01, 5)}, quick()).phi_J.err);
 }
 
 // Two observables generated with phi_J 0.003 apart (S at 0.84135, P at
@@ -232,7 +232,7 @@ TEST(Collapse, JointFitReportsTheTensionOfObservablesThatDisagreeOnPhiJ) {
   p.phi_J = 0.84435;
   FitSpec checked = quick();
   checked.consistency = true;
-  const FitResult j = fit_collapse({synthetic(s, 0.01, 0.01, 7), synthetic(p, 0.01, 0.01, 8)}, checked);
+  const FitResult j = fit_collapse({make_table(s, 0.01, 0.01, 7), make_table(p, 0.01, 0.01, 8)}, checked);
   ASSERT_TRUE(j.consistency);
   const PhiJConsistency& c = *j.consistency;
   ASSERT_EQ(c.single.size(), 2u);
@@ -248,7 +248,7 @@ TEST(Collapse, JointFitReportsTheTensionOfObservablesThatDisagreeOnPhiJ) {
   EXPECT_TRUE(said);
 
   p.phi_J = s.phi_J;
-  const FitResult k = fit_collapse({synthetic(s, 0.01, 0.01, 7), synthetic(p, 0.01, 0.01, 8)}, checked);
+  const FitResult k = fit_collapse({make_table(s, 0.01, 0.01, 7), make_table(p, 0.01, 0.01, 8)}, checked);
   ASSERT_TRUE(k.consistency);
   EXPECT_FALSE(k.consistency->tension);
   EXPECT_NEAR(k.phi_J.value, s.phi_J, 3 * k.phi_J.err);
@@ -266,7 +266,7 @@ TEST(Collapse, CorrectionToScalingRemovesTheBiasItCauses) {
   t.corr = 3.0;
   t.w = 0.3;
   for (unsigned seed : {1u}) {
-    const CollapseData d = synthetic(t, 0.005, 0.005, seed);
+    const CollapseData d = make_table(t, 0.005, 0.005, seed);
     FitSpec off = quick();
     off.corrections = Corrections::off;
     const FitResult biased = fit_collapse({d}, off);
@@ -297,7 +297,7 @@ TEST(Collapse, CorrectionToScalingRemovesTheBiasItCauses) {
     EXPECT_NEAR(model_log_value(r, 0, d.phi[i], d.gdot[i]), std::log(d.value[i]), 4 * d.err[i] / d.value[i]);
   }
   Truth exact;
-  const FitResult plain = fit_collapse({synthetic(exact, 0.005, 0.005, 1)}, quick());
+  const FitResult plain = fit_collapse({make_table(exact, 0.005, 0.005, 1)}, quick());
   EXPECT_FALSE(plain.correction_exponent);
   EXPECT_TRUE(std::isfinite(plain.aicc_with_correction));
 }
@@ -312,7 +312,7 @@ TEST(Collapse, JointFitWithASharedAlphaRecoversIt) {
   t.A = 20.0;
   FitSpec spec = quick();
   spec.shared_alpha = true;
-  const FitResult r = fit_collapse({synthetic(s, 0.01, 0.01, 21), synthetic(t, 0.01, 0.01, 22)}, spec);
+  const FitResult r = fit_collapse({make_table(s, 0.01, 0.01, 21), make_table(t, 0.01, 0.01, 22)}, spec);
   ASSERT_TRUE(r.alpha.has_value());
   EXPECT_NEAR(r.alpha->value, 2.5, 3 * r.alpha->err);
   EXPECT_GT(r.alpha->err, 0.0);
@@ -320,7 +320,7 @@ TEST(Collapse, JointFitWithASharedAlphaRecoversIt) {
   EXPECT_NEAR(r.find("y_phi")->value / r.find("y_gamma")->value, r.alpha->value, 1e-9);
   EXPECT_NEAR(r.find("x_phi")->value / r.find("x_gamma")->value, r.alpha->value, 1e-9);
   EXPECT_NEAR(r.find("y_gamma")->value, 0.4, 3 * r.find("y_gamma")->err);
-  EXPECT_THROW(fit_collapse({synthetic(s, 0.01, 0.01, 21)}, spec), FitError);  // one observable: nothing to share
+  EXPECT_THROW(fit_collapse({make_table(s, 0.01, 0.01, 21)}, spec), FitError);  // one observable: nothing to share
 }
 
 TEST(LocalExponents, PaperPairsOnAPowerLaw) {
@@ -425,7 +425,7 @@ TEST(FitCli, TheShippedTablesGivePhiJWithAnErrorBar) {
 
 TEST(FitCli, FitsASyntheticCsvAndWritesTheDocumentedJson) {
   const Truth t;
-  const CollapseData d = synthetic(t, 0.01, 0.01, 9);
+  const CollapseData d = make_table(t, 0.01, 0.01, 9);
   std::string csv = "# synthetic\nphi,gdot,S,S_err,extra\n";
   for (std::size_t i = 0; i < d.size(); ++i) {
     char line[200];

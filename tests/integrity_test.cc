@@ -1,4 +1,4 @@
-// The integrity layer (fit/atomic_file.h): every file jamscale writes and
+// The integrity layer (sim/table/atomic_file.h): every file jamscale writes and
 // reads back (point files, checkpoints, table.h5, table.csv) carries a
 // checksum over its bytes, checked before anything parses it. A damaged file
 // is refused by name; none crashes or hangs a reader. Also the temporaries'

@@ -124,13 +124,13 @@ TEST(VerletList, TheDisplacementBoundIsTheRebuildCriterion) {
       }
       const bool criterion = 2.0 * u + g * (sigma_max + 2.0 * u) >= skin;
       EXPECT_EQ(criterion, rel > 0.0);
-      EXPECT_EQ(list.displaced(p, 0, p.size(), g, list.rebuild_u2(gdot, t), u2.data()), criterion ? 1 : 0)
+      EXPECT_EQ(list.displaced(p, 0, p.size(), g, list.rebuild_u2(box, t), u2.data()), criterion ? 1 : 0)
           << "t " << t << " u " << u;
-      EXPECT_EQ(list.needs_rebuild(p, gdot, t), criterion);
+      EXPECT_EQ(list.needs_rebuild(p, box, t), criterion);
     }
   }
   // Sheared so far that the skin is used up by the flow alone: always due.
-  EXPECT_LT(list.rebuild_u2(gdot, skin / (gdot * sigma_max)), 0.0);
+  EXPECT_LT(list.rebuild_u2(box, skin / (gdot * sigma_max)), 0.0);
 }
 
 // During a sheared run the kept list must contain every pair in contact at

@@ -1,4 +1,4 @@
-// g(r), S(k), Z and P from g(r) (sim/pair_correlation.h) against what they
+// g(r), S(k), Z and P from g(r) (sim/run/pair_correlation.h) against what they
 // must give: 1 for an ideal gas, the limits of a dilute system, the directly
 // counted contact number and the virial pressure.
 #include <gtest/gtest.h>

@@ -9,7 +9,6 @@
 #include "contact.h"
 #include "helpers.h"
 #include "pair_loop.h"
-#include "run.h"
 #include "simulation.h"
 
 namespace jamscale {

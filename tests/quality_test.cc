@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "fit_synthetic.h"
+#include "synthetic.h"
 #include "quality_collapse.h"
 
 namespace jamscale {
@@ -37,8 +37,8 @@ TEST(Quality, PointsOnOneLineGiveZero) {
 // gaps of the slow curves are off by more than the errors (the benchmark
 // charts show what that does to the fit).
 TEST(Quality, TruthScoresNearOneAndAWrongPhiJMuchWorse) {
-  testing::Truth t;
-  const CollapseData d = testing::synthetic(t, 0.02, 0.02, 3, 0.80, 0.88, 0.001);
+  synthetic::Truth t;
+  const CollapseData d = synthetic::make_table(t, 0.02, 0.02, 3, 0.80, 0.88, 0.001);
   const double at_truth = quality_function(d, t.phi_J, t.a, t.b);
   // Noise of 2 % with error bars of 2 %: (y - Y)^2 / (dy^2 + dY^2) averages
   // to about 1 (somewhat less: dY includes the neighbours' noise).
@@ -48,8 +48,8 @@ TEST(Quality, TruthScoresNearOneAndAWrongPhiJMuchWorse) {
 }
 
 TEST(Quality, NelderMeadFindsTheTruthFromTheMeanFieldStart) {
-  testing::Truth t;
-  const CollapseData d = testing::synthetic(t, 0.02, 0.02, 5, 0.80, 0.88, 0.001);
+  synthetic::Truth t;
+  const CollapseData d = synthetic::make_table(t, 0.02, 0.02, 5, 0.80, 0.88, 0.001);
   QualitySpec spec;
   spec.phi_J0 = 0.84;
   spec.a0 = 1.0;  // mean-field y_phi for S, Delta = 1

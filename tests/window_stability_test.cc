@@ -6,17 +6,17 @@
 
 #include <cmath>
 
-#include "fit_synthetic.h"
+#include "synthetic.h"
 #include "window_stability.h"
 
 namespace jamscale {
 namespace {
 
-using testing::synthetic;
-using testing::Truth;
+using synthetic::make_table;
+using synthetic::Truth;
 
 FitSpec covariance_only(Corrections c) {
-  FitSpec s = testing::covariance_only();
+  FitSpec s = synthetic::covariance_only();
   s.corrections = c;
   return s;
 }
@@ -25,7 +25,7 @@ TEST(WindowStability, AMissingCorrectionDriftsAcrossWindowsAndWidensTheErrors) {
   Truth t;
   t.corr = 3.0;
   t.w = 0.3;
-  const CollapseData d = synthetic(t, 0.005, 0.005, 1);
+  const CollapseData d = make_table(t, 0.005, 0.005, 1);
   const FitSpec off = covariance_only(Corrections::off);
   FitResult biased = fit_collapse({d}, off);
   const double err_before = biased.find("y_gamma")->err;
@@ -40,7 +40,7 @@ TEST(WindowStability, AMissingCorrectionDriftsAcrossWindowsAndWidensTheErrors) {
   EXPECT_LT(std::abs(yg->value - t.b), 2.5 * yg->err);
 
   Truth exact;
-  const CollapseData e = synthetic(exact, 0.005, 0.005, 1);
+  const CollapseData e = make_table(exact, 0.005, 0.005, 1);
   const FitResult plain = fit_collapse({e}, off);
   const WindowTest ok = window_test({e}, off, plain);
   EXPECT_TRUE(ok.stable);

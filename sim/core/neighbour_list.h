@@ -207,7 +207,6 @@ NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& bo
 
   // Neighbour cells of every cell, deduplicated (small boxes wrap onto
   // themselves).
-  const double shift = box.offset() / cell_side[0];
   std::vector<std::uint32_t> stencil_start(ncells + 1, 0);
   std::vector<std::uint32_t> stencil;
   std::vector<std::uint32_t> local;
@@ -233,10 +232,11 @@ NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& bo
       for (int d = 1; d < D; ++d) fold |= c[d] + o[d] < 0 || c[d] + o[d] >= nc[d];
       int x_lo = c[0] - 1, x_hi = c[0] + 1;
       const int cy = c[1] + o[1];
-      if (cy < 0) {  // image one period down: displaced by -offset in x
-        x_lo = static_cast<int>(std::floor(c[0] - 1 + shift));
-        x_hi = static_cast<int>(std::floor(c[0] + 2 + shift));
-      } else if (cy >= nc[1]) {  // image one period up: displaced by +offset
+      // A row across the y boundary is a row of the image one period down
+      // (cy < 0) or up, displaced in x by the box's image shift: the cells
+      // of the row itself under c[0] - 1 .. c[0] + 1 of the image.
+      if (const int image_y = cy < 0 ? -1 : cy >= nc[1] ? 1 : 0) {
+        const double shift = box.image_shift(image_y) / cell_side[0];
         x_lo = static_cast<int>(std::floor(c[0] - 1 - shift));
         x_hi = static_cast<int>(std::floor(c[0] + 2 - shift));
       }
@@ -415,7 +415,7 @@ class VerletList {
   // that still holds every pair within sigma_ij + inner_skin, else from the
   // cells (build). box must be at time_now.
   void renew(Particles<D>& p, const LeesEdwardsBox<D>& box, double time_now, bool sort = false) {
-    if (outer_.start.empty() || !two_level() || outer_displaced(p, box.gdot(), time_now))
+    if (outer_.start.empty() || !two_level() || outer_displaced(p, box, time_now))
       build(p, box, time_now, sort);
     else
       filter(p, box, time_now);
@@ -435,14 +435,16 @@ class VerletList {
     sigma_max_ = *std::max_element(p.sigma.begin(), p.sigma.end());
   }
 
-  double dgamma(double gdot, double time_now) const { return gdot * (time_now - state_.time0); }
+  // The shear strain since the last inner filtering, at time_now (the box's
+  // own time may lag: the update asks for the next step's).
+  double dgamma(const LeesEdwardsBox<D>& box, double time_now) const { return box.gdot() * (time_now - state_.time0); }
 
   // The criterion above as a bound on each |u_i|^2: a rebuild is due at
   // time_now once some |u_i|^2 >= the value returned (negative: whatever the
   // displacements). Solving 2 u + |dgamma| (sigma_max + 2 u) >= skin for u,
   // rounded down by a relative 1e-12 so that round-off can only rebuild early.
-  double rebuild_u2(double gdot, double time_now) const {
-    return bound_u2(inner_skin_, sigma_max_, dgamma(gdot, time_now));
+  double rebuild_u2(const LeesEdwardsBox<D>& box, double time_now) const {
+    return bound_u2(inner_skin_, sigma_max_, dgamma(box, time_now));
   }
 
   // How many of the particles [lo, hi) have |u_i|^2 >= u2_rebuild, where
@@ -454,10 +456,10 @@ class VerletList {
     return displaced_from(state_.x0, p, lo, hi, dgamma, u2_rebuild, u2);
   }
 
-  bool needs_rebuild(const Particles<D>& p, double gdot, double time_now) const {
+  bool needs_rebuild(const Particles<D>& p, const LeesEdwardsBox<D>& box, double time_now) const {
     if (list().start.empty()) return true;
     std::vector<double> u2(p.size());
-    return displaced(p, 0, p.size(), dgamma(gdot, time_now), rebuild_u2(gdot, time_now), u2.data()) > 0;
+    return displaced(p, 0, p.size(), dgamma(box, time_now), rebuild_u2(box, time_now), u2.data()) > 0;
   }
 
  private:
@@ -472,8 +474,8 @@ class VerletList {
   // Whether the outer list may miss a pair now within sigma_ij + inner_skin:
   // the criterion with the outer skin less the inner one, and reach
   // sigma_max + inner_skin, as such a pair has |dy| < sigma_max + inner_skin.
-  bool outer_displaced(const Particles<D>& p, double gdot, double time_now) const {
-    const double g = gdot * (time_now - state_.outer_time0);
+  bool outer_displaced(const Particles<D>& p, const LeesEdwardsBox<D>& box, double time_now) const {
+    const double g = box.gdot() * (time_now - state_.outer_time0);
     const double bound = bound_u2(skin_ - inner_skin_, sigma_max_ + inner_skin_, g);
     std::vector<double> u2(p.size());
     return displaced_from(state_.outer_x0, p, 0, p.size(), g, bound, u2.data()) > 0;

@@ -30,11 +30,17 @@ namespace {
 // Production runs reorder the particles in space (cache locality).
 SimOptions production_options(const RunParams& p) { return {p.threads, true}; }
 
-template <int D>
-Particles<D> random_start(const RunParams& p, const LeesEdwardsBox<D>& box) {
+// The point's system before the soft start: N grains of the point's sizes at
+// uniform random positions (seeded by p.seed) in the cubic box of packing
+// fraction phi, at rest.
+template <int D, class Law>
+Simulation<D, Law> random_start(const RunParams& p, const Law& law, SimOptions opt) {
   Particles<D> parts;
   parts.resize(p.n);
   parts.sigma = make_diameters(p.dispersion, p.n);
+  Vec<D> L;
+  L.fill(box_side(D, parts.sigma, p.phi));
+  const LeesEdwardsBox<D> box(L, p.gdot);
   std::mt19937_64 rng(p.seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int i = 0; i < p.n; ++i) {
@@ -42,7 +48,20 @@ Particles<D> random_start(const RunParams& p, const LeesEdwardsBox<D>& box) {
     for (int d = 0; d < D; ++d) r[d] = u(rng) * box.length(d);
     parts.set_position(i, r);
   }
-  return parts;
+  return Simulation<D, Law>(std::move(parts), box, law, p.dt, p.skin, opt);
+}
+
+// The soft start of every run (Simulation::relax): steepest descent until no
+// overlap exceeds the law's soft_start_overlap() (contact.h), at most 20000
+// iterations, each moving a grain by 0.2 / (reference stiffness) times its
+// force but never more than 0.02 of the smallest diameter. Returns the
+// iterations taken.
+template <int D, class Law>
+int soft_start(Simulation<D, Law>& sim) {
+  const auto& sigma = sim.particles().sigma;
+  const double sigma_min = *std::min_element(sigma.begin(), sigma.end());
+  const auto& elastic = sim.law().elastic;
+  return sim.relax(20000, elastic.soft_start_overlap(), 0.2 / elastic.reference_stiffness(), 0.02 * sigma_min);
 }
 
 std::size_t steady_start(const std::vector<SeriesRow>& rows, double discard_strain) {
@@ -78,22 +97,19 @@ class PointRunImpl final : public PointRun {
   using clock = std::chrono::steady_clock;
 
   PointRunImpl(const RunParams& p, const Law& law, const PointCheckpoint* from)
-      : p_(p), sim_(initial(p, law)), t_start_(clock::now()), series_(p.series_rows) {
+      : p_(p), sim_(random_start<D>(p, law, production_options(p))), t_start_(clock::now()),
+        series_(p.series_rows) {
     p_.sample_every = resolved_sample_every(p.sample_every, p.gdot, p.dt, p.gr_r_max > 0.0);
-    const auto& sigma = sim_.particles().sigma;
-    const double sigma_min = *std::min_element(sigma.begin(), sigma.end());
     const double strain_per_step = p.gdot * p.dt;
     steps_cap_ = static_cast<long>(std::ceil(p.strain / strain_per_step));
     check_steps_ = std::max<long>(
         p_.sample_every, static_cast<long>(std::ceil(std::min(1.0, p.strain / 20.0) / strain_per_step)));
     progress_steps_ = std::max<long>(1, steps_cap_ / 200);
     if (p.gr_r_max > 0.0) gr_.emplace(p.gr_r_max, p.gr_dr, 10, 64, p.gr_r_min);
-    if (from) {
+    if (from)
       restore(*from);
-    } else {
-      relax_iterations_ = sim_.relax(20000, soft_start_overlap(law.elastic),
-                                     0.2 / reference_stiffness(law.elastic), 0.02 * sigma_min);
-    }
+    else
+      relax_iterations_ = soft_start(sim_);
   }
 
   bool advance(long max_steps, const Progress& progress) override {
@@ -215,14 +231,6 @@ class PointRunImpl final : public PointRun {
   }
 
  private:
-  static Simulation<D, Law> initial(const RunParams& p, const Law& law) {
-    const auto sigma = make_diameters(p.dispersion, p.n);
-    Vec<D> L;
-    L.fill(box_side(D, sigma, p.phi));
-    LeesEdwardsBox<D> box(L, p.gdot);
-    return Simulation<D, Law>(random_start<D>(p, box), box, law, p.dt, p.skin, production_options(p));
-  }
-
   void restore(const PointCheckpoint& c) {
     typename Simulation<D, Law>::State st;
     st.particles = sim_.particles();
@@ -292,13 +300,8 @@ std::unique_ptr<PointRun> make_point_run(const RunParams& p, const PointCheckpoi
 template <int D, class Law>
 Simulation<D, Law> soft_started(RunParams& p, const Law& law, SimOptions opt) {
   p.sample_every = resolved_sample_every(p.sample_every, p.gdot, p.dt, p.gr_r_max > 0.0);
-  const auto sigma = make_diameters(p.dispersion, p.n);
-  Vec<D> L;
-  L.fill(box_side(D, sigma, p.phi));
-  LeesEdwardsBox<D> box(L, p.gdot);
-  Simulation<D, Law> sim(random_start<D>(p, box), box, law, p.dt, p.skin, opt);
-  const double sigma_min = *std::min_element(sigma.begin(), sigma.end());
-  sim.relax(20000, soft_start_overlap(law.elastic), 0.2 / reference_stiffness(law.elastic), 0.02 * sigma_min);
+  Simulation<D, Law> sim = random_start<D>(p, law, opt);
+  soft_start(sim);
   return sim;
 }
 

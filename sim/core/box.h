@@ -79,6 +79,11 @@ class LeesEdwardsBox {
     return s;
   }
 
+  // How far in x the image of the box image_y periods up in y is displaced:
+  // the cell stencil (neighbour_list.h) shifts its rows across the y boundary
+  // by it.
+  double image_shift(int image_y) const { return image_y * offset_; }
+
   // How much faster in x the image of j that is image_y periods up moves than
   // j itself: the pair loop subtracts it from v_i - v_j.
   double image_velocity(int image_y) const { return image_y * image_velocity(); }

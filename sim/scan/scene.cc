@@ -242,7 +242,7 @@ Scene parse_scene_text(const std::string& text, const std::string& path) {
   if (!(s.checkpoint_seconds > 0.0))
     rd.fail("run.checkpoint_seconds", format_number(s.checkpoint_seconds), "range: > 0");
 
-  // [structure]: g(r) in steady state (sim/pair_correlation.h); checked with
+  // [structure]: g(r) in steady state (sim/run/pair_correlation.h); checked with
   // the run parameters below.
   if (const toml::table* st = rd.table(root, "structure")) {
     rd.only_keys(*st, "structure", {"r_min", "r_max", "dr", "every"});

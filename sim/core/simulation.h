@@ -102,7 +102,7 @@ class Simulation {
     const std::size_t n = p_.size();
     int it = 0;
     for (; it < max_iterations; ++it) {
-      if (list_.needs_rebuild(p_, box_.gdot(), time_)) rebuild();
+      if (list_.needs_rebuild(p_, box_, time_)) rebuild();
       ContactSums<D> sums;
       compute_forces<true>(p_, box_, list_.list(), elastic_only, &sums);
       if (sums.worst_overlap_ratio <= max_ratio) break;
@@ -154,7 +154,7 @@ class Simulation {
         if (!std::isfinite(p_.x[d][i]) || !std::isfinite(p_.v[d][i]))
           fail("a position or velocity is not finite", i, i);
     list_.renew(p_, box_, time_, options_.spatial_sort);
-    rebuild_due_ = list_.rebuild_u2(box_.gdot(), time_) < 0.0;
+    rebuild_due_ = list_.rebuild_u2(box_, time_) < 0.0;
     due_known_ = true;
   }
 
@@ -163,6 +163,26 @@ class Simulation {
     os << "simulation blew up at step " << steps_ << " (t = " << time_ << "): " << what
        << " (particles " << i << ", " << j << "); try a smaller --dt";
     throw BlowUp(os.str());
+  }
+
+  // The blow-up checks of a measuring step, in one place: an overlap beyond
+  // the smaller diameter, T, S or P not finite, or a grain crossing a quarter
+  // of the smallest diameter in one step relative to the flow, which means
+  // the contacts are no longer resolved: the energy is exploding (stiff laws)
+  // even if no overlap is large yet.
+  void check_measured(const Sample& s, const KineticSlice<D>& k) const {
+    if (csum_.worst_overlap_ratio >= 1.0) {
+      std::ostringstream os;
+      os << "overlap " << csum_.worst_overlap_ratio << " of the smaller diameter";
+      fail(os.str(), csum_.worst_i, csum_.worst_j);
+    }
+    if (!std::isfinite(s.T) || !std::isfinite(s.P) || !std::isfinite(s.S)) fail("T, S or P is not finite", 0, 0);
+    const double jump = std::sqrt(k.peculiar2_max) * dt_;
+    if (jump > 0.25 * sigma_min_) {
+      std::ostringstream os;
+      os << "a grain moves " << jump << " sigma_0 per step relative to the flow";
+      fail(os.str(), k.fastest, k.fastest);
+    }
   }
 
   // Adds the time since the last lap to a part (only with time_parts).
@@ -186,7 +206,7 @@ class Simulation {
   template <bool Measure>
   void advance(Sample* out) {
     Laps laps(options_.time_parts);
-    const bool due = due_known_ ? rebuild_due_ : list_.needs_rebuild(p_, box_.gdot(), time_);
+    const bool due = due_known_ ? rebuild_due_ : list_.needs_rebuild(p_, box_, time_);
     if (due) rebuild();
     laps.lap(parts_.lists);
     if constexpr (Measure) csum_ = ContactSums<D>{};
@@ -199,67 +219,16 @@ class Simulation {
     const std::size_t n = p_.size();
     const double h = dt_ / p_.mass;
     if constexpr (Measure) {
-      if (csum_.worst_overlap_ratio >= 1.0) {
-        std::ostringstream os;
-        os << "overlap " << csum_.worst_overlap_ratio << " of the smaller diameter";
-        fail(os.str(), csum_.worst_i, csum_.worst_j);
-      }
       // The kinetic sums over slices of the particles (one per thread),
-      // added in slice order: the same for a given thread count.
-      struct Kinetic {
-        KineticSums<D> ks;
-        double pec2_max = 0.0;
-        std::size_t fastest = 0;
-      };
-      const double m = p_.mass;
-      const auto kinetic = [&](std::size_t lo, std::size_t hi) {
-        Kinetic k;
-        for (std::size_t i = lo; i < hi; ++i) {
-          Vec<D> vt, pec;
-          for (int d = 0; d < D; ++d) vt[d] = p_.v[d][i] + 0.5 * h * p_.f[d][i];
-          pec = vt;
-          pec[0] -= box_.streaming_velocity(p_.x[1][i]);
-          double pec2 = 0.0;
-          for (int a = 0; a < D; ++a) {
-            k.ks.lab_kinetic_energy += 0.5 * m * vt[a] * vt[a];
-            pec2 += pec[a] * pec[a];
-            for (int b = 0; b < D; ++b) k.ks.pp_over_m[a * D + b] += m * pec[a] * pec[b];
-          }
-          if (pec2 > k.pec2_max) {
-            k.pec2_max = pec2;
-            k.fastest = i;
-          }
-        }
-        return k;
-      };
+      // joined in slice order: the same for a given thread count.
       const int T = parallel_.threads();
-      std::vector<Kinetic> slices(T);
+      std::vector<KineticSlice<D>> slices(T);
 #pragma omp parallel for num_threads(T) schedule(static, 1) if (T > 1)
-      for (int t = 0; t < T; ++t) slices[t] = kinetic(n * t / T, n * (t + 1) / T);
-      Kinetic all = slices[0];
-      for (int t = 1; t < T; ++t) {
-        for (int k = 0; k < D * D; ++k) all.ks.pp_over_m[k] += slices[t].ks.pp_over_m[k];
-        all.ks.lab_kinetic_energy += slices[t].ks.lab_kinetic_energy;
-        if (slices[t].pec2_max > all.pec2_max) {
-          all.pec2_max = slices[t].pec2_max;
-          all.fastest = slices[t].fastest;
-        }
-      }
-      const KineticSums<D>& ks = all.ks;
-      const double pec2_max = all.pec2_max;
-      const std::size_t fastest = all.fastest;
-      *out = make_sample(csum_, ks, n, box_.volume());
-      if (!std::isfinite(out->T) || !std::isfinite(out->P) || !std::isfinite(out->S))
-        fail("T, S or P is not finite", 0, 0);
-      // A grain crossing a quarter of the smallest diameter in one step
-      // relative to the flow means the contacts are no longer resolved: the
-      // energy is exploding (stiff laws) even if no overlap is large yet.
-      const double jump = std::sqrt(pec2_max) * dt_;
-      if (jump > 0.25 * sigma_min_) {
-        std::ostringstream os;
-        os << "a grain moves " << jump << " sigma_0 per step relative to the flow";
-        fail(os.str(), fastest, fastest);
-      }
+      for (int t = 0; t < T; ++t) slices[t] = kinetic_sums(p_, box_, h, n * t / T, n * (t + 1) / T);
+      KineticSlice<D> all = slices[0];
+      for (int t = 1; t < T; ++t) all.join(slices[t]);
+      *out = make_sample(csum_, all.sums, n, box_.volume());
+      check_measured(*out, all);
       laps.lap(parts_.measure);
       ++parts_.measured_steps;
     }
@@ -267,8 +236,8 @@ class Simulation {
     // (one slice per thread): plain loops over the arrays, which GCC
     // vectorises (a fused scalar loop took a tenth of the step).
     const double t_new = time_ + dt_;
-    const double dgamma = list_.dgamma(box_.gdot(), t_new);
-    const double u2_rebuild = list_.rebuild_u2(box_.gdot(), t_new);
+    const double dgamma = list_.dgamma(box_, t_new);
+    const double u2_rebuild = list_.rebuild_u2(box_, t_new);
     u2_.resize(n);
     const auto kick_drift = [&](std::size_t lo, std::size_t hi) {
       for (int d = 0; d < D; ++d) {

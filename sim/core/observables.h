@@ -18,6 +18,48 @@ struct KineticSums {
   double lab_kinetic_energy = 0.0;        // sum_i m |v_i|^2 / 2 (energy checks)
 };
 
+// The kinetic sums of the grains [lo, hi) at the on-step velocity
+// v(t) = v(t - dt/2) + h f / 2 (h = dt / m; simulation.h), with the largest
+// peculiar speed, which the blow-up check reads. Slices are joined in order.
+template <int D>
+struct KineticSlice {
+  KineticSums<D> sums;
+  double peculiar2_max = 0.0;  // max |v_i - gdot y_i e_x|^2
+  std::size_t fastest = 0;     // the grain that has it
+  void join(const KineticSlice& o) {
+    for (int k = 0; k < D * D; ++k) sums.pp_over_m[k] += o.sums.pp_over_m[k];
+    sums.lab_kinetic_energy += o.sums.lab_kinetic_energy;
+    if (o.peculiar2_max > peculiar2_max) {
+      peculiar2_max = o.peculiar2_max;
+      fastest = o.fastest;
+    }
+  }
+};
+
+template <int D>
+KineticSlice<D> kinetic_sums(const Particles<D>& p, const LeesEdwardsBox<D>& box, double h, std::size_t lo,
+                             std::size_t hi) {
+  KineticSlice<D> k;
+  const double m = p.mass;
+  for (std::size_t i = lo; i < hi; ++i) {
+    Vec<D> vt, pec;
+    for (int d = 0; d < D; ++d) vt[d] = p.v[d][i] + 0.5 * h * p.f[d][i];
+    pec = vt;
+    pec[0] -= box.streaming_velocity(p.x[1][i]);
+    double pec2 = 0.0;
+    for (int a = 0; a < D; ++a) {
+      k.sums.lab_kinetic_energy += 0.5 * m * vt[a] * vt[a];
+      pec2 += pec[a] * pec[a];
+      for (int b = 0; b < D; ++b) k.sums.pp_over_m[a * D + b] += m * pec[a] * pec[b];
+    }
+    if (pec2 > k.peculiar2_max) {
+      k.peculiar2_max = pec2;
+      k.fastest = i;
+    }
+  }
+  return k;
+}
+
 struct Sample {
   double T = 0;          // Eq. (T:calc): (1/(N D)) sum |p|^2 / (2m)
   double S = 0;          // Eq. (S:calc): contact (elastic + viscous) + kinetic

@@ -41,7 +41,7 @@ struct RunParams {
   // only every gr_every measurements. Checkpointed with the run.
   double gr_r_max = 0.0;
   double gr_dr = 0.01;
-  double gr_r_min = 0.0;  // bins from here on (sim/pair_correlation.h)
+  double gr_r_min = 0.0;  // bins from here on (sim/run/pair_correlation.h)
   int gr_every = 10;
 };
 

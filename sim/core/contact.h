@@ -7,6 +7,7 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace jamscale {
 
@@ -16,10 +17,29 @@ struct ContactForce {
   double total() const { return elastic + viscous; }
 };
 
+// --- traits --------------------------------------------------------------
+// Each law also carries what the run needs to know of it:
+//   reference_stiffness(): d f_el / d xi at a typical overlap, for the time-step
+//     bound (stability.h) and the soft start's step;
+//   soft_start_overlap(): the largest overlap, as a fraction of the smaller
+//     diameter, that the soft start leaves, so that the first steps stay resolved;
+//   reference_damping(): the dashpot's coefficient at that overlap;
+//   name: the part's name as scenes spell it (law = "power" or "lj",
+//     damping = "linear" or "hertz").
+
+// Overlap at which nonlinear laws are linearised, in units of sigma_0: a
+// typical upper end of overlaps in the dense sheared states of the paper.
+inline constexpr double kReferenceOverlap = 0.1;
+// For Delta < 1 the stiffness diverges at contact; take a smaller overlap.
+inline double reference_overlap(double delta) { return delta >= 1.0 ? kReferenceOverlap : 0.1 * kReferenceOverlap; }
+// The power laws' soft-start overlap.
+inline constexpr double kSoftStartOverlap = 0.25;
+
 // --- elastic parts -------------------------------------------------------
 
 // f_el = k xi^Delta, Eq. (elastic:force), for any Delta > 0.
 struct PowerLaw {
+  static constexpr std::string_view name = "power";
   double k = 1.0;
   double delta = 1.0;
   double force(double xi, double /*sigma*/) const { return k * std::pow(xi, delta); }
@@ -28,23 +48,31 @@ struct PowerLaw {
   }
   // d f_el / d xi, the contact stiffness.
   double stiffness(double xi) const { return k * delta * std::pow(xi, delta - 1.0); }
+  double reference_stiffness() const { return stiffness(reference_overlap(delta)); }
+  static double soft_start_overlap() { return kSoftStartOverlap; }
 };
 
 // Delta = 1 of Eq. (elastic:force) without pow(); the fast twin of PowerLaw.
 struct LinearSpring {
+  static constexpr std::string_view name = "power";
   double k = 1.0;
   double force(double xi, double /*sigma*/) const { return k * xi; }
   double energy(double xi, double /*sigma*/) const { return 0.5 * k * xi * xi; }
   double stiffness(double /*xi*/) const { return k; }
+  double reference_stiffness() const { return k; }
+  static double soft_start_overlap() { return kSoftStartOverlap; }
 };
 
 // Delta = 3/2 of Eq. (elastic:force) (Hertz) with one sqrt instead of pow();
 // the fast twin of PowerLaw for Delta = 3/2.
 struct HertzSpring {
+  static constexpr std::string_view name = "power";
   double k = 1.0;
   double force(double xi, double /*sigma*/) const { return k * xi * std::sqrt(xi); }
   double energy(double xi, double /*sigma*/) const { return 0.4 * k * xi * xi * std::sqrt(xi); }
   double stiffness(double xi) const { return 1.5 * k * std::sqrt(xi); }
+  double reference_stiffness() const { return stiffness(kReferenceOverlap); }
+  static double soft_start_overlap() { return kSoftStartOverlap; }
 };
 
 // Delta = n/2 of Eq. (elastic:force) for any whole n (the paper's 0.5, 2 and
@@ -53,6 +81,7 @@ struct HertzSpring {
 // two_delta is constant during a run, so its loop and test cost no
 // mispredictions.
 struct HalfIntegerPowerLaw {
+  static constexpr std::string_view name = "power";
   double k = 1.0;
   int two_delta = 2;
   double delta() const { return 0.5 * two_delta; }
@@ -67,6 +96,8 @@ struct HalfIntegerPowerLaw {
     if (xi == 0.0) return delta() > 1.0 ? 0.0 : (two_delta == 2 ? k : INFINITY);
     return delta() * force(xi, 1.0) / xi;
   }
+  double reference_stiffness() const { return stiffness(reference_overlap(delta())); }
+  static double soft_start_overlap() { return kSoftStartOverlap; }
 };
 
 // The n of Delta = n/2 when Delta is such a value (up to n = 16), else 0.
@@ -79,6 +110,7 @@ inline int half_integer_delta(double delta) {
 // where it vanishes: F = 12 eps / sigma [ (sigma/r)^13 - (sigma/r)^7 ].
 // Its potential is U = eps [ (sigma/r)^12 - 2 (sigma/r)^6 + 1 ], U(sigma) = 0.
 struct RepulsiveLJ {
+  static constexpr std::string_view name = "lj";
   double epsilon = 1.0;
   double force(double xi, double sigma) const {
     const double s = sigma / (sigma - xi);
@@ -93,25 +125,34 @@ struct RepulsiveLJ {
   // At contact: dF/dxi = F'(sigma) expansion coefficient = 72 eps / sigma^2,
   // which is why Delta = 1 for this law (text after Eq. (repLJ)).
   double stiffness_at_contact(double sigma) const { return 72.0 * epsilon / (sigma * sigma); }
+  double reference_stiffness() const { return stiffness_at_contact(1.0); }
+  // The LJ force grows as (sigma/r)^13: the soft start leaves it far less overlap.
+  static double soft_start_overlap() { return 0.02; }
 };
 
 // --- dissipative parts ---------------------------------------------------
 
 // f_vis = -eta v_n, Eq. (dis:lin).
 struct LinearDashpot {
+  static constexpr std::string_view name = "linear";
   double eta = 1.0;
   double force(double /*xi*/, double v_n) const { return -eta * v_n; }
+  double reference_damping() const { return eta; }
 };
 
 // f_vis = -eta sqrt(xi) v_n, Eq. (dis:her).
 struct HertzDashpot {
+  static constexpr std::string_view name = "hertz";
   double eta = 1.0;
   double force(double xi, double v_n) const { return -eta * std::sqrt(xi) * v_n; }
+  double reference_damping() const { return eta * std::sqrt(kReferenceOverlap); }
 };
 
 // No dissipation: used by the energy-minimising soft start.
 struct NoDashpot {
+  static constexpr std::string_view name = "none";
   double force(double /*xi*/, double /*v_n*/) const { return 0.0; }
+  double reference_damping() const { return 0.0; }
 };
 
 // A contact law: an elastic part and a dissipative part acting along the
@@ -141,41 +182,51 @@ struct LawParams {
   double epsilon = 1.0;  // LJ energy (lj law)
 };
 
-std::string to_string(ElasticLaw law);
-std::string to_string(Damping damping);
+// The names scenes, the command line and point files use.
+inline std::string to_string(ElasticLaw law) { return law == ElasticLaw::lj ? "lj" : "power"; }
+inline std::string to_string(Damping damping) { return damping == Damping::hertz ? "hertz" : "linear"; }
 // The inverse of to_string; nothing for an unknown name.
-std::optional<ElasticLaw> parse_law(const std::string& name);
-std::optional<Damping> parse_damping(const std::string& name);
+inline std::optional<ElasticLaw> parse_law(const std::string& name) {
+  if (name == "power") return ElasticLaw::power;
+  if (name == "lj") return ElasticLaw::lj;
+  return std::nullopt;
+}
+inline std::optional<Damping> parse_damping(const std::string& name) {
+  if (name == "linear") return Damping::linear;
+  if (name == "hertz") return Damping::hertz;
+  return std::nullopt;
+}
 
-// Calls f(contact) with the concrete contact law type the parameters name, so
-// that the pair loop is compiled once per law and never branches on it.
+// Calls f(elastic) with the concrete elastic law the parameters name: the
+// fast twins of PowerLaw where Delta allows one.
+template <class F>
+decltype(auto) with_elastic_law(const LawParams& p, F&& f) {
+  if (p.law == ElasticLaw::lj) return f(RepulsiveLJ{p.epsilon});
+  if (p.delta == 1.0) return f(LinearSpring{p.k});
+  if (p.delta == 1.5) return f(HertzSpring{p.k});
+  if (const int n = half_integer_delta(p.delta)) return f(HalfIntegerPowerLaw{p.k, n});
+  return f(PowerLaw{p.k, p.delta});
+}
+
+// Calls f(dashpot) with the concrete dissipative law the parameters name.
+// The paper uses Eq. (dis:lin) with the LJ law (Fig. S_LJ); hertz damping is
+// also allowed with it.
+template <class F>
+decltype(auto) with_dashpot(const LawParams& p, F&& f) {
+  if (p.damping == Damping::hertz) return f(HertzDashpot{p.eta});
+  return f(LinearDashpot{p.eta});
+}
+
+// Calls f(contact) with the concrete contact law the parameters name, elastic
+// part then dissipative part, so that the pair loop is compiled once per law
+// and never branches on it.
 template <class F>
 decltype(auto) with_contact_law(const LawParams& p, F&& f) {
-  if (p.law == ElasticLaw::lj) {
-    // The paper uses Eq. (dis:lin) with the LJ law (Fig. S_LJ); hertz damping
-    // is also allowed.
-    if (p.damping == Damping::hertz)
-      return f(Contact<RepulsiveLJ, HertzDashpot>{{p.epsilon}, {p.eta}});
-    return f(Contact<RepulsiveLJ, LinearDashpot>{{p.epsilon}, {p.eta}});
-  }
-  if (p.delta == 1.0) {
-    if (p.damping == Damping::hertz)
-      return f(Contact<LinearSpring, HertzDashpot>{{p.k}, {p.eta}});
-    return f(Contact<LinearSpring, LinearDashpot>{{p.k}, {p.eta}});
-  }
-  if (p.delta == 1.5) {
-    if (p.damping == Damping::hertz)
-      return f(Contact<HertzSpring, HertzDashpot>{{p.k}, {p.eta}});
-    return f(Contact<HertzSpring, LinearDashpot>{{p.k}, {p.eta}});
-  }
-  if (const int n = half_integer_delta(p.delta)) {
-    if (p.damping == Damping::hertz)
-      return f(Contact<HalfIntegerPowerLaw, HertzDashpot>{{p.k, n}, {p.eta}});
-    return f(Contact<HalfIntegerPowerLaw, LinearDashpot>{{p.k, n}, {p.eta}});
-  }
-  if (p.damping == Damping::hertz)
-    return f(Contact<PowerLaw, HertzDashpot>{{p.k, p.delta}, {p.eta}});
-  return f(Contact<PowerLaw, LinearDashpot>{{p.k, p.delta}, {p.eta}});
+  return with_elastic_law(p, [&](auto elastic) -> decltype(auto) {
+    return with_dashpot(p, [&](auto dashpot) -> decltype(auto) {
+      return f(Contact<decltype(elastic), decltype(dashpot)>{elastic, dashpot});
+    });
+  });
 }
 
 }  // namespace jamscale

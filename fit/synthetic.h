@@ -1,5 +1,5 @@
 // Synthetic tables from a known master curve: the truth the fit tests and
-// the calibration benchmark compare against.
+// the calibration benchmarks (bench/) compare against.
 #pragma once
 
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "collapse.h"
 
-namespace jamscale::testing {
+namespace jamscale::synthetic {
 
 struct Truth {
   Observable obs = Observable::S;
@@ -45,7 +45,7 @@ inline FitSpec covariance_only() {
 
 // phi from 0.80 to 0.88 (step 0.01 unless given), gdot 1e-6 to 1e-3 (two per decade);
 // relative noise rel (0: exact values, error bars still rel_err).
-inline CollapseData synthetic(const Truth& t, double rel_noise, double rel_err, unsigned seed,
+inline CollapseData make_table(const Truth& t, double rel_noise, double rel_err, unsigned seed,
                               double phi_lo = 0.80, double phi_hi = 0.88, double phi_step = 0.01) {
   CollapseData d;
   d.observable = t.obs;
@@ -63,4 +63,4 @@ inline CollapseData synthetic(const Truth& t, double rel_noise, double rel_err, 
   return d;
 }
 
-}  // namespace jamscale::testing
+}  // namespace jamscale::synthetic
