@@ -1,9 +1,11 @@
 #include "simulate_tools.h"
 
+#include <cstdint>
 #include <cstdio>
 
 #include "dispersion.h"
 #include "params_check.h"
+#include "params_schema.h"
 
 namespace jamscale::cli {
 
@@ -53,22 +55,19 @@ RunParams validate_simulate(const SimulateOptions& o) {
   return p;
 }
 
+// Every input of the schema (params_schema.h), then the law as law_json
+// gives it (Delta = 1 for LJ, which behaves so near contact).
 nlohmann::json inputs_json(const RunParams& p) {
-  nlohmann::json j = law_json(p.law);
-  j["dim"] = p.dim;
-  j["dispersion"] = to_string(p.dispersion);
-  j["phi"] = p.phi;
-  j["gdot"] = p.gdot;
-  j["n"] = p.n;
-  j["dt"] = p.dt;
-  j["strain"] = p.strain;
-  j["discard_strain"] = p.discard_strain;
-  j["target_error"] = p.target_error;
-  j["target_observable"] = p.target_observable;
-  j["seed"] = p.seed;
-  j["sample_every"] = p.sample_every;
-  j["skin"] = p.skin;
-  j["threads"] = p.threads;
+  nlohmann::json j;
+  for (const ParamField& f : param_fields()) {
+    if (f.kind == ParamField::Kind::text)
+      j[f.name] = f.text(p);
+    else if (f.kind == ParamField::Kind::integer)
+      j[f.name] = static_cast<std::int64_t>(f.number(p));
+    else
+      j[f.name] = f.number(p);
+  }
+  j.update(law_json(p.law));
   j["mass"] = 1.0;
   return j;
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <variant>
 
 #include "cadence.h"
 #include "run.h"
@@ -55,9 +56,11 @@ TEST(Cadence, SparserMeasuringSamplesTheSameTrajectory) {
   a->advance(6000);
   b->advance(6000);
   const PointCheckpoint ca = a->checkpoint(), cb = b->checkpoint();
-  ASSERT_GT(ca.builds, 2);
-  EXPECT_EQ(ca.x, cb.x);
-  EXPECT_EQ(ca.v, cb.v);
+  const auto& sa = std::get<SimulationState<2>>(ca.simulation);
+  const auto& sb = std::get<SimulationState<2>>(cb.simulation);
+  ASSERT_GT(sa.list.builds, 2);
+  EXPECT_EQ(sa.particles.x, sb.particles.x);
+  EXPECT_EQ(sa.particles.v, sb.particles.v);
   const auto& ra = ca.series.rows;
   const auto& rb = cb.series.rows;
   ASSERT_EQ(rb.size(), 200u);

@@ -28,6 +28,7 @@
 
 #include "box.h"
 #include "particles.h"
+#include "state.h"
 
 namespace jamscale {
 
@@ -357,16 +358,8 @@ NeighbourList filter_list(const NeighbourList& outer, const Particles<D>& p, con
 template <int D>
 class VerletList {
  public:
-  // What a checkpoint needs to continue bit for bit: the positions and time
-  // of the last filtering of the inner list and of the last cell build (the
-  // lists themselves are rebuilt from them).
-  struct State {
-    std::array<std::vector<double>, D> x0;        // at the last inner filtering
-    double time0 = 0.0;
-    std::array<std::vector<double>, D> outer_x0;  // at the last cell build (wrapped)
-    double outer_time0 = 0.0;
-    long builds = 0;                               // cell builds
-  };
+  // What a checkpoint needs to continue bit for bit (state.h).
+  using State = VerletListState<D>;
 
   explicit VerletList(double skin = 0.3) : VerletList(skin, skin) {}
   // threads: for the cell search and the filtering (the same lists).
@@ -423,11 +416,17 @@ class VerletList {
 
   // Rebuilds both lists exactly as they were at s.outer_time0 and s.time0
   // (the particles are already in the order of that build).
+  // A state without outer_x0 (a checkpoint from before the two-level list)
+  // had one list, built at x0 and time0: the cells are searched as then.
   void restore(const State& s, const Particles<D>& p, LeesEdwardsBox<D> box) {
     state_ = s;
+    if (s.outer_x0[0].empty()) {
+      state_.outer_x0 = s.x0;
+      state_.outer_time0 = s.time0;
+    }
     Particles<D> at = p;
-    for (int d = 0; d < D; ++d) at.x[d] = s.outer_x0[d];
-    box.set_time(s.outer_time0);
+    for (int d = 0; d < D; ++d) at.x[d] = state_.outer_x0[d];
+    box.set_time(state_.outer_time0);
     outer_ = build_cell_list(at, box, skin_, nullptr, threads_);
     for (int d = 0; d < D; ++d) at.x[d] = s.x0[d];
     box.set_time(s.time0);

@@ -1,5 +1,5 @@
 // The pair loop on several threads (OpenMP), the fast twin of
-// compute_forces (pair_loop.h) and held to it by tests/parallel_test.cc.
+// compute_forces (pair_loop.h) and held to it by tests/parallel_forces_test.cc.
 //
 // The half list is cut into contiguous slices of i with equal numbers of
 // listed interior pairs; the pairs across a boundary go with their i. Thread t

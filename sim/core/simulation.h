@@ -25,11 +25,12 @@
 #include "pair_loop.h"
 #include "parallel_forces.h"
 #include "particles.h"
+#include "state.h"
 
 namespace jamscale {
 
 // How a Simulation runs, not what it simulates: the physics is the same to
-// round-off for every choice (tests/parallel_test.cc).
+// round-off for every choice (tests/parallel_forces_test.cc).
 struct SimOptions {
   int threads = 1;            // OpenMP threads for the pair loop and the update
   bool spatial_sort = false;  // reorder the particles in space at list builds
@@ -125,12 +126,7 @@ class Simulation {
   }
 
   // Everything a checkpoint holds; restore() continues bit for bit.
-  struct State {
-    Particles<D> particles;
-    double time = 0.0;
-    long steps = 0;
-    typename VerletList<D>::State list;
-  };
+  using State = SimulationState<D>;
   State state() const { return {p_, time_, steps_, list_.state()}; }
   void restore(const State& s) {
     p_ = s.particles;

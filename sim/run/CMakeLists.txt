@@ -5,6 +5,7 @@ add_library(jamscale_run
   collide.cc
   pair_correlation.cc
   params_check.cc
+  params_schema.cc
   run.cc
   series_blocks.cc
   statistics.cc

@@ -37,19 +37,22 @@ struct PairCorrelationResult {
   long configurations = 0;
 };
 
+// What a checkpoint keeps of a g(r) accumulator (PairCorrelation<D>::state()).
+struct PairCorrelationState {
+  std::vector<double> chunks;  // complete chunks, bin-major within each
+  std::vector<double> current;
+  long in_current = 0, configurations = 0;
+  double n = 0, density = 0;
+  long chunk = 0;  // configurations per chunk now
+};
+
 template <int D>
 class PairCorrelation {
  public:
   // r_max must leave the minimum image unique: r_max < L/2 - sigma_max
   // (checked when the first configuration is added).
   // What a checkpoint keeps of the accumulator.
-  struct State {
-    std::vector<double> chunks;  // complete chunks, bin-major within each
-    std::vector<double> current;
-    long in_current = 0, configurations = 0;
-    double n = 0, density = 0;
-    long chunk = 0;  // configurations per chunk now
-  };
+  using State = PairCorrelationState;
   State state() const {
     State s{{}, current_, in_current_, configurations_, n_, density_, chunk_};
     for (const auto& c : chunks_) s.chunks.insert(s.chunks.end(), c.begin(), c.end());

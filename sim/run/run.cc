@@ -7,6 +7,7 @@
 #include <random>
 #include <stdexcept>
 #include <type_traits>
+#include <variant>
 
 #include "cadence.h"
 #include "simulation.h"
@@ -146,31 +147,8 @@ class PointRunImpl final : public PointRun {
 
   PointCheckpoint checkpoint() const override {
     PointCheckpoint c;
-    if (gr_) {
-      const auto g = gr_->state();
-      c.gr_chunks = g.chunks;
-      c.gr_current = g.current;
-      c.gr_in_current = g.in_current;
-      c.gr_configurations = g.configurations;
-      c.gr_n = g.n;
-      c.gr_density = g.density;
-      c.gr_chunk = g.chunk;
-    }
-    const auto st = sim_.state();
-    c.dim = D;
-    c.n = static_cast<long>(st.particles.size());
-    for (int d = 0; d < D; ++d) {
-      c.x.insert(c.x.end(), st.particles.x[d].begin(), st.particles.x[d].end());
-      c.v.insert(c.v.end(), st.particles.v[d].begin(), st.particles.v[d].end());
-      c.x0.insert(c.x0.end(), st.list.x0[d].begin(), st.list.x0[d].end());
-      c.outer_x0.insert(c.outer_x0.end(), st.list.outer_x0[d].begin(), st.list.outer_x0[d].end());
-    }
-    c.sigma = st.particles.sigma;
-    c.time = st.time;
-    c.steps = st.steps;
-    c.time0 = st.list.time0;
-    c.outer_time0 = st.list.outer_time0;
-    c.builds = st.list.builds;
+    c.simulation = sim_.state();
+    if (gr_) c.pair_correlation = gr_->state();
     c.relax_iterations = relax_iterations_;
     c.wall_seconds = wall();
     c.series = series_.state();
@@ -232,37 +210,20 @@ class PointRunImpl final : public PointRun {
 
  private:
   void restore(const PointCheckpoint& c) {
-    typename Simulation<D, Law>::State st;
-    st.particles = sim_.particles();
-    const std::size_t n = st.particles.size();
-    if (c.dim != D || static_cast<std::size_t>(c.n) != n || c.x.size() != D * n || c.v.size() != D * n ||
-        c.x0.size() != D * n || c.sigma.size() != n || (!c.outer_x0.empty() && c.outer_x0.size() != D * n))
+    const auto* st = std::get_if<SimulationState<D>>(&c.simulation);
+    if (!st || !st->holds(sim_.particles().size()))
       throw std::invalid_argument("checkpoint does not match the state point");
-    // Checkpoints before the two-level list had one list, built at x0.
-    const std::vector<double>& outer_x0 = c.outer_x0.empty() ? c.x0 : c.outer_x0;
-    for (int d = 0; d < D; ++d) {
-      st.particles.x[d].assign(c.x.begin() + d * n, c.x.begin() + (d + 1) * n);
-      st.particles.v[d].assign(c.v.begin() + d * n, c.v.begin() + (d + 1) * n);
-      st.list.x0[d].assign(c.x0.begin() + d * n, c.x0.begin() + (d + 1) * n);
-      st.list.outer_x0[d].assign(outer_x0.begin() + d * n, outer_x0.begin() + (d + 1) * n);
-    }
-    st.particles.sigma = c.sigma;
-    st.time = c.time;
-    st.steps = c.steps;
-    st.list.time0 = c.time0;
-    st.list.outer_time0 = c.outer_x0.empty() ? c.time0 : c.outer_time0;
-    st.list.builds = c.builds;
-    sim_.restore(st);
+    if (gr_ && !c.pair_correlation)
+      throw std::invalid_argument("checkpoint has no g(r) but the state point asks for it");
+    if (!gr_ && c.pair_correlation)
+      throw std::invalid_argument("checkpoint has g(r) but the state point does not ask for it");
+    sim_.restore(*st);
     relax_iterations_ = c.relax_iterations;
     wall_offset_ = c.wall_seconds;
     series_.restore(c.series);
     target_reached_ = c.target_reached;
     finished_ = c.finished;
-    if (gr_) {
-      gr_->restore({c.gr_chunks, c.gr_current, c.gr_in_current, c.gr_configurations, c.gr_n, c.gr_density, c.gr_chunk});
-    } else if (!c.gr_current.empty()) {
-      throw std::invalid_argument("checkpoint has g(r) but the state point does not ask for it");
-    }
+    if (gr_) gr_->restore(*c.pair_correlation);
   }
 
   bool target_met() const {

@@ -6,12 +6,14 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "contact.h"
 #include "dispersion.h"
 #include "pair_correlation.h"
 #include "series_blocks.h"
+#include "state.h"
 #include "statistics.h"
 
 namespace jamscale {
@@ -79,22 +81,16 @@ RunResult run_state_point(const RunParams& params, const Progress& progress = {}
 // generator is used only to place the grains at the start, so no generator
 // state is needed after it.
 struct PointCheckpoint {
-  int dim = 0;
-  long n = 0;
-  std::vector<double> x, v, x0;  // axis-major, D * N each; x0 at the last inner list filtering
-  std::vector<double> outer_x0;  // at the last cell build; empty in checkpoints before the two-level list
-  std::vector<double> sigma;     // N: the particles are reordered in space at list builds
-  double time = 0, time0 = 0, outer_time0 = 0;
-  long steps = 0, builds = 0;
+  // The sheared system, of the point's dimension.
+  std::variant<SimulationState<2>, SimulationState<3>, SimulationState<4>> simulation;
+  // g(r) so far, where the point takes it (RunParams::gr_r_max > 0).
+  std::optional<PairCorrelationState> pair_correlation;
   int relax_iterations = 0;
   double wall_seconds = 0;  // spent before the checkpoint
   SeriesBlocks::State series;
   bool target_reached = false;
   bool finished = false;
-  // g(r) so far (RunParams::gr_r_max > 0): PairCorrelation<D>::State.
-  std::vector<double> gr_chunks, gr_current;
-  long gr_in_current = 0, gr_configurations = 0, gr_chunk = 0;
-  double gr_n = 0, gr_density = 0;
+  int dim() const { return static_cast<int>(simulation.index()) + 2; }
 };
 
 // One state point that can be advanced in slices, checkpointed and resumed.

@@ -1,6 +1,7 @@
 #include "point_file.h"
 
 #include "atomic_file.h"
+#include "params_schema.h"
 
 #include <H5Cpp.h>
 #include <fcntl.h>
@@ -12,6 +13,9 @@
 #include <filesystem>
 #include <mutex>
 #include <thread>
+#include <tuple>
+#include <type_traits>
+#include <variant>
 #include <sstream>
 #include <vector>
 
@@ -121,70 +125,28 @@ auto read_h5(const std::string& path, Body&& body) {
   }
 }
 
+// The inputs, field by field in the schema's order (params_schema.h).
 void write_params(Writer w, const RunParams& p) {
-  w.num("dim", p.dim);
-  w.text("dispersion", to_string(p.dispersion));
-  w.text("law", to_string(p.law.law));
-  w.num("delta", p.law.delta);
-  w.text("damping", to_string(p.law.damping));
-  w.num("k", p.law.k);
-  w.num("eta", p.law.eta);
-  w.num("epsilon", p.law.epsilon);
-  w.num("phi", p.phi);
-  w.num("gdot", p.gdot);
-  w.num("n", p.n);
-  w.num("dt", p.dt);
-  w.num("strain", p.strain);
-  w.num("discard_strain", p.discard_strain);
-  w.num("target_error", p.target_error);
-  w.text("target_observable", p.target_observable);
-  w.num("seed", static_cast<double>(p.seed));
-  w.num("sample_every", p.sample_every);
-  w.num("skin", p.skin);
-  w.num("threads", p.threads);
-  w.num("gr_r_max", p.gr_r_max);
-  w.num("gr_dr", p.gr_dr);
-  w.num("gr_r_min", p.gr_r_min);
-  w.num("gr_every", p.gr_every);
+  for (const ParamField& f : param_fields()) {
+    if (f.kind == ParamField::Kind::text)
+      w.text(f.name, f.text(p));
+    else
+      w.num(f.name, f.number(p));
+  }
 }
 
 RunParams read_params(Reader r) {
   RunParams p;
-  p.dim = static_cast<int>(r.num("dim"));
-  p.dispersion = parse_dispersion(r.text("dispersion")).value_or(Dispersion::poly);
-  p.law.law = parse_law(r.text("law")).value_or(ElasticLaw::power);
-  p.law.delta = r.num("delta");
-  p.law.damping = parse_damping(r.text("damping")).value_or(Damping::linear);
-  p.law.k = r.num("k");
-  p.law.eta = r.num("eta");
-  p.law.epsilon = r.num("epsilon");
-  p.phi = r.num("phi");
-  p.gdot = r.num("gdot");
-  p.n = static_cast<int>(r.num("n"));
-  p.dt = r.num("dt");
-  p.strain = r.num("strain");
-  p.discard_strain = r.num("discard_strain");
-  p.target_error = r.num("target_error");
-  p.target_observable = r.text("target_observable");
-  p.seed = static_cast<std::uint64_t>(r.num("seed"));
-  p.sample_every = static_cast<int>(r.num("sample_every"));
-  p.skin = r.num("skin");
-  // Files before these were recorded: the thread count they ran with, and
-  // g(r) settings unknown (NaN: inputs_mismatch does not compare them).
-  p.threads = static_cast<int>(r.num_or("threads", 1));
-  p.gr_r_max = r.num_or("gr_r_max", NAN);
-  p.gr_dr = r.num_or("gr_dr", 0.01);
-  p.gr_r_min = r.num_or("gr_r_min", 0.0);
-  p.gr_every = static_cast<int>(r.num_or("gr_every", 10));
+  for (const ParamField& f : param_fields()) {
+    if (f.kind == ParamField::Kind::text) {
+      f.set_text(p, r.text(f.name));  // an unknown name keeps RunParams' default, as files always did
+    } else {
+      f.set_number(p, f.before_recorded ? r.num_or(f.name, *f.before_recorded) : r.num(f.name));
+    }
+  }
   return p;
 }
 
-std::string num_text(double x) {
-  std::ostringstream os;
-  os.precision(17);
-  os << x;
-  return os.str();
-}
 
 using EstimateField = Estimate RunResult::*;
 const std::vector<std::pair<std::string, EstimateField>>& estimate_fields() {
@@ -232,41 +194,15 @@ std::vector<SeriesRow> read_series(Reader r) {
 }  // namespace
 
 std::string inputs_mismatch(const RunParams& a, const RunParams& b) {
-  const std::pair<const char*, std::pair<double, double>> nums[] = {
-      {"dim", {a.dim, b.dim}},
-      {"delta", {a.law.delta, b.law.delta}},
-      {"k", {a.law.k, b.law.k}},
-      {"eta", {a.law.eta, b.law.eta}},
-      {"epsilon", {a.law.epsilon, b.law.epsilon}},
-      {"phi", {a.phi, b.phi}},
-      {"gdot", {a.gdot, b.gdot}},
-      {"n", {a.n, b.n}},
-      {"dt", {a.dt, b.dt}},
-      {"strain", {a.strain, b.strain}},
-      {"discard_strain", {a.discard_strain, b.discard_strain}},
-      {"target_error", {a.target_error, b.target_error}},
-      {"seed", {static_cast<double>(a.seed), static_cast<double>(b.seed)}},
-      {"sample_every", {a.sample_every, b.sample_every}},
-      {"skin", {a.skin, b.skin}}};
-  for (const auto& [name, v] : nums)
-    if (v.first != v.second) return std::string(name) + " " + num_text(v.first) + ", not " + num_text(v.second);
-  // g(r) changes the cadence and what the file holds; compared where the file records it.
-  if (!std::isnan(a.gr_r_max)) {
-    if (a.gr_r_max != b.gr_r_max) return "gr_r_max " + num_text(a.gr_r_max) + ", not " + num_text(b.gr_r_max);
-    if (a.gr_r_max > 0) {
-      const std::pair<const char*, std::pair<double, double>> gr[] = {
-          {"gr_dr", {a.gr_dr, b.gr_dr}}, {"gr_r_min", {a.gr_r_min, b.gr_r_min}}, {"gr_every", {a.gr_every, b.gr_every}}};
-      for (const auto& [name, v] : gr)
-        if (v.first != v.second) return std::string(name) + " " + num_text(v.first) + ", not " + num_text(v.second);
-    }
+  // g(r) changes the cadence and what the file holds: compared where the file
+  // records it (gr_r_max not NaN), its details only where it is taken.
+  const bool records_gr = !std::isnan(a.gr_r_max);
+  for (const ParamField& f : param_fields()) {
+    if (f.role == ParamField::Role::how) continue;
+    if (f.role == ParamField::Role::structure && (!records_gr || (f.name != "gr_r_max" && !(a.gr_r_max > 0))))
+      continue;
+    if (!f.same(a, b)) return f.name + " " + f.shown(a) + ", not " + f.shown(b);
   }
-  const std::pair<const char*, std::pair<std::string, std::string>> texts[] = {
-      {"dispersion", {to_string(a.dispersion), to_string(b.dispersion)}},
-      {"law", {to_string(a.law.law), to_string(b.law.law)}},
-      {"damping", {to_string(a.law.damping), to_string(b.law.damping)}},
-      {"target_observable", {a.target_observable, b.target_observable}}};
-  for (const auto& [name, v] : texts)
-    if (v.first != v.second) return std::string(name) + " " + v.first + ", not " + v.second;
   return "";
 }
 
@@ -376,34 +312,118 @@ PointRecord read_point_file(const std::string& path) {
   });
 }
 
+namespace {
+
+// A simulation's state as the checkpoint's datasets: per-grain arrays
+// axis-major (D * N numbers: all x, then all y, ...). The order of the
+// writes is the order of the reads (the checksum runs over them): the outer
+// list's reference comes last, after the series' block (it came with the
+// two-level list).
+template <std::size_t D>
+std::vector<double> axis_major(const std::array<std::vector<double>, D>& a) {
+  std::vector<double> out;
+  for (const auto& axis : a) out.insert(out.end(), axis.begin(), axis.end());
+  return out;
+}
+
+template <int D>
+void write_simulation_state(Writer& w, const SimulationState<D>& st) {
+  w.num("dim", D);
+  w.num("n", static_cast<double>(st.particles.size()));
+  w.array("x", axis_major(st.particles.x));
+  w.array("v", axis_major(st.particles.v));
+  w.array("x0", axis_major(st.list.x0));
+  w.array("sigma", st.particles.sigma);
+  w.num("time", st.time);
+  w.num("time0", st.list.time0);
+  w.num("steps", static_cast<double>(st.steps));
+  w.num("builds", static_cast<double>(st.list.builds));
+}
+
+template <int D>
+void write_outer_list(Writer& w, const SimulationState<D>& st) {
+  w.array("outer_x0", axis_major(st.list.outer_x0));
+  w.num("outer_time0", st.list.outer_time0);
+}
+
+template <int D>
+void split_axes(const std::vector<double>& a, std::size_t n, std::array<std::vector<double>, D>& out) {
+  for (int d = 0; d < D; ++d) out[d].assign(a.begin() + d * n, a.begin() + (d + 1) * n);
+}
+
+template <int D>
+SimulationState<D> simulation_state(Reader& r, const std::string& path, std::size_t n) {
+  SimulationState<D> st;
+  st.particles.resize(n);
+  const std::vector<double> x = r.array("x"), v = r.array("v"), x0 = r.array("x0");
+  st.particles.sigma = r.array("sigma");
+  if (x.size() != D * n || v.size() != D * n || x0.size() != D * n || st.particles.sigma.size() != n)
+    throw PointFileError(path + ": the checkpoint's arrays do not hold " + std::to_string(n) + " grains in " +
+                         std::to_string(D) + " dimensions");
+  split_axes<D>(x, n, st.particles.x);
+  split_axes<D>(v, n, st.particles.v);
+  split_axes<D>(x0, n, st.list.x0);
+  st.time = r.num("time");
+  st.list.time0 = r.num("time0");
+  st.steps = static_cast<long>(r.num("steps"));
+  st.list.builds = static_cast<long>(r.num("builds"));
+  return st;
+}
+
+using AnySimulationState = std::variant<SimulationState<2>, SimulationState<3>, SimulationState<4>>;
+
+AnySimulationState read_simulation_state(Reader& r, const std::string& path) {
+  const double dim = r.num("dim"), n = r.num("n");
+  if (!(n >= 1 && n <= 1e9 && n == std::floor(n)))
+    throw PointFileError(path + ": the checkpoint's grain count " + std::to_string(n) + " is not a whole number 1..1e9");
+  const auto grains = static_cast<std::size_t>(n);
+  if (dim == 2) return simulation_state<2>(r, path, grains);
+  if (dim == 3) return simulation_state<3>(r, path, grains);
+  if (dim == 4) return simulation_state<4>(r, path, grains);
+  throw PointFileError(path + ": the checkpoint's dimension " + std::to_string(dim) + " is not 2, 3 or 4");
+}
+
+// Checkpoints before the two-level list lack outer_x0 and outer_time0: the
+// state keeps them empty, and VerletList::restore searches the cells as they
+// were at x0.
+void read_outer_list(Reader& r, const std::string& path, AnySimulationState& sim) {
+  if (!r.g.nameExists("outer_x0")) return;
+  std::visit(
+      [&](auto& st) {
+        constexpr int D = static_cast<int>(std::tuple_size_v<std::decay_t<decltype(st.list.x0)>>);
+        const std::size_t n = st.particles.size();
+        const std::vector<double> outer = r.array("outer_x0");
+        if (outer.size() != D * n)
+          throw PointFileError(path + ": the checkpoint's outer_x0 does not hold " + std::to_string(n) + " grains");
+        split_axes<D>(outer, n, st.list.outer_x0);
+        st.list.outer_time0 = r.num("outer_time0");
+      },
+      sim);
+}
+
+}  // namespace
+
 void write_checkpoint(const std::string& path, const PointCheckpoint& c, const PointIdentity& id) {
   write_h5(path, [&](H5::H5File& f, Checksum& sum) {
     write_params({f.createGroup("/inputs"), &sum}, id.params);
     Writer w{f.createGroup("/checkpoint"), &sum};
     w.text("scene_hash", id.scene_hash);
     w.num("point", static_cast<double>(id.index));
-    w.num("dim", c.dim);
-    w.num("n", static_cast<double>(c.n));
-    w.array("x", c.x);
-    w.array("v", c.v);
-    w.array("x0", c.x0);
-    w.array("sigma", c.sigma);
-    w.num("time", c.time);
-    w.num("time0", c.time0);
-    w.num("steps", static_cast<double>(c.steps));
-    w.num("builds", static_cast<double>(c.builds));
+    std::visit([&](const auto& st) { write_simulation_state(w, st); }, c.simulation);
     w.num("relax_iterations", c.relax_iterations);
     w.num("wall_seconds", c.wall_seconds);
     w.array("series_wall", c.series.walls);
     w.num("target_reached", c.target_reached ? 1.0 : 0.0);
     w.num("finished", c.finished ? 1.0 : 0.0);
-    w.array("gr_chunks", c.gr_chunks);
-    w.array("gr_current", c.gr_current);
-    w.num("gr_in_current", static_cast<double>(c.gr_in_current));
-    w.num("gr_configurations", static_cast<double>(c.gr_configurations));
-    w.num("gr_n", c.gr_n);
-    w.num("gr_density", c.gr_density);
-    w.num("gr_chunk", static_cast<double>(c.gr_chunk));
+    // g(r): empty arrays and zeros where the point takes none.
+    const PairCorrelationState gr = c.pair_correlation.value_or(PairCorrelationState{});
+    w.array("gr_chunks", gr.chunks);
+    w.array("gr_current", gr.current);
+    w.num("gr_in_current", static_cast<double>(gr.in_current));
+    w.num("gr_configurations", static_cast<double>(gr.configurations));
+    w.num("gr_n", gr.n);
+    w.num("gr_density", gr.density);
+    w.num("gr_chunk", static_cast<double>(gr.chunk));
     const SeriesBlocks::State& sb = c.series;
     const SeriesRow& q = sb.partial_sum;  // strain, then the sums of the other fields; empty: no partial block
     w.num("series_block", static_cast<double>(sb.block));
@@ -412,8 +432,7 @@ void write_checkpoint(const std::string& path, const PointCheckpoint& c, const P
     w.num("series_partial_count", static_cast<double>(sb.partial_count));
     w.num("series_partial_wall", sb.partial_wall);
     w.num("series_measurements", static_cast<double>(sb.measurements));
-    w.array("outer_x0", c.outer_x0);
-    w.num("outer_time0", c.outer_time0);
+    std::visit([&](const auto& st) { write_outer_list(w, st); }, c.simulation);
     write_series({f.createGroup("/series"), &sum}, sb.rows);
   });
 }
@@ -441,29 +460,22 @@ PointCheckpoint read_checkpoint(const std::string& path, const PointIdentity& id
                                   " (the thread count changes the trajectory): resume with --threads " +
                                   std::to_string(inputs.threads) + ", or delete the checkpoint to start afresh");
     }
-    c.dim = static_cast<int>(r.num("dim"));
-    c.n = static_cast<long>(r.num("n"));
-    c.x = r.array("x");
-    c.v = r.array("v");
-    c.x0 = r.array("x0");
-    c.sigma = r.array("sigma");
-    c.time = r.num("time");
-    c.time0 = r.num("time0");
-    c.steps = static_cast<long>(r.num("steps"));
-    c.builds = static_cast<long>(r.num("builds"));
+    c.simulation = read_simulation_state(r, path);
     c.relax_iterations = static_cast<int>(r.num("relax_iterations"));
     c.wall_seconds = r.num("wall_seconds");
     SeriesBlocks::State& sb = c.series;
     sb.walls = r.array("series_wall");
     c.target_reached = r.num("target_reached") != 0.0;
     c.finished = r.num("finished") != 0.0;
-    c.gr_chunks = r.array("gr_chunks");
-    c.gr_current = r.array("gr_current");
-    c.gr_in_current = static_cast<long>(r.num("gr_in_current"));
-    c.gr_configurations = static_cast<long>(r.num("gr_configurations"));
-    c.gr_n = r.num("gr_n");
-    c.gr_density = r.num("gr_density");
-    c.gr_chunk = static_cast<long>(r.num("gr_chunk"));
+    PairCorrelationState gr;
+    gr.chunks = r.array("gr_chunks");
+    gr.current = r.array("gr_current");
+    gr.in_current = static_cast<long>(r.num("gr_in_current"));
+    gr.configurations = static_cast<long>(r.num("gr_configurations"));
+    gr.n = r.num("gr_n");
+    gr.density = r.num("gr_density");
+    gr.chunk = static_cast<long>(r.num("gr_chunk"));
+    if (!gr.current.empty()) c.pair_correlation = std::move(gr);  // empty: the point takes no g(r)
     const bool blocked = r.g.attrExists("series_block");  // checkpoints before series blocks kept every measurement
     if (blocked) {
       sb.block = static_cast<long>(r.num("series_block"));
@@ -476,10 +488,7 @@ PointCheckpoint read_checkpoint(const std::string& path, const PointIdentity& id
       sb.partial_wall = r.num("series_partial_wall");
       sb.measurements = static_cast<long>(r.num("series_measurements"));
     }
-    if (r.g.nameExists("outer_x0")) {  // checkpoints before the two-level list lack both
-      c.outer_x0 = r.array("outer_x0");
-      c.outer_time0 = r.num("outer_time0");
-    }
+    read_outer_list(r, path, c.simulation);
     sb.rows = read_series({f.openGroup("/series"), &sum});
     if (!blocked) sb.measurements = static_cast<long>(sb.rows.size());
     return c;

@@ -7,11 +7,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
-#include <map>
 #include <set>
 #include <sstream>
 
 #include "params_check.h"
+#include "params_schema.h"
 
 namespace jamscale {
 
@@ -133,17 +133,12 @@ struct Reader {
   }
 };
 
-// Scene key of a RunParams field.
+// Scene key of a RunParams field (params_schema.h); check_run_params names
+// nothing else, but a name the schema lacks still reads as a run key.
 std::string key_of(const std::string& field) {
-  static const std::map<std::string, std::string> keys{
-      {"dim", "system.dim"},        {"n", "system.n"},
-      {"delta", "contact.delta"},   {"k", "contact.k"},
-      {"eta", "contact.eta"},       {"epsilon", "contact.epsilon"},
-      {"phi", "grid.phi"},          {"gdot", "grid.gdot"},
-      {"gr_r_max", "structure.r_max"}, {"gr_dr", "structure.dr"}, {"gr_r_min", "structure.r_min"},
-      {"gr_every", "structure.every"}};
-  const auto it = keys.find(field);
-  return it != keys.end() ? it->second : "run." + field;
+  for (const ParamField& f : param_fields())
+    if (f.name == field && !f.scene_key.empty()) return f.scene_key;
+  return "run." + field;
 }
 
 }  // namespace

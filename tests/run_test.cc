@@ -5,6 +5,7 @@
 #include "point_file.h"
 
 #include <cmath>
+#include <variant>
 
 #include "run.h"
 
@@ -115,8 +116,13 @@ TEST(Checkpoint, ResumedRunIsIdenticalToTheBitToAnUninterruptedOne) {
     ASSERT_FALSE(first->finished());
     const PointCheckpoint c = first->checkpoint();
     // The inner list was filtered after the last cell build: both are kept.
-    EXPECT_GT(c.time0, c.outer_time0) << "D = " << dim;
-    EXPECT_NE(c.x0, c.outer_x0);
+    EXPECT_EQ(c.dim(), dim);
+    std::visit(
+        [&](const auto& st) {
+          EXPECT_GT(st.list.time0, st.list.outer_time0) << "D = " << dim;
+          EXPECT_NE(st.list.x0, st.list.outer_x0);
+        },
+        c.simulation);
     first.reset();
     auto second = PointRun::resume(p, &c);
     while (!second->advance(3001)) {
@@ -143,8 +149,9 @@ TEST(Checkpoint, ACheckpointWithoutTheOuterListResumes) {
   first->advance(777);
   ASSERT_FALSE(first->finished());
   PointCheckpoint c = first->checkpoint();
-  c.outer_x0.clear();
-  c.outer_time0 = 0.0;
+  auto& st = std::get<SimulationState<2>>(c.simulation);
+  for (auto& axis : st.list.outer_x0) axis.clear();
+  st.list.outer_time0 = 0.0;
   auto second = PointRun::resume(p, &c);
   while (!second->advance(3001)) {
   }
@@ -172,7 +179,8 @@ TEST(Checkpoint, GOfRSurvivesACheckpointFileBitForBit) {
   write_checkpoint(path, first->checkpoint(), id);
   first.reset();
   const PointCheckpoint c = read_checkpoint(path, id);
-  EXPECT_GT(c.gr_configurations, 0);
+  ASSERT_TRUE(c.pair_correlation);
+  EXPECT_GT(c.pair_correlation->configurations, 0);
   auto second = PointRun::resume(p, &c);
   while (!second->advance(997)) {
   }

@@ -1,0 +1,148 @@
+// The state point's inputs are described once (sim/run/params_schema.h), and
+// every format carries every field of that description: the scene file, the
+// point file (with the identity check that compares them), and the command
+// line with its JSON. Each test walks the schema, so a field added there and
+// forgotten in one format fails here without a line added by hand.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "params_schema.h"
+#include "point_file.h"
+#include "run.h"
+#include "scene.h"
+#include "shell.h"
+
+namespace jamscale {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A state point whose every input but dim and law differs from RunParams'
+// default, valid and quick to run (at most 4000 steps of 256 grains): a
+// 256-grain box at phi 0.8 is too small for 3D, and the LJ law would make
+// Delta, k and the JSON's delta moot; both are varied in the file test.
+RunParams every_field_set() {
+  RunParams p;
+  p.dim = 2;
+  p.dispersion = Dispersion::bi;
+  p.law.law = ElasticLaw::power;
+  p.law.delta = 1.5;
+  p.law.damping = Damping::hertz;
+  p.law.k = 2.0;
+  p.law.eta = 0.5;
+  p.law.epsilon = 3.0;
+  p.phi = 0.8;
+  p.gdot = 1e-2;
+  p.n = 256;
+  p.dt = 0.05;
+  p.strain = 2.0;
+  p.discard_strain = 0.5;
+  p.target_error = 0.5;
+  p.target_observable = "P";
+  p.seed = 9;
+  p.sample_every = 20;
+  p.skin = 0.25;
+  p.threads = 2;
+  p.gr_r_max = 3.0;
+  p.gr_dr = 0.05;
+  p.gr_r_min = 0.5;
+  p.gr_every = 3;
+  return p;
+}
+
+TEST(ParamsSchema, EveryFieldIsSetAwayFromItsDefaultByTheTestPoint) {
+  const RunParams d, p = every_field_set();
+  for (const ParamField& f : param_fields())
+    if (f.name != "dim" && f.name != "law") EXPECT_FALSE(f.same(p, d)) << f.name << " is " << f.shown(d) << " in both";
+  EXPECT_EQ(param_fields().size(), 24u);  // RunParams' inputs (series_rows is storage, not an input)
+  EXPECT_THROW(param_field("no_such"), std::out_of_range);
+}
+
+TEST(ParamsSchema, ASceneCarriesEveryFieldWithASceneKey) {
+  Scene s;
+  s.name = "schema";
+  s.base = every_field_set();
+  s.phi = {s.base.phi};
+  s.gdot = {s.base.gdot};
+  const Scene back = parse_scene_text(scene_to_toml(s, "schema test"), "schema.toml");
+  const RunParams q = back.point(0);
+  int checked = 0;
+  for (const ParamField& f : param_fields()) {
+    if (f.scene_key.empty()) continue;
+    EXPECT_TRUE(f.same(q, s.base)) << f.scene_key << ": " << f.shown(q) << ", not " << f.shown(s.base);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 23);  // all but threads, which is how a scan runs, not what
+}
+
+TEST(ParamsSchema, APointFileRecordsEveryFieldAndTheIdentityCheckComparesEach) {
+  const RunParams p = every_field_set();
+  const RunResult r = run_state_point(p);
+  const std::string path = ::testing::TempDir() + "/schema_" + std::to_string(getpid()) + ".h5";
+  write_point_file(path, p, r, {});
+  const PointRecord rec = read_point_file(path);
+  for (const ParamField& f : param_fields())
+    EXPECT_TRUE(f.same(rec.params, p)) << f.name << ": " << f.shown(rec.params) << ", not " << f.shown(p);
+  EXPECT_EQ(inputs_mismatch(rec.params, p), "");
+  // The two fields left at their defaults, set too (the file does not check
+  // its inputs against its results).
+  RunParams other = p;
+  other.dim = 3;
+  other.law.law = ElasticLaw::lj;
+  write_point_file(path, other, r, {});
+  EXPECT_EQ(inputs_mismatch(read_point_file(path).params, other), "");
+  EXPECT_EQ(read_point_file(path).params.dim, 3);
+  EXPECT_EQ(read_point_file(path).params.law.law, ElasticLaw::lj);
+  fs::remove(path);
+  // Each physics and g(r) input, changed alone, is named by the check.
+  for (const ParamField& f : param_fields()) {
+    RunParams q = p;
+    if (f.kind == ParamField::Kind::text) {
+      for (const char* other : {"poly", "lj", "linear", "S"}) f.set_text(q, other);
+    } else {
+      f.set_number(q, f.number(p) + 1.0);
+    }
+    ASSERT_FALSE(f.same(q, p)) << f.name;
+    const std::string said = inputs_mismatch(p, q);
+    if (f.role == ParamField::Role::how)
+      EXPECT_EQ(said, "") << f.name;
+    else
+      EXPECT_EQ(said.rfind(f.name + " " + f.shown(p) + ", not " + f.shown(q), 0), 0u) << f.name << ": " << said;
+  }
+}
+
+std::string option_of(const std::string& name) {
+  std::string o = "--" + name;
+  for (auto& c : o)
+    if (c == '_') c = '-';
+  return o;
+}
+
+TEST(ParamsSchema, TheCommandLineTakesEveryFieldAndItsJsonRecordsEach) {
+  const RunParams p = every_field_set();
+  const std::string dir = ::testing::TempDir() + "/schema_cli_" + std::to_string(getpid());
+  fs::create_directories(dir);
+  std::string cmd = std::string(JAMSCALE_BINARY) + " simulate --quiet --json " + dir + "/s.json --structure " + dir +
+                    "/g.json";
+  for (const ParamField& f : param_fields()) cmd += " " + option_of(f.name) + " " + f.shown(p);
+  const testing::Outcome o = testing::sh(cmd);
+  ASSERT_EQ(o.status, 0) << cmd << "\n" << o.out;
+  const nlohmann::json in = nlohmann::json::parse(std::ifstream(dir + "/s.json"))["inputs"];
+  for (const ParamField& f : param_fields()) {
+    ASSERT_TRUE(in.contains(f.name)) << f.name;
+    if (f.kind == ParamField::Kind::text)
+      EXPECT_EQ(in[f.name].get<std::string>(), f.text(p)) << f.name;
+    else
+      EXPECT_EQ(in[f.name].get<double>(), f.number(p)) << f.name;
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace jamscale
