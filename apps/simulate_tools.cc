@@ -68,6 +68,7 @@ nlohmann::json inputs_json(const RunParams& p) {
       j[f.name] = f.number(p);
   }
   j.update(law_json(p.law));
+  j["seed"] = p.seed;  // exactly: seeds go to 2^64 - 1, beyond a double's whole numbers
   j["mass"] = 1.0;
   return j;
 }

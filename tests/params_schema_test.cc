@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -117,6 +119,23 @@ TEST(ParamsSchema, APointFileRecordsEveryFieldAndTheIdentityCheckComparesEach) {
   }
 }
 
+// With several differences the check names the first physics number, then
+// g(r), then the names: the order its one-line message always had.
+TEST(ParamsSchema, TheIdentityCheckNamesNumbersBeforeGOfRBeforeNames) {
+  const RunParams p = every_field_set();
+  RunParams q = p;
+  q.dispersion = Dispersion::poly;
+  q.gr_every = 4;
+  EXPECT_EQ(inputs_mismatch(p, q).rfind("gr_every 3, not 4", 0), 0u) << inputs_mismatch(p, q);
+  q.skin = 0.3;
+  EXPECT_EQ(inputs_mismatch(p, q).rfind("skin 0.25, not ", 0), 0u) << inputs_mismatch(p, q);
+  RunParams old = p;  // a file from before g(r) was recorded
+  old.gr_r_max = NAN;
+  RunParams r = p;
+  r.gr_every = 4;
+  EXPECT_EQ(inputs_mismatch(old, r), "");
+}
+
 std::string option_of(const std::string& name) {
   std::string o = "--" + name;
   for (auto& c : o)
@@ -141,6 +160,12 @@ TEST(ParamsSchema, TheCommandLineTakesEveryFieldAndItsJsonRecordsEach) {
     else
       EXPECT_EQ(in[f.name].get<double>(), f.number(p)) << f.name;
   }
+  // The seed as given, to the last of its 64 bits (beyond a double's whole numbers).
+  const std::string big = std::string(JAMSCALE_BINARY) + " simulate --quiet --n 64 --phi 0.8 --gdot 1e-2 --strain 0.2 " +
+                          "--discard-strain 0.1 --seed 18446744073709551557 --json " + dir + "/big.json";
+  ASSERT_EQ(testing::sh(big).status, 0) << big;
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir + "/big.json"))["inputs"]["seed"].get<std::uint64_t>(),
+            18446744073709551557ull);
   fs::remove_all(dir);
 }
 

@@ -32,7 +32,9 @@ struct ParamField {
   // every point file has it.
   std::optional<double> before_recorded;
 
-  // The value: numbers and integers as doubles (exact: integers < 2^53),
+  // The value: numbers and integers as doubles (exact for integers below
+  // 2^53: a seed beyond is rounded, in point files as before; the JSON
+  // writes the seed itself),
   // texts as their names (dispersion "poly", law "lj", ...).
   double (*number)(const RunParams&) = nullptr;
   void (*set_number)(RunParams&, double) = nullptr;

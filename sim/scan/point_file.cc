@@ -196,13 +196,18 @@ std::vector<SeriesRow> read_series(Reader r) {
 std::string inputs_mismatch(const RunParams& a, const RunParams& b) {
   // g(r) changes the cadence and what the file holds: compared where the file
   // records it (gr_r_max not NaN), its details only where it is taken.
+  // The first difference is named: the physics numbers, then g(r), then the
+  // names (the order the message always had).
   const bool records_gr = !std::isnan(a.gr_r_max);
-  for (const ParamField& f : param_fields()) {
-    if (f.role == ParamField::Role::how) continue;
-    if (f.role == ParamField::Role::structure && (!records_gr || (f.name != "gr_r_max" && !(a.gr_r_max > 0))))
-      continue;
-    if (!f.same(a, b)) return f.name + " " + f.shown(a) + ", not " + f.shown(b);
-  }
+  const auto compared = [&](const ParamField& f, int pass) {
+    if (f.role == ParamField::Role::how) return false;
+    if (f.role == ParamField::Role::structure)
+      return pass == 1 && records_gr && (f.name == "gr_r_max" || a.gr_r_max > 0);
+    return pass == (f.kind == ParamField::Kind::text ? 2 : 0);
+  };
+  for (int pass = 0; pass < 3; ++pass)
+    for (const ParamField& f : param_fields())
+      if (compared(f, pass) && !f.same(a, b)) return f.name + " " + f.shown(a) + ", not " + f.shown(b);
   return "";
 }
 
@@ -393,10 +398,12 @@ void read_outer_list(Reader& r, const std::string& path, AnySimulationState& sim
         constexpr int D = static_cast<int>(std::tuple_size_v<std::decay_t<decltype(st.list.x0)>>);
         const std::size_t n = st.particles.size();
         const std::vector<double> outer = r.array("outer_x0");
+        const double outer_time0 = r.num("outer_time0");
+        if (outer.empty()) return;  // as written for a state without the outer list
         if (outer.size() != D * n)
           throw PointFileError(path + ": the checkpoint's outer_x0 does not hold " + std::to_string(n) + " grains");
         split_axes<D>(outer, n, st.list.outer_x0);
-        st.list.outer_time0 = r.num("outer_time0");
+        st.list.outer_time0 = outer_time0;
       },
       sim);
 }
