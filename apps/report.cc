@@ -48,15 +48,19 @@ std::string base64(const std::string& in) {
   return out;
 }
 
+// A figure in the HTML page: its SVG, embedded (the page stands alone).
+std::string figure_html(const std::string& fig_dir, const Figure& f) {
+  return "<figure><img alt='" + f.name + "' src='data:image/svg+xml;base64," + base64(slurp(fig_dir + "/" + f.name + ".svg")) +
+         "'><figcaption>" + f.caption + "</figcaption></figure>";
+}
+
 // The analyses section leaves a placeholder per figure: the image goes in, inline.
 void embed_figures(AnalysesSection& sec, const std::string& fig_dir) {
   for (const auto& f : sec.figures) {
     const std::string mark = "<figure data-figure='" + f.name + "'></figure>";
     const auto at = sec.html.find(mark);
     if (at != std::string::npos)
-      sec.html.replace(at, mark.size(), "<figure><img alt='" + f.name + "' src='data:image/png;base64," +
-                                            base64(slurp(fig_dir + "/" + f.name + ".png")) + "'><figcaption>" + f.caption +
-                                            "</figcaption></figure>");
+      sec.html.replace(at, mark.size(), figure_html(fig_dir, f));
   }
 }
 
@@ -511,7 +515,7 @@ std::string write_report(const std::string& dir) {
                 << ", commit " << prov.value("git_commit", "") << ", host " << prov.value("host", "") << ", " << prov.value("date", "")
                 << "\n- command: `" << prov.value("command_line", "") << "`\n";
   md << "## Provenance\n\n" << provenance_md.str()
-     << "\nEach figure's gnuplot script (`.gp`) and data (`.dat`) are beside its image in report/.\n";
+     << "\nEach figure's gnuplot script (`.gp`) and data (`.dat`) are beside its images (`.png`, `.svg`) in report/.\n";
   write_file_atomically(dir + "/report.md", md.str());
 
   std::ostringstream html;
@@ -523,8 +527,7 @@ std::string write_report(const std::string& dir) {
        << "<p id='figure-check'>figures not checked (JavaScript off)</p>\n" << answer.html
        << "<h2>Figures</h2>\n";
   for (const auto& f : figures)
-    html << "<figure><img alt='" << f.name << "' src='data:image/png;base64," << base64(slurp(fig_dir + "/" + f.name + ".png"))
-         << "'><figcaption>" << f.caption << "</figcaption></figure>\n";
+    html << figure_html(fig_dir, f) << "\n";
   html << extra.html;
   html << "<details id='parameters'><summary><b>Full parameter table</b> (every fit, every parameter)</summary>\n" << rows.str()
        << "</details>\n";

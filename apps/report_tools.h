@@ -43,11 +43,19 @@ struct Figure {
   std::string name, caption;
 };
 
-// Runs gnuplot on dir/name.gp (which writes name.png); true on success.
+// Runs gnuplot on dir/name.gp, which writes name.png (for report.md), then
+// draws the same plot again as name.svg (report.html embeds it: it scales
+// without blur); true when both are written.
 inline bool gnuplot(const std::string& dir, const std::string& name) {
-  const std::string cmd = "cd '" + dir + "' && gnuplot " + name + ".gp > " + name + ".log 2>&1";
-  const std::string png = dir + "/" + name + ".png";
-  return std::system(cmd.c_str()) == 0 && std::filesystem::exists(png) && std::filesystem::file_size(png) > 0;
+  const std::string svg = "set terminal svg size 900,620 enhanced font 'DejaVu Sans,12' background '#ffffff'; "
+                          "set output '" + name + ".svg'; replot";
+  const std::string cmd =
+      "cd '" + dir + "' && gnuplot -e \"load '" + name + ".gp'; " + svg + "\" > " + name + ".log 2>&1";
+  const auto written = [&](const std::string& ext) {
+    const std::string f = dir + "/" + name + ext;
+    return std::filesystem::exists(f) && std::filesystem::file_size(f) > 0;
+  };
+  return std::system(cmd.c_str()) == 0 && written(".png") && written(".svg");
 }
 
 inline std::string header(const std::string& name, const std::string& xlabel, const std::string& ylabel, bool logx, bool logy) {

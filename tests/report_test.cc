@@ -47,8 +47,19 @@ gdot_log = { from = 3e-3, to = 3e-2, per_decade = 4 }
   EXPECT_NE(out.find("verdict: "), std::string::npos) << out;
   EXPECT_NE(out.find("report: "), std::string::npos) << out;
   for (const char* f : {"/report.html", "/report.md", "/analysis.json", "/report/collapse_S.png", "/report/collapse_S.gp",
-                        "/report/collapse_S.dat", "/report/raw_T.png", "/report/scan_S.png", "/report/local_S.png"})
+                        "/report/collapse_S.dat", "/report/raw_T.png", "/report/scan_S.png", "/report/local_S.png",
+                        "/report/collapse_S.svg", "/report/raw_T.svg", "/report/local_S.svg"})
     EXPECT_TRUE(fs::exists(dir + f)) << f;
+  {  // The SVG is the same plot as the PNG (its key), and it is what the page embeds.
+    std::ifstream svg(dir + "/report/collapse_S.svg");
+    const std::string text((std::istreambuf_iterator<char>(svg)), {});
+    EXPECT_NE(text.find("<svg"), std::string::npos);
+    EXPECT_NE(text.find("fitted master curve, jammed"), std::string::npos);
+    std::ifstream page(dir + "/report.html");
+    const std::string html((std::istreambuf_iterator<char>(page)), {});
+    EXPECT_NE(html.find("data:image/svg+xml;base64,"), std::string::npos);
+    EXPECT_EQ(html.find("data:image/png;base64,"), std::string::npos);
+  }
   // Each collapse draws one critical guide, with a finite positive amplitude
   // (the fitted one, or through the data where the fit has none).
   int collapses = 0;
@@ -279,7 +290,7 @@ TEST(Pipeline, CollectionRunsEachSceneThenYGammaAgainstDelta) {
   std::ifstream hj(dir + "/report.html");
   const std::string html((std::istreambuf_iterator<char>(hj)), {});
   std::size_t images = 0;
-  for (std::size_t at = 0; (at = html.find("data:image/png;base64", at)) != std::string::npos; ++at) ++images;
+  for (std::size_t at = 0; (at = html.find("data:image/svg+xml;base64", at)) != std::string::npos; ++at) ++images;
   EXPECT_EQ(images, 2u);  // Figs. yg and ygd drawn (gnuplot ran) and embedded
   std::ifstream aj(dir + "/analysis.json");
   const nlohmann::json an = nlohmann::json::parse(aj);
