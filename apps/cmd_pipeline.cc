@@ -251,8 +251,13 @@ void pipeline_dry_run(const PipelineOptions& o) {
   print_cost_estimate(sc, jobs);
 }
 
-void pipeline(PipelineOptions o) {
-  if (o.dry_run) return pipeline_dry_run(o);
+// Returns the analysis it wrote (DIR/analysis.json), for a collection's
+// joint analysis; empty on a dry run and on MPI ranks other than 0.
+nlohmann::json pipeline(PipelineOptions o) {
+  if (o.dry_run) {
+    pipeline_dry_run(o);
+    return {};
+  }
   if (o.scene.empty()) {  // the embedded default scene, written beside the output
     std::filesystem::create_directories(o.out);
     o.scene = o.out + "/demo.toml";
@@ -304,13 +309,13 @@ void pipeline(PipelineOptions o) {
     }
   }
   generate_scan(o.scene, o.out, o.jobs, o.quiet);
-  if (farm_rank() != 0) return;
+  if (farm_rank() != 0) return {};
   const Scene scene = load_scene(o.out + "/scene.toml");
   const int threads = jobs_or_cores(o.jobs);
   if (!o.quiet) std::printf("jamscale pipeline: fitting (free, mean-field, Hatano, joint; %d bootstrap replicas)\n", o.bootstrap);
   const nlohmann::json an = analyse(o.out, scene, o.bootstrap, threads);
   write_file_atomically(o.out + "/analysis.json", an.dump(2) + "\n");
-  const std::string html = write_report(o.out);
+  const std::string html = write_report(o.out, an);
 
   std::printf("\njamscale pipeline: %s\n", scene.name.c_str());
   for (const auto& [name, oa] : an["observables"].items()) {
@@ -336,10 +341,12 @@ void pipeline(PipelineOptions o) {
     }
   }
   std::printf("  report: %s (and %s/report.md)\n", html.c_str(), o.out.c_str());
+  return an;
 }
 
 // A collection (Figs. yg, ygd): each scene's pipeline into DIR/<scene name>,
 // then y_gamma and y'_gamma against Delta from their critical analyses.
+
 void run_collection(const Collection& c, const PipelineOptions& o) {
   std::vector<Scene> scenes;
   for (const auto& path : c.scenes) {
@@ -360,9 +367,8 @@ void run_collection(const Collection& c, const PipelineOptions& o) {
     po.out = o.out + "/" + scenes[i].name;
     po.budget = budget;
     if (!o.quiet) std::printf("jamscale pipeline: collection %s, part %zu of %zu: %s\n", c.name.c_str(), i + 1, scenes.size(), po.scene.c_str());
-    pipeline(po);
+    const nlohmann::json an = pipeline(po);
     if (farm_rank() != 0 || o.dry_run) continue;
-    const nlohmann::json an = nlohmann::json::parse(slurp_file(po.out + "/analysis.json"));
     points.push_back({an["delta"].get<double>(), analysis_from_json(an["analyses"]["critical"])});
     parts.push_back({{"scene", scenes[i].name}, {"dir", po.out}, {"delta", an["delta"]}});
   }
@@ -376,7 +382,7 @@ void run_collection(const Collection& c, const PipelineOptions& o) {
   const Analysis scan = delta_scan_analysis(points);
   an["analyses"][scan.kind] = analysis_json(scan);
   write_file_atomically(o.out + "/analysis.json", an.dump(2) + "\n");
-  const std::string html = write_report(o.out);
+  const std::string html = write_report(o.out, an);
   std::printf("\njamscale pipeline: collection %s\n", c.name.c_str());
   for (const auto& f : scan.findings) std::printf("  %s\n", f.c_str());
   std::printf("  report: %s (and %s/report.md)\n", html.c_str(), o.out.c_str());

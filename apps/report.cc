@@ -210,11 +210,14 @@ Answer the_answer(const nlohmann::json& an) {
 }  // namespace
 
 std::string write_report(const std::string& dir) {
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
-    throw InvalidValue("report: gnuplot not found (Debian: apt-get install gnuplot-nox)");
   const std::string apath = dir + "/analysis.json";
   if (!fs::exists(apath)) throw InvalidValue("report: " + apath + " missing; run jamscale pipeline first");
-  const nlohmann::json an = nlohmann::json::parse(slurp(apath));
+  return write_report(dir, nlohmann::json::parse(slurp(apath)));
+}
+
+std::string write_report(const std::string& dir, const nlohmann::json& an) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
+    throw InvalidValue("report: gnuplot not found (Debian: apt-get install gnuplot-nox)");
   if (an.contains("collection")) return write_collection_report(dir, an);
   const std::string table_path = an.at("table").get<std::string>();
   const Table table = load_table(table_path);
@@ -459,10 +462,9 @@ std::string write_report(const std::string& dir) {
       md << "| " << obs_name << " | " << mode << " | (fit failed: " << fit["error"].get<std::string>() << ") | | | | | | | |\n";
       return;
     }
-    const Observable obs = *parse_observable(obs_name == "joint" ? "S" : obs_name);
     std::vector<std::string> names{"phi_J"};
     if (obs_name != "joint") {
-      const ExponentNames nm = exponent_names(obs);
+      const ExponentNames nm = exponent_names(*parse_observable(obs_name));
       names.insert(names.end(), {nm.phi, nm.gamma, "A", "rate_scale"});
     } else {
       for (const auto& [k, v] : fit.items())
