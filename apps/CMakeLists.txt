@@ -20,6 +20,7 @@ add_executable(jamscale
   cmd_scenes.cc
   report.cc
   report_analyses.cc
+  figure.cc
   structure_figures.cc
   merge.cc
   mpi_farm.cc

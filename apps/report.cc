@@ -13,6 +13,7 @@
 #include "atomic_file.h"
 #include "cli_common.h"
 #include "exponents.h"
+#include "figure.h"
 #include "fit_tools.h"
 #include "grid.h"
 #include "master_curve.h"
@@ -46,6 +47,20 @@ std::string base64(const std::string& in) {
     out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], '='};
   }
   return out;
+}
+
+// The one page both reports use (a scan's and a collection's): its title,
+// the style, a line that says how many figures the browser loaded, the body.
+std::string page_html(const std::string& title, const std::string& body) {
+  const std::string t = html_escape(title);
+  return "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>jamscale report: " + t +
+         "</title>\n<style>body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse}"
+         "td,th{border:1px solid #ccc;padding:3px 6px}td.num{text-align:right;font-family:monospace}img{max-width:100%}"
+         "</style></head><body>\n<h1>jamscale report: " + t + "</h1>\n"
+         "<p id='figure-check'>figures not checked (JavaScript off)</p>\n" + body +
+         "<script>window.addEventListener('load',function(){var im=document.images,ok=0;for(var i=0;i<im.length;i++)"
+         "if(im[i].complete&&im[i].naturalWidth>0)ok++;document.getElementById('figure-check').textContent="
+         "'figures loaded: '+ok+' of '+im.length;});</script>\n</body></html>\n";
 }
 
 // A figure in the HTML page: its SVG, embedded (the page stands alone).
@@ -83,12 +98,9 @@ std::string write_collection_report(const std::string& dir, const nlohmann::json
      << parts.str() << sec.md << "## Provenance\n\n" << provenance.str();
   write_file_atomically(dir + "/report.md", md.str());
   embed_figures(sec, fig_dir);
-  html << "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>jamscale report: " << html_escape(name)
-       << "</title>\n<style>body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse}"
-          "td,th{border:1px solid #ccc;padding:3px 6px}img{max-width:100%}</style></head><body>\n<h1>jamscale report: "
-       << html_escape(name) << "</h1>\n<h2>Parts</h2><pre>" << html_escape(parts.str()) << "</pre>\n" << sec.html
-       << "<h2>Provenance</h2><pre>" << html_escape(provenance.str()) << "</pre>\n</body></html>\n";
-  write_file_atomically(dir + "/report.html", html.str());
+  html << "<h2>Parts</h2><pre>" << html_escape(parts.str()) << "</pre>\n" << sec.html << "<h2>Provenance</h2><pre>"
+       << html_escape(provenance.str()) << "</pre>\n";
+  write_file_atomically(dir + "/report.html", page_html(name, html.str()));
   return dir + "/report.html";
 }
 
@@ -237,27 +249,19 @@ std::string write_report(const std::string& dir, const nlohmann::json& an) {
 
     // 1. Raw data: X against gdot, one curve per phi.
     {
-      const std::string name = "raw_" + obs_name;
-      std::ofstream dat(fig_dir + "/" + name + ".dat");
+      Plot p{"raw_" + obs_name, obs_name + " against gdot for each phi (raw data, one standard error)",
+             "shear rate gdot", obs_name, true, true};
+      p.data_comment = "gdot " + obs_name + " " + obs_name + "_err, one block per phi";
       std::map<double, std::vector<std::size_t>> by_phi;
       for (std::size_t i = 0; i < d.size(); ++i) by_phi[d.phi[i]].push_back(i);
-      dat << "# gdot " << obs_name << " " << obs_name << "_err, one block per phi\n";
-      std::ostringstream plot;
-      int block = 0;
       for (const auto& [phi, idx] : by_phi) {
-        dat << "# phi = " << exact(phi) << "\n";
-        for (std::size_t i : idx) dat << exact(d.gdot[i]) << " " << exact(d.value[i]) << " " << exact(d.err[i]) << "\n";
-        dat << "\n\n";
-        plot << (block ? ", \\\n     " : "plot ") << "'" << name << ".dat' index " << block
-             << " using 1:2:3 with yerrorlines title 'phi = " << num(phi) << "'";
-        ++block;
+        std::vector<double> x, y, e;
+        for (std::size_t i : idx) x.push_back(d.gdot[i]), y.push_back(d.value[i]), e.push_back(d.err[i]);
+        Layer l = data_layer(Layer::Kind::error_lines, "phi = " + num(phi), x, y, e);
+        l.comment = "phi = " + exact(phi);
+        p.layers.push_back(std::move(l));
       }
-      dat.close();
-      std::ofstream gp(fig_dir + "/" + name + ".gp");
-      gp << header(name, "shear rate gdot", obs_name, true, true) << plot.str() << "\n";
-      gp.close();
-      if (gnuplot(fig_dir, name))
-        figures.push_back({name, obs_name + " against gdot for each phi (raw data, one standard error)"});
+      if (render(p, fig_dir)) figures.push_back({p.name, p.caption});
     }
     // 2. Collapse in the paper's two-branch form: the free fit, and the
     // mean-field exponents with phi_J fitted (Figs. S_Dhalf, S_Dtwo, S_LJ, S:elastic).
@@ -269,40 +273,39 @@ std::string write_report(const std::string& dir, const nlohmann::json& an) {
       };
       const double phi_J = value("phi_J", NAN), a = value(nm.phi, NAN), b = value(nm.gamma, NAN);
       if (!(std::isfinite(phi_J) && std::isfinite(a) && std::isfinite(b))) continue;
-      const std::string name = (mode == "free" ? "collapse_" : "collapse_mf_") + obs_name;
-      std::ofstream dat(fig_dir + "/" + name + ".dat");
       // With a fitted correction to scaling, X = (scaling form) (1 + c (r gdot)^w): the data are divided by
       // that factor, so that they lie on the master curves, which are drawn without it.
       const double corr_c = value("correction", 0.0), corr_w = value("correction_exponent", NAN);
       const double corr_r = value("rate_scale", NAN);
       const bool corrected = corr_c != 0.0 && std::isfinite(corr_w) && std::isfinite(corr_r);
       auto correction = [&](double gdot) { return corrected ? 1.0 + corr_c * std::pow(corr_r * gdot, corr_w) : 1.0; };
-      dat << "# gdot/|Phi|^(a/b)  X/|Phi|^a  err" << (corrected ? " (X divided by 1 + c (r gdot)^w)" : "")
-          << "; block 0 jammed (Phi > 0), block 1 unjammed (Phi < 0)\n";
-      for (int branch : {1, -1}) {
-        for (std::size_t i = 0; i < d.size(); ++i) {
-          const double Phi = d.phi[i] - phi_J;
-          if (Phi * branch <= 0) continue;
-          const double s = std::pow(std::abs(Phi), a) * correction(d.gdot[i]);
-          dat << exact(d.gdot[i] / std::pow(std::abs(Phi), a / b)) << " " << exact(d.value[i] / s) << " "
-              << exact(d.err[i] / s) << "\n";
-        }
-        dat << "\n\n";
+      // The data of each branch: x = gdot / |Phi|^(a/b), y = X / |Phi|^a.
+      std::vector<double> bx[2], by[2], be[2];  // [jammed, unjammed]
+      for (std::size_t i = 0; i < d.size(); ++i) {
+        const double Phi = d.phi[i] - phi_J;
+        if (Phi == 0) continue;
+        const int k = Phi > 0 ? 0 : 1;
+        const double s = std::pow(std::abs(Phi), a) * correction(d.gdot[i]);
+        bx[k].push_back(d.gdot[i] / std::pow(std::abs(Phi), a / b));
+        by[k].push_back(d.value[i] / s);
+        be[k].push_back(d.err[i] / s);
       }
-      // The fitted master curve of each branch (blocks 2 jammed, 3 unjammed):
-      // with u = Phi / (r gdot)^(b/a), x = gdot / |Phi|^(a/b) = |u|^(-a/b) / r
-      // and X / |Phi|^a = A |u|^(-a) H(u) (the correction to scaling, which
-      // depends on gdot apart, left out), over the data's range of |u|.
+      // The fitted master curve of each branch: with u = Phi / (r gdot)^(b/a),
+      // x = gdot / |Phi|^(a/b) = |u|^(-a/b) / r and X / |Phi|^a = A |u|^(-a) H(u)
+      // (the correction to scaling, which depends on gdot apart, left out),
+      // over the data's range of |u|.
       const double A = value("A", NAN), r = value("rate_scale", NAN);
       const bool curve = fit.contains("master_curve") && fit["master_curve"].contains(obs_name) && std::isfinite(A) &&
                          std::isfinite(r);
+      std::vector<double> cx[2], cy[2];
       if (curve) {
         const auto& mc = fit["master_curve"][obs_name];
         const ClampedSpline spline(mc["knots_zeta"].get<std::vector<double>>());
         const std::vector<double> y = mc["spline"].get<std::vector<double>>();
         const Asymptotes as = asymptotes(obs);
         const double jp = a * (1 - as.c_jammed / b), jm = a * (1 - as.c_unjammed / b);
-        for (int branch : {1, -1}) {
+        for (int k : {0, 1}) {
+          const int branch = k == 0 ? 1 : -1;
           double lo = INFINITY, hi = 0;
           for (std::size_t i = 0; i < d.size(); ++i) {
             const double Phi = d.phi[i] - phi_J;
@@ -311,24 +314,16 @@ std::string write_report(const std::string& dir, const nlohmann::json& an) {
             lo = std::min(lo, u), hi = std::max(hi, u);
           }
           if (hi > lo)
-            for (int k = 0; k <= 200; ++k) {
-              const double u = lo * std::pow(hi / lo, k / 200.0);
-              const double lnH = log_master_curve(branch * u, jp, jm, spline, y.data());
-              dat << exact(std::pow(u, -a / b) / r) << " " << exact(A * std::pow(u, -a) * std::exp(lnH)) << "\n";
+            for (int q = 0; q <= 200; ++q) {
+              const double u = lo * std::pow(hi / lo, q / 200.0);
+              cx[k].push_back(std::pow(u, -a / b) / r);
+              cy[k].push_back(A * std::pow(u, -a) * std::exp(log_master_curve(branch * u, jp, jm, spline, y.data())));
             }
-          dat << "\n\n";
         }
       }
-      // The curves' 16-84 % band over the bootstrap replicas (blocks 4 jammed, 5 unjammed).
+      // The curves' 16-84 % band over the bootstrap replicas.
       const bool band = curve && fit["master_curve"][obs_name].contains("band_jammed") &&
                         fit["master_curve"][obs_name].contains("band_unjammed");
-      if (band)
-        for (const char* key : {"band_jammed", "band_unjammed"}) {
-          for (const auto& q : fit["master_curve"][obs_name][key])
-            dat << exact(q[0].get<double>()) << " " << exact(q[1].get<double>()) << " " << exact(q[2].get<double>()) << "\n";
-          dat << "\n\n";
-        }
-      dat.close();
       // Guides for the zero-shear limits pass through each branch's point of
       // smallest scaled rate. The critical guide takes the fitted amplitude
       // where the fit has one, else passes between the branches where they
@@ -351,102 +346,115 @@ std::string write_report(const std::string& dir, const nlohmann::json& an) {
         crit_amplitude = std::exp(both ? 0.5 * (log_c[0] + log_c[1]) : std::isfinite(log_c[0]) ? log_c[0] : log_c[1]);
       }
       const Asymptotes as = asymptotes(obs);
-      std::ofstream gp(fig_dir + "/" + name + ".gp");
-      gp << header(name, "gdot / |Phi|^{" + num(a / b) + "}", obs_name + " / |Phi|^{" + num(a) + "}", true, true)
-         // Two lines: one is wider than the plot beside an outside key.
-         << "set title 'phi\\_J = " << num(phi_J, 6) << ", " << esc(nm.phi) << " = " << num(a) << ", " << esc(nm.gamma)
-         << " = " << num(b) << "'.\"\\n\".'" << (mode == "free" ? "(free fit)" : "(mean-field exponents, phi\\_J fitted)") << "'\n"
-         << "crit(x) = " << exact(crit_amplitude) << " * x**" << exact(b) << "\n"
-         << "plot " << (band ? "'" + name + ".dat' index 4 using 1:2:3 with filledcurves fs transparent solid 0.2 noborder "
-                                   "lc 'red' title 'master curve, 16-84 % of the bootstrap', '" + name +
-                                   ".dat' index 5 using 1:2:3 with filledcurves fs transparent solid 0.2 noborder lc 'blue' "
-                                   "notitle, \\\n     "
-                             : std::string())
-         << "'" << name << ".dat' index 0 using 1:2:3 with yerrorbars pt 7 title 'jammed (phi > phi_J)', \\\n"
-         << "     '" << name << ".dat' index 1 using 1:2:3 with yerrorbars pt 6 title 'unjammed (phi < phi_J)', \\\n"
-         << "     crit(x) with lines lw 2 lc 'black' title 'gdot^{" << num(b) << "} (critical)'";
-      if (curve)
-        gp << ", \\\n     '" << name << ".dat' index 2 using 1:2 with lines lw 2 lc 'red' title 'fitted master curve, jammed', \\\n"
-           << "     '" << name << ".dat' index 3 using 1:2 with lines lw 2 lc 'blue' title 'fitted master curve, unjammed'";
+      Plot p{(mode == "free" ? "collapse_" : "collapse_mf_") + obs_name, "",
+             "gdot / |Phi|^{" + num(a / b) + "}", obs_name + " / |Phi|^{" + num(a) + "}", true, true};
+      p.caption = (mode == "free" ? std::string("collapse of ")
+                                  : "collapse with the mean-field exponents (chi2/dof " + num(fit.value("chi2_per_dof", NAN), 3) +
+                                        ") of ") +
+                  obs_name + ", Eq. (" + obs_name +
+                  ":scale) in the paper's two-branch form, with guide lines proportional to gdot^" + nm.gamma +
+                  " and the unjammed and jammed limits" +
+                  (band ? "; the fitted master curves with their 16-84 % band over the bootstrap replicas" : "") +
+                  (corrected ? "; the data divided by the fitted correction to scaling 1 + c (r gdot)^w (c = " +
+                                   num(corr_c, 3) + ", w = " + num(corr_w, 3) + ")"
+                             : "");
+      p.data_comment = std::string("x = gdot/|Phi|^(a/b), y = X/|Phi|^a") +
+                       (corrected ? " (X divided by 1 + c (r gdot)^w)" : "") +
+                       ": the bands (x lo hi), the jammed and unjammed data (x y err), the master curves (x y)";
+      // Two lines: one is wider than the plot beside an outside key.
+      p.title = "'phi\\_J = " + num(phi_J, 6) + ", " + esc(nm.phi) + " = " + num(a) + ", " + esc(nm.gamma) + " = " +
+                num(b) + "'.\"\\n\".'" + (mode == "free" ? "(free fit)" : "(mean-field exponents, phi\\_J fitted)") + "'";
+      p.definitions.push_back("crit(x) = " + exact(crit_amplitude) + " * x**" + exact(b));
+      if (band) {
+        const char* keys[2] = {"band_jammed", "band_unjammed"};
+        const char* colours[2] = {"lc 'red'", "lc 'blue'"};
+        for (int k : {0, 1}) {
+          Layer l;
+          l.kind = Layer::Kind::band;
+          l.title = k == 0 ? "master curve, 16-84 % of the bootstrap" : "";
+          l.comment = keys[k];
+          l.style = colours[k];
+          for (const auto& q : fit["master_curve"][obs_name][keys[k]])
+            l.rows.push_back({q[0].get<double>(), q[1].get<double>(), q[2].get<double>()});
+          p.layers.push_back(std::move(l));
+        }
+      }
+      p.layers.push_back(data_layer(Layer::Kind::error_bars, "jammed (phi > phi_J)", bx[0], by[0], be[0], "pt 7"));
+      p.layers.push_back(data_layer(Layer::Kind::error_bars, "unjammed (phi < phi_J)", bx[1], by[1], be[1], "pt 6"));
+      p.layers.push_back(function_layer("crit(x)", "gdot^{" + num(b) + "} (critical)", "lw 2 lc 'black'"));
+      if (curve) {
+        p.layers.push_back(data_layer(Layer::Kind::line, "fitted master curve, jammed", cx[0], cy[0], {}, "lw 2 lc 'red'"));
+        p.layers.push_back(data_layer(Layer::Kind::line, "fitted master curve, unjammed", cx[1], cy[1], {}, "lw 2 lc 'blue'"));
+      }
       if (std::isfinite(ux))
-        gp << ", \\\n     " << exact(uy) << " * (x / " << exact(ux) << ")**" << exact(as.c_unjammed)
-           << " with lines dt 3 lw 2 title 'gdot^{" << num(as.c_unjammed) << "} (unjammed)'";
+        p.layers.push_back(function_layer(exact(uy) + " * (x / " + exact(ux) + ")**" + exact(as.c_unjammed),
+                                          "gdot^{" + num(as.c_unjammed) + "} (unjammed)", "dt 3 lw 2"));
       if (as.c_jammed > 0 && std::isfinite(jx))
-        gp << ", \\\n     " << exact(jy) << " * (x / " << exact(jx) << ")**" << exact(as.c_jammed)
-           << " with lines dt 2 lw 2 title 'gdot (jammed)'";
-      gp << "\n";
-      gp.close();
-      if (gnuplot(fig_dir, name))
-        figures.push_back({name, (mode == "free" ? std::string("collapse of ") : "collapse with the mean-field exponents (chi2/dof " + num(fit.value("chi2_per_dof", NAN), 3) + ") of ") + obs_name + ", Eq. (" + obs_name + ":scale) in the paper's two-branch form, "
-                                 "with guide lines proportional to gdot^" + nm.gamma + " and the unjammed and jammed limits" +
-                                 (band ? "; the fitted master curves with their 16-84 % band over the bootstrap replicas" : "") +
-                                 (corrected ? "; the data divided by the fitted correction to scaling 1 + c (r gdot)^w (c = " +
-                                                  num(corr_c, 3) + ", w = " + num(corr_w, 3) + ")"
-                                            : "")});
+        p.layers.push_back(function_layer(exact(jy) + " * (x / " + exact(jx) + ")**" + exact(as.c_jammed), "gdot (jammed)",
+                                          "dt 2 lw 2"));
+      if (render(p, fig_dir)) figures.push_back({p.name, p.caption});
     }
-    // 3. Residuals of the free fit.
+    // 3. Residuals of the free fit, coloured by phi.
     if (oa.contains("residuals")) {
-      const std::string name = "residuals_" + obs_name;
-      std::ofstream dat(fig_dir + "/" + name + ".dat");
-      dat << "# gdot phi residual (ln X - ln model) / sigma_rel\n";
-      for (const auto& row : oa["residuals"]) dat << exact(row[1]) << " " << exact(row[0]) << " " << exact(row[2]) << "\n";
-      dat.close();
-      std::ofstream gp(fig_dir + "/" + name + ".gp");
-      gp << header(name, "shear rate gdot", "normalised residual", true, false)
-         << "plot '" << name << ".dat' using 1:3:2 with points pt 7 palette title 'colour: phi', 0 with lines lc 'black' notitle, "
-         << "1 with lines dt 2 lc 'gray' notitle, -1 with lines dt 2 lc 'gray' notitle\n";
-      gp.close();
-      if (gnuplot(fig_dir, name)) figures.push_back({name, "normalised residuals of the free fit of " + obs_name});
+      Plot p{"residuals_" + obs_name, "normalised residuals of the free fit of " + obs_name, "shear rate gdot",
+             "normalised residual", true, false};
+      p.data_comment = "gdot residual phi; residual = (ln X - ln model) / sigma_rel";
+      Layer l;
+      l.kind = Layer::Kind::coloured_points;
+      l.title = "colour: phi";
+      l.style = "pt 7";
+      for (const auto& row : oa["residuals"]) l.rows.push_back({row[1].get<double>(), row[2].get<double>(), row[0].get<double>()});
+      p.layers.push_back(std::move(l));
+      p.layers.push_back(function_layer("0", "", "lc 'black'"));
+      p.layers.push_back(function_layer("1", "", "dt 2 lc 'gray'"));
+      p.layers.push_back(function_layer("-1", "", "dt 2 lc 'gray'"));
+      if (render(p, fig_dir)) figures.push_back({p.name, p.caption});
     }
     // 4. Window scan.
     if (oa.contains("scan") && !oa["scan"].empty()) {
-      const std::string name = "scan_" + obs_name;
-      std::ofstream dat(fig_dir + "/" + name + ".dat");
-      dat << "# gdot_max " << nm.gamma << " err " << nm.phi << " err\n";
+      Plot p{"scan_" + obs_name, "free exponents of " + obs_name + " against the upper gdot limit of the fit (Sec. V (i))",
+             "upper limit of gdot", "fitted exponent", true, false};
+      p.data_comment = "gdot_max exponent err, one block per exponent";
+      std::vector<double> x, g, ge, f, fe;
       for (const auto& w : oa["scan"]) {
         if (!w[nm.gamma]["value"].is_number() || !w[nm.phi]["value"].is_number()) continue;
-        dat << exact(w["gdot_max"]) << " " << exact(w[nm.gamma]["value"]) << " " << exact(w[nm.gamma]["err"]) << " "
-            << exact(w[nm.phi]["value"]) << " " << exact(w[nm.phi]["err"]) << "\n";
+        x.push_back(w["gdot_max"].get<double>());
+        g.push_back(w[nm.gamma]["value"].get<double>()), ge.push_back(w[nm.gamma]["err"].get<double>());
+        f.push_back(w[nm.phi]["value"].get<double>()), fe.push_back(w[nm.phi]["err"].get<double>());
       }
-      dat.close();
-      std::ofstream gp(fig_dir + "/" + name + ".gp");
-      gp << header(name, "upper limit of gdot", "fitted exponent", true, false) << "plot '" << name
-         << ".dat' using 1:2:3 with yerrorlines pt 7 title '" << esc(nm.gamma) << "', '" << name
-         << ".dat' using 1:4:5 with yerrorlines pt 5 title '" << esc(nm.phi) << "', " << mf.b << " with lines dt 2 title '"
-         << esc(nm.gamma) << " mean-field', " << mf.a << " with lines dt 2 title '" << esc(nm.phi) << " mean-field'";
-      if (ht)
-        gp << ", " << ht->b << " with lines dt 3 title '" << esc(nm.gamma) << " Hatano', " << ht->a << " with lines dt 3 title '"
-           << esc(nm.phi) << " Hatano'";
-      gp << "\n";
-      gp.close();
-      if (gnuplot(fig_dir, name))
-        figures.push_back({name, "free exponents of " + obs_name + " against the upper gdot limit of the fit (Sec. V (i))"});
+      p.layers.push_back(data_layer(Layer::Kind::error_lines, nm.gamma, x, g, ge, "pt 7"));
+      p.layers.push_back(data_layer(Layer::Kind::error_lines, nm.phi, x, f, fe, "pt 5"));
+      p.layers.push_back(function_layer(exact(mf.b), std::string(nm.gamma) + " mean-field", "dt 2"));
+      p.layers.push_back(function_layer(exact(mf.a), std::string(nm.phi) + " mean-field", "dt 2"));
+      if (ht) {
+        p.layers.push_back(function_layer(exact(ht->b), std::string(nm.gamma) + " Hatano", "dt 3"));
+        p.layers.push_back(function_layer(exact(ht->a), std::string(nm.phi) + " Hatano", "dt 3"));
+      }
+      if (render(p, fig_dir)) figures.push_back({p.name, p.caption});
     }
     // 5. Local exponents, Eqs. (eq20)-(eq21).
     if (oa.contains("local") && oa["local"].contains("values") && !oa["local"]["values"].empty()) {
-      const std::string name = "local_" + obs_name;
-      std::ofstream dat(fig_dir + "/" + name + ".dat");
-      dat << "# sqrt(gdot1 gdot2) local_exponent its_standard_error\n";
       const auto& L = oa["local"];
+      Plot p{"local_" + obs_name,
+             "two-point local exponent " + std::string(nm.gamma) +
+                 " against gdot at the phi nearest phi_J, Eqs. (eq20)-(eq21): where the exponent changes",
+             "sqrt(gdot_1 gdot_2)", "local " + std::string(nm.gamma), true, false};
+      p.data_comment = "sqrt(gdot1 gdot2) local_exponent its_standard_error";
+      p.title = "'phi = " + num(L["phi"].get<double>()) + ": mean " + num(L["mean"].get<double>()) + " +- " +
+                num(L["two_sd"].get<double>(), 2) +
+                (L.value("two_sd_propagated", false) ? " (2 standard errors of the one pair)'" : " (2 sd)'");
       const bool with_errors = L.contains("errors") && L["errors"].size() == L["values"].size();
-      for (std::size_t k = 0; k < L["values"].size(); ++k)
-        dat << exact(std::sqrt(L["pairs"][k][0].get<double>() * L["pairs"][k][1].get<double>())) << " "
-            << exact(L["values"][k]) << " " << (with_errors ? exact(L["errors"][k]) : "0") << "\n";
-      dat.close();
-      std::ofstream gp(fig_dir + "/" + name + ".gp");
-      gp << header(name, "sqrt(gdot_1 gdot_2)", "local " + std::string(nm.gamma), true, false)
-         << "set title 'phi = " << num(L["phi"].get<double>()) << ": mean " << num(L["mean"].get<double>()) << " +- "
-         << num(L["two_sd"].get<double>(), 2)
-         << (L.value("two_sd_propagated", false) ? " (2 standard errors of the one pair)'\n" : " (2 sd)'\n")
-         << "plot '" << name << ".dat' using 1:2:3 with yerrorbars pt 7 ps 1.5 title 'two-point " << esc(nm.gamma)
-         << " (one standard error)', "
-         << mf.b << " with lines dt 2 title 'mean-field'";
-      if (ht) gp << ", " << ht->b << " with lines dt 3 title 'Hatano'";
-      gp << "\n";
-      gp.close();
-      if (gnuplot(fig_dir, name))
-        figures.push_back({name, "two-point local exponent " + std::string(nm.gamma) +
-                                     " against gdot at the phi nearest phi_J, Eqs. (eq20)-(eq21): where the exponent changes"});
+      std::vector<double> x, y, e;
+      for (std::size_t k = 0; k < L["values"].size(); ++k) {
+        x.push_back(std::sqrt(L["pairs"][k][0].get<double>() * L["pairs"][k][1].get<double>()));
+        y.push_back(L["values"][k].get<double>());
+        e.push_back(with_errors ? L["errors"][k].get<double>() : 0.0);
+      }
+      p.layers.push_back(data_layer(Layer::Kind::error_bars, "two-point " + std::string(nm.gamma) + " (one standard error)",
+                                    x, y, e, "pt 7 ps 1.5"));
+      p.layers.push_back(function_layer(exact(mf.b), "mean-field", "dt 2"));
+      if (ht) p.layers.push_back(function_layer(exact(ht->b), "Hatano", "dt 3"));
+      if (render(p, fig_dir)) figures.push_back({p.name, p.caption});
     }
   }
 
@@ -521,24 +529,15 @@ std::string write_report(const std::string& dir, const nlohmann::json& an) {
   write_file_atomically(dir + "/report.md", md.str());
 
   std::ostringstream html;
-  const std::string scene_name = html_escape(an.value("scene", std::string("scan")));
-  html << "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>jamscale report: " << scene_name
-       << "</title>\n<style>body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:collapse}"
-          "td,th{border:1px solid #ccc;padding:3px 6px}td.num{text-align:right;font-family:monospace}img{max-width:100%}"
-          "</style></head><body>\n<h1>jamscale report: " << scene_name << "</h1>\n"
-       << "<p id='figure-check'>figures not checked (JavaScript off)</p>\n" << answer.html
-       << "<h2>Figures</h2>\n";
+  html << answer.html << "<h2>Figures</h2>\n";
   for (const auto& f : figures)
     html << figure_html(fig_dir, f) << "\n";
   html << extra.html;
   html << "<details id='parameters'><summary><b>Full parameter table</b> (every fit, every parameter)</summary>\n" << rows.str()
        << "</details>\n";
   const std::string prov_html = html_escape(provenance_md.str());
-  html << "<h2>Provenance</h2><pre>" << prov_html << "</pre>\n"
-       << "<script>window.addEventListener('load',function(){var im=document.images,ok=0;for(var i=0;i<im.length;i++)"
-          "if(im[i].complete&&im[i].naturalWidth>0)ok++;document.getElementById('figure-check').textContent="
-          "'figures loaded: '+ok+' of '+im.length;});</script>\n</body></html>\n";
-  write_file_atomically(dir + "/report.html", html.str());
+  html << "<h2>Provenance</h2><pre>" << prov_html << "</pre>\n";
+  write_file_atomically(dir + "/report.html", page_html(an.value("scene", std::string("scan")), html.str()));
   return dir + "/report.html";
 }
 

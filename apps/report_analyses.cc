@@ -1,4 +1,5 @@
 #include "report_analyses.h"
+#include "figure.h"
 #include "report_tools.h"
 
 #include <algorithm>
@@ -31,51 +32,30 @@ std::string md_cell(const std::string& s) {
   return o;
 }
 
+// An analysis' figure as a Plot (figure.h): each curve with error bars as
+// points (joined unless the figure says not), each curve without as a line,
+// each guide A |x - x0|^e as a function.
 bool draw(const AnalysisFigure& f, const std::string& dir) {
-  std::ofstream dat(dir + "/" + f.name + ".dat");
-  dat << "# " << f.name << ": x y err, one block per curve\n";
-  double lo = INFINITY, hi = -INFINITY;
-  std::ostringstream plot;
-  int block = 0;
+  Plot p{f.name, f.caption, f.xlabel, f.ylabel, f.logx, f.logy};
+  p.data_comment = "x y err, one block per curve";
+  p.xrange_from_data = true;
   for (const auto& c : f.curves) {
-    dat << "# " << c.label << "\n";
-    for (std::size_t i = 0; i < c.x.size(); ++i) {
-      if (!std::isfinite(c.x[i]) || !std::isfinite(c.y[i])) continue;  // nothing to draw
-      // A point without an error bar is drawn with none (gnuplot would drop a NaN).
-      const double e = c.err.empty() || !std::isfinite(c.err[i]) ? 0.0 : c.err[i];
-      dat << exact(c.x[i]) << " " << exact(c.y[i]) << " " << exact(e) << "\n";
-      if (!c.err.empty()) lo = std::min(lo, c.x[i]), hi = std::max(hi, c.x[i]);
-    }
-    dat << "\n\n";
-    plot << (block ? ", \\\n     " : "plot ") << "'" << f.name << ".dat' index " << block
-         << (c.err.empty() ? " using 1:2 with lines lw 2 lc 'black'" : f.join ? " using 1:2:3 with yerrorlines pt 7" : " using 1:2:3 with yerrorbars pt 7")
-         << " title '"
-         << esc(c.label) << "'";
-    ++block;
+    const Layer::Kind kind = c.err.empty() ? Layer::Kind::line : f.join ? Layer::Kind::error_lines : Layer::Kind::error_bars;
+    p.layers.push_back(data_layer(kind, c.label, c.x, c.y, c.err, c.err.empty() ? "lw 2 lc 'black'" : "pt 7"));
   }
-  dat.close();
-  if (block == 0) return false;
+  if (p.layers.empty()) return false;
   int k = 0;
   for (const auto& g : f.guides) {
-    const std::string fn = "g" + std::to_string(k++);
-    plot << ", \\\n     " << fn << "(x) with lines lw 2" << (g.dashed ? " dt 2" : "") << " title '" << esc(g.label) << "'";
-  }
-  std::ofstream gp(dir + "/" + f.name + ".gp");
-  gp << header(f.name, f.xlabel, f.ylabel, f.logx, f.logy);
-  if (std::isfinite(lo) && hi > lo) {
-    if (f.logx) gp << "set xrange [" << exact(lo / 1.3) << ":" << exact(hi * 1.3) << "]\n";
-    else gp << "set xrange [" << exact(lo - 0.05 * (hi - lo)) << ":" << exact(hi + 0.05 * (hi - lo)) << "]\n";
-  }
-  k = 0;
-  for (const auto& g : f.guides) {
     // A |x - x0|^e; with x0 != 0 only on the side x < x0 (a divergence at x0).
-    gp << "g" << k++ << "(x) = ";
-    if (g.x0 == 0) gp << exact(g.amplitude) << " * x**" << exact(g.exponent) << "\n";
-    else gp << "(x < " << exact(g.x0) << " ? " << exact(g.amplitude) << " * (" << exact(g.x0) << " - x)**" << exact(g.exponent) << " : 1/0)\n";
+    const std::string fn = "g" + std::to_string(k++);
+    if (g.x0 == 0)
+      p.definitions.push_back(fn + "(x) = " + exact(g.amplitude) + " * x**" + exact(g.exponent));
+    else
+      p.definitions.push_back(fn + "(x) = (x < " + exact(g.x0) + " ? " + exact(g.amplitude) + " * (" + exact(g.x0) +
+                              " - x)**" + exact(g.exponent) + " : 1/0)");
+    p.layers.push_back(function_layer(fn + "(x)", g.label, g.dashed ? "lw 2 dt 2" : "lw 2"));
   }
-  gp << "set samples 400\n" << plot.str() << "\n";
-  gp.close();
-  return gnuplot(dir, f.name);
+  return render(p, dir);
 }
 
 }  // namespace

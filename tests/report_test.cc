@@ -75,24 +75,31 @@ gdot_log = { from = 3e-3, to = 3e-2, per_decade = 4 }
     std::size_t lines = 0;
     for (std::size_t at = text.find("crit(x) with lines"); at != std::string::npos; at = text.find("crit(x) with lines", at + 1)) ++lines;
     EXPECT_EQ(lines, 1u) << name;
-    // The fitted master curves are drawn, from the fit's spline (blocks 2, 3).
-    EXPECT_NE(text.find("index 2 using 1:2 with lines lw 2 lc 'red' title 'fitted master curve, jammed'"), std::string::npos)
-        << name;
+    // Blocks of the .dat file, in drawing order: the bootstrap bands (0, 1),
+    // the jammed and unjammed data (2, 3), the fitted master curves (4, 5).
     std::ifstream dat(dir + "/report/" + e.path().stem().string() + ".dat");
     const std::string data((std::istreambuf_iterator<char>(dat)), {});
-    std::size_t blocks = 0;
-    for (std::size_t at = data.find("\n\n\n"); at != std::string::npos; at = data.find("\n\n\n", at + 3)) ++blocks;
-    EXPECT_EQ(blocks, 6u) << name << ": jammed and unjammed data, the two curves, then their bootstrap bands";
-    // The bands (blocks 4, 5) are drawn, and each row's lower edge is below its upper one.
-    EXPECT_NE(text.find("index 4 using 1:2:3 with filledcurves"), std::string::npos) << name;
-    std::size_t band_start = 0;
-    for (int k = 0; k < 4; ++k) band_start = data.find("\n\n\n", band_start) + 3;
-    std::istringstream band(data.substr(band_start));
-    double x = 0, lo = 0, hi = 0;
+    std::vector<std::string> blocks;
+    for (std::size_t at = 0, next; (next = data.find("\n\n\n", at)) != std::string::npos; at = next + 3)
+      blocks.push_back(data.substr(at, next - at));
+    ASSERT_EQ(blocks.size(), 6u) << name << ": the two bands, the jammed and unjammed data, the two curves";
+    // The master curves are drawn from the fit's spline, the bands below them.
+    EXPECT_NE(text.find("index 4 using 1:2 with lines lw 2 lc 'red' title 'fitted master curve, jammed'"), std::string::npos)
+        << name;
+    EXPECT_NE(text.find("index 0 using 1:2:3 with filledcurves"), std::string::npos) << name;
+    // Each band row's lower edge is below its upper one.
     int rows = 0;
-    while (band >> x >> lo >> hi) {
-      EXPECT_LE(lo, hi) << name << " at x = " << x;
-      ++rows;
+    for (int k : {0, 1}) {
+      std::istringstream band(blocks[k]);
+      std::string line;
+      while (std::getline(band, line)) {
+        if (line.empty() || line[0] == '#') continue;
+        std::istringstream row(line);
+        double x = 0, lo = 0, hi = 0;
+        ASSERT_TRUE(row >> x >> lo >> hi) << name << ": " << line;
+        EXPECT_LE(lo, hi) << name << " at x = " << x;
+        ++rows;
+      }
     }
     EXPECT_GE(rows, 40) << name;
     ++collapses;
