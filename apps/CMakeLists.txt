@@ -1,6 +1,6 @@
 # What the commands compute, apart from their command lines: shared by the
 # jamscale command and the Python module (python/).
-add_library(jamscale_tools STATIC cli_common.cc fit_tools.cc simulate_tools.cc)
+add_library(jamscale_tools STATIC cli_common.cc figure.cc fit_tools.cc simulate_tools.cc)
 target_include_directories(jamscale_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(jamscale_tools PUBLIC jamscale_sim jamscale_table jamscale_fit nlohmann_json::nlohmann_json CLI11::CLI11)
 set_target_properties(jamscale_tools PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -20,7 +20,6 @@ add_executable(jamscale
   cmd_scenes.cc
   report.cc
   report_analyses.cc
-  figure.cc
   structure_figures.cc
   merge.cc
   mpi_farm.cc

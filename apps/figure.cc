@@ -31,9 +31,7 @@ Layer data_layer(Layer::Kind kind, std::string title, const std::vector<double>&
   l.kind = kind;
   l.title = std::move(title);
   l.style = std::move(style);
-  for (std::size_t i = 0; i < x.size() && i < y.size(); ++i)
-    // A point without an error bar is drawn with none (gnuplot would drop a NaN).
-    l.rows.push_back({x[i], y[i], i < z.size() && std::isfinite(z[i]) ? z[i] : 0.0});
+  for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) l.rows.push_back({x[i], y[i], i < z.size() ? z[i] : 0.0});
   return l;
 }
 
@@ -60,11 +58,16 @@ bool render(const Plot& p, const std::string& dir) {
       plot << l.function;
     } else {
       dat << "# " << (l.comment.empty() ? l.title : l.comment) << "\n";
+      // Every row as it is: gnuplot leaves out a point with a NaN (and breaks
+      // a joined line there).
       for (const auto& r : l.rows) {
-        if (!std::isfinite(r[0]) || !std::isfinite(r[1])) continue;  // nothing to draw
         dat << exact(r[0]) << " " << exact(r[1]) << " " << exact(r[2]) << "\n";
-        if (l.kind == Layer::Kind::error_bars || l.kind == Layer::Kind::error_lines) lo = std::min(lo, r[0]), hi = std::max(hi, r[0]);
+        if ((l.kind == Layer::Kind::error_bars || l.kind == Layer::Kind::error_lines) && std::isfinite(r[0]))
+          lo = std::min(lo, r[0]), hi = std::max(hi, r[0]);
       }
+      // An empty block would merge with the next one (gnuplot skips comment
+      // lines and extra blank lines), shifting every later index.
+      if (l.rows.empty()) dat << "nan nan nan\n";
       dat << "\n\n";
       plot << "'" << p.name << ".dat' index " << block++;
     }

@@ -22,7 +22,7 @@ struct Layer {
   };
   Kind kind = Kind::error_bars;
   std::string title;                       // empty: no key entry
-  std::vector<std::array<double, 3>> rows;  // data layers; rows with a non-finite x or y are left out
+  std::vector<std::array<double, 3>> rows;  // data layers, written as they are (gnuplot leaves out NaN points)
   std::string function;                    // Kind::function
   std::string style;                       // more gnuplot style, e.g. "pt 6", "lc 'red'", "dt 2"
   std::string comment;                     // the block's heading in the .dat file

@@ -227,9 +227,13 @@ std::string write_report(const std::string& dir) {
   return write_report(dir, nlohmann::json::parse(slurp(apath)));
 }
 
-std::string write_report(const std::string& dir, const nlohmann::json& an) {
+std::string write_report(const std::string& dir, const nlohmann::json& analysis) {
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
     throw InvalidValue("report: gnuplot not found (Debian: apt-get install gnuplot-nox)");
+  // The analysis as analysis.json holds it (JSON has no NaN: null), whether
+  // it comes from the pipeline's memory or from the file, so that both draw
+  // the same report.
+  const nlohmann::json an = nlohmann::json::parse(analysis.dump());
   if (an.contains("collection")) return write_collection_report(dir, an);
   const std::string table_path = an.at("table").get<std::string>();
   const Table table = load_table(table_path);

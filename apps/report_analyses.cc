@@ -41,7 +41,13 @@ bool draw(const AnalysisFigure& f, const std::string& dir) {
   p.xrange_from_data = true;
   for (const auto& c : f.curves) {
     const Layer::Kind kind = c.err.empty() ? Layer::Kind::line : f.join ? Layer::Kind::error_lines : Layer::Kind::error_bars;
-    p.layers.push_back(data_layer(kind, c.label, c.x, c.y, c.err, c.err.empty() ? "lw 2 lc 'black'" : "pt 7"));
+    Layer l = data_layer(kind, c.label, {}, {}, {}, c.err.empty() ? "lw 2 lc 'black'" : "pt 7");
+    for (std::size_t i = 0; i < c.x.size() && i < c.y.size(); ++i) {
+      if (!std::isfinite(c.x[i]) || !std::isfinite(c.y[i])) continue;  // nothing to draw
+      // A point without an error bar is drawn with none (gnuplot would drop a NaN).
+      l.rows.push_back({c.x[i], c.y[i], i < c.err.size() && std::isfinite(c.err[i]) ? c.err[i] : 0.0});
+    }
+    p.layers.push_back(std::move(l));
   }
   if (p.layers.empty()) return false;
   int k = 0;

@@ -60,7 +60,8 @@ inline bool gnuplot(const std::string& dir, const std::string& name) {
 
 inline std::string header(const std::string& name, const std::string& xlabel, const std::string& ylabel, bool logx, bool logy) {
   std::ostringstream gp;
-  gp << "# " << name << ": restyle and rerun with gnuplot " << name << ".gp\n"
+  gp << "# " << name << ": restyle and rerun with gnuplot " << name << ".gp (the PNG; report.html embeds " << name
+     << ".svg, which jamscale report redraws)\n"
      << "set terminal pngcairo size 900,620 enhanced font 'DejaVu Sans,12'\nset output '" << name << ".png'\n"
      << "set xlabel '" << esc(xlabel) << "'\nset ylabel '" << esc(ylabel) << "'\nset key outside right\nset grid\n";
   if (logx) gp << "set logscale x\nset format x '10^{%L}'\n";

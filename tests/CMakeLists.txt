@@ -44,6 +44,7 @@ jamscale_test(quality_collapse_test jamscale_fit)
 jamscale_test(window_stability_test jamscale_fit)
 add_dependencies(collapse_test jamscale)
 jamscale_test(report_test nlohmann_json::nlohmann_json)
+jamscale_test(figure_test jamscale_tools)
 add_dependencies(report_test jamscale)
 jamscale_test(analysis_test jamscale_fit jamscale_sim)
 
