@@ -28,13 +28,15 @@ std::string str(double x);
 // where KEEP_LAYOUT.
 std::string printable(const std::string& s, bool keep_layout = false);
 
+// The law's options; defaults LawParams' own.
 struct LawOptions {
-  std::string law = "power";
-  std::string damping = "linear";
-  double delta = 1.0;
-  double k = 1.0;
-  double eta = 1.0;
-  double epsilon = 1.0;
+  static inline const LawParams defaults{};
+  std::string law = to_string(defaults.law);
+  std::string damping = to_string(defaults.damping);
+  double delta = defaults.delta;
+  double k = defaults.k;
+  double eta = defaults.eta;
+  double epsilon = defaults.epsilon;
 };
 void add_law_options(CLI::App& app, LawOptions& o);
 LawParams validate_law(const LawOptions& o);

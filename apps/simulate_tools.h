@@ -13,26 +13,32 @@
 
 namespace jamscale::cli {
 
+// The command line's values, before they are checked into RunParams. The
+// defaults are RunParams' own (one table of them), but for two: dt, 0 until
+// given (then the law's default, params_check.h), and the g(r) range of
+// --structure, 5 sigma_0 (S(k) rings below k ~ 2 pi / r_max; a scene's
+// [structure] defaults to 2.5, part of the scenes' identity).
 struct SimulateOptions {
-  int dim = 2;
-  std::string dispersion = "poly";
+  static inline const RunParams defaults{};
+  int dim = defaults.dim;
+  std::string dispersion = to_string(defaults.dispersion);
   LawOptions law;
-  double phi = 0.84;
-  double gdot = 1e-3;
-  int n = 500;
+  double phi = defaults.phi;
+  double gdot = defaults.gdot;
+  int n = defaults.n;
   double dt = 0.0;
   bool dt_given = false;  // else the law's default
-  double strain = 10.0;
-  double discard_strain = 1.0;
-  double target_error = 0.0;
-  std::string target_observable = "S";
-  std::uint64_t seed = 1;
-  int sample_every = 0;
-  double skin = 0.3;
-  int threads = 1;
+  double strain = defaults.strain;
+  double discard_strain = defaults.discard_strain;
+  double target_error = defaults.target_error;
+  std::string target_observable = defaults.target_observable;
+  std::uint64_t seed = defaults.seed;
+  int sample_every = defaults.sample_every;
+  double skin = defaults.skin;
+  int threads = defaults.threads;
   std::string structure;  // g(r) and S(k) JSON; enables g(r)
-  double gr_r_max = 5.0, gr_dr = 0.01, gr_r_min = 0.0;
-  int gr_every = 10;
+  double gr_r_max = 5.0, gr_dr = defaults.gr_dr, gr_r_min = defaults.gr_r_min;
+  int gr_every = defaults.gr_every;
   std::string json;
   bool quiet = false;
 };
