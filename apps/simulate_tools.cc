@@ -22,30 +22,16 @@ std::string option_of(const std::string& field) {
 }  // namespace
 
 RunParams validate_simulate(const SimulateOptions& o) {
-  RunParams p;
+  RunParams p = o.p;
   const auto disp = parse_dispersion(o.dispersion);
   if (!disp) reject("--dispersion", o.dispersion, "poly, bi or mono");
   p.dispersion = *disp;
   p.law = validate_law(o.law);
-  p.dim = o.dim;
-  p.phi = o.phi;
-  p.gdot = o.gdot;
-  p.n = o.n;
-  p.skin = o.skin;
-  p.threads = o.threads;
-  if (!o.structure.empty()) {
-    p.gr_r_max = o.gr_r_max;
-    p.gr_dr = o.gr_dr;
-    p.gr_r_min = o.gr_r_min;
-    p.gr_every = o.gr_every;
-  }
-  p.dt = o.dt;
-  p.discard_strain = o.discard_strain;
-  p.strain = o.strain;
-  p.target_error = o.target_error;
-  p.target_observable = o.target_observable;
-  p.sample_every = o.sample_every;
-  p.seed = o.seed;
+  // g(r) only with --structure; without it, its settings are RunParams' (off).
+  const RunParams off;
+  p.gr_r_max = o.structure.empty() ? off.gr_r_max : o.gr_r_max;
+  if (o.structure.empty()) p.gr_dr = off.gr_dr, p.gr_r_min = off.gr_r_min, p.gr_every = off.gr_every;
+  if (!o.dt_given) p.dt = 0.0;  // the law's default (check_run_params)
   if (const auto e = check_run_params(p, o.dt_given)) {
     // check_box explains itself in a full sentence naming --n.
     if (e->range.rfind("--n ", 0) == 0) throw InvalidValue(e->range);

@@ -100,18 +100,18 @@ std::string simulate(int dim, double phi, double gdot, int n, double strain, dou
                      const std::string& dispersion, const std::string& law, const std::string& damping, double delta,
                      double k, double eta, double epsilon, double skin, int threads) {
   cli::SimulateOptions o;
-  o.dim = dim;
-  o.phi = phi;
-  o.gdot = gdot;
-  o.n = n;
-  o.strain = strain;
-  o.discard_strain = discard_strain;
-  o.target_error = target_error;
-  o.target_observable = target_observable;
-  o.seed = seed;
-  o.sample_every = sample_every;
+  o.p.dim = dim;
+  o.p.phi = phi;
+  o.p.gdot = gdot;
+  o.p.n = n;
+  o.p.strain = strain;
+  o.p.discard_strain = discard_strain;
+  o.p.target_error = target_error;
+  o.p.target_observable = target_observable;
+  o.p.seed = seed;
+  o.p.sample_every = sample_every;
   o.dt_given = dt.has_value();
-  o.dt = dt.value_or(0.0);
+  o.p.dt = dt.value_or(0.0);
   o.dispersion = dispersion;
   o.law.law = law;
   o.law.damping = damping;
@@ -119,8 +119,8 @@ std::string simulate(int dim, double phi, double gdot, int n, double strain, dou
   o.law.k = k;
   o.law.eta = eta;
   o.law.epsilon = epsilon;
-  o.skin = skin;
-  o.threads = threads;
+  o.p.skin = skin;
+  o.p.threads = threads;
   const RunParams p = cli::validate_simulate(o);
   RunResult r;
   {
