@@ -79,7 +79,9 @@ TEST(Parallel, SpatialOrderIsAPermutationThatGroupsCells) {
     EXPECT_EQ(p.x[0][k], before.x[0][order[k]]);
     EXPECT_EQ(p.v[1][k], before.v[1][order[k]]);
     EXPECT_EQ(p.sigma[k], before.sigma[order[k]]);
-    if (k > 0) ASSERT_LE(grid.cell_of(p, k - 1), grid.cell_of(p, k));
+    if (k > 0) {
+      ASSERT_LE(grid.cell_of(p, k - 1), grid.cell_of(p, k));
+    }
   }
 }
 
