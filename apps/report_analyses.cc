@@ -41,7 +41,7 @@ bool draw(const AnalysisFigure& f, const std::string& dir) {
   p.xrange_from_data = true;
   for (const auto& c : f.curves) {
     const Layer::Kind kind = c.err.empty() ? Layer::Kind::line : f.join ? Layer::Kind::error_lines : Layer::Kind::error_bars;
-    Layer l = data_layer(kind, c.label, {}, {}, {}, c.err.empty() ? "lw 2 lc 'black'" : "pt 7");
+    Layer l{kind, c.label, {}, {}, c.err.empty() ? "lw 2 lc 'black'" : "pt 7"};
     for (std::size_t i = 0; i < c.x.size() && i < c.y.size(); ++i) {
       if (!std::isfinite(c.x[i]) || !std::isfinite(c.y[i])) continue;  // nothing to draw
       // A point without an error bar is drawn with none (gnuplot would drop a NaN).

@@ -9,17 +9,12 @@
 
 namespace jamscale::cli {
 
-namespace {
-
-// Option names of RunParams fields on the command line.
 std::string option_of(const std::string& field) {
   std::string o = "--" + field;
   for (auto& c : o)
     if (c == '_') c = '-';
   return o;
 }
-
-}  // namespace
 
 RunParams validate_simulate(const SimulateOptions& o) {
   RunParams p = o.p;
@@ -31,7 +26,6 @@ RunParams validate_simulate(const SimulateOptions& o) {
   const RunParams off;
   p.gr_r_max = o.structure.empty() ? off.gr_r_max : o.gr_r_max;
   if (o.structure.empty()) p.gr_dr = off.gr_dr, p.gr_r_min = off.gr_r_min, p.gr_every = off.gr_every;
-  if (!o.dt_given) p.dt = 0.0;  // the law's default (check_run_params)
   if (const auto e = check_run_params(p, o.dt_given)) {
     // check_box explains itself in a full sentence naming --n.
     if (e->range.rfind("--n ", 0) == 0) throw InvalidValue(e->range);

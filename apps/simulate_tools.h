@@ -17,7 +17,7 @@ namespace jamscale::cli {
 // (RunParams, with its defaults), bound to the options as they are; the
 // names (dispersion, law, damping) are parsed into it by validate_simulate.
 // Two values differ from RunParams': dt, whose default is the law's
-// (params_check.h) until --dt is given, and the g(r) range of --structure,
+// (check_run_params fills it) until --dt is given, and the g(r) range of --structure,
 // 5 sigma_0 (S(k) rings below k ~ 2 pi / r_max; a scene's [structure]
 // defaults to 2.5, part of the scenes' identity), since RunParams' 0 means off.
 struct SimulateOptions {
@@ -31,6 +31,8 @@ struct SimulateOptions {
   bool quiet = false;
 };
 
+// The command-line option of a RunParams field: gr_r_max -> --gr-r-max.
+std::string option_of(const std::string& field);
 // One-line InvalidValue naming the option (--phi, --n, ...) and the accepted range.
 RunParams validate_simulate(const SimulateOptions& o);
 nlohmann::json inputs_json(const RunParams& p);

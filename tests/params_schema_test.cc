@@ -19,6 +19,7 @@
 #include "run.h"
 #include "scene.h"
 #include "shell.h"
+#include "simulate_tools.h"
 
 namespace jamscale {
 namespace {
@@ -136,20 +137,13 @@ TEST(ParamsSchema, TheIdentityCheckNamesNumbersBeforeGOfRBeforeNames) {
   EXPECT_EQ(inputs_mismatch(old, r), "");
 }
 
-std::string option_of(const std::string& name) {
-  std::string o = "--" + name;
-  for (auto& c : o)
-    if (c == '_') c = '-';
-  return o;
-}
-
 TEST(ParamsSchema, TheCommandLineTakesEveryFieldAndItsJsonRecordsEach) {
   const RunParams p = every_field_set();
   const std::string dir = ::testing::TempDir() + "/schema_cli_" + std::to_string(getpid());
   fs::create_directories(dir);
   std::string cmd = std::string(JAMSCALE_BINARY) + " simulate --quiet --json " + dir + "/s.json --structure " + dir +
                     "/g.json";
-  for (const ParamField& f : param_fields()) cmd += " " + option_of(f.name) + " " + f.shown(p);
+  for (const ParamField& f : param_fields()) cmd += " " + cli::option_of(f.name) + " " + f.shown(p);
   const testing::Outcome o = testing::sh(cmd);
   ASSERT_EQ(o.status, 0) << cmd << "\n" << o.out;
   const nlohmann::json in = nlohmann::json::parse(std::ifstream(dir + "/s.json"))["inputs"];
