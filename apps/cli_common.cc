@@ -47,41 +47,63 @@ std::string str(double x) {
   return os.str();
 }
 
-void add_law_options(CLI::App& app, LawOptions& o) {
-  app.add_option("--law", o.law,
-                 "Elastic contact law: 'power' = k xi^Delta, Eq. (elastic:force); 'lj' = repulsive "
-                 "Lennard-Jones cut at sigma_ij, Eq. (repLJ)")
-      ->capture_default_str();
-  app.add_option("--delta", o.delta, "Exponent Delta of the power law (> 0; 1 = linear spring, 1.5 = Hertz)")
-      ->capture_default_str();
-  app.add_option("--damping", o.damping,
-                 "Dashpot: 'linear' f_vis = -eta v_n, Eq. (dis:lin); 'hertz' f_vis = -eta sqrt(xi) v_n, "
-                 "Eq. (dis:her)")
-      ->capture_default_str();
-  app.add_option("--k", o.k, "Spring constant k of the power law (> 0; the unit of force, k = 1)")
-      ->capture_default_str();
-  app.add_option("--eta", o.eta,
-                 "Viscous constant eta (>= 0); eta = 1 gives restitution e = 0.043 for the linear "
-                 "model, eta = 0.018 gives e = 0.96")
-      ->capture_default_str();
-  app.add_option("--epsilon", o.epsilon, "Energy scale epsilon of the LJ law (> 0; the unit of energy)")
-      ->capture_default_str();
+std::string option_of(const std::string& field) {
+  std::string o = "--" + field;
+  for (auto& c : o)
+    if (c == '_') c = '-';
+  return o;
 }
 
-LawParams validate_law(const LawOptions& o) {
-  LawParams p;
-  const auto law = parse_law(o.law);
-  if (!law) reject("--law", o.law, "power or lj");
-  p.law = *law;
-  const auto damping = parse_damping(o.damping);
-  if (!damping) reject("--damping", o.damping, "linear or hertz");
-  p.damping = *damping;
-  p.delta = o.delta;
-  p.k = o.k;
-  p.eta = o.eta;
-  p.epsilon = o.epsilon;
-  if (const auto e = check_law(p)) reject("--" + e->field, e->value, e->range);
-  return p;
+void set_param(RunParams& p, const ParamField& f, const std::string& text) {
+  const std::string option = option_of(f.name);
+  switch (f.kind) {
+    case ParamField::Kind::text:
+      if (!f.set_text(p, text)) reject(option, text, f.choices);
+      return;
+    case ParamField::Kind::number: {
+      double v = 0.0;
+      if (!CLI::detail::lexical_cast(text, v)) reject(option, text, "a number");
+      f.set_number(p, v);
+      return;
+    }
+    case ParamField::Kind::integer: {
+      const std::string range = std::to_string(f.lo) + " to " + std::to_string(f.hi);
+      if (f.lo == 0 && text.find('-') != std::string::npos)  // strtoull would wrap -3 to 2^64 - 3
+        reject(option, text, range + " (a negative value would wrap around)");
+      std::int64_t v = 0;
+      std::uint64_t u = 0;
+      if (f.lo < 0 ? !CLI::detail::lexical_cast(text, v) : !CLI::detail::lexical_cast(text, u))
+        reject(option, text, "an integer");
+      if (f.lo < 0 ? (v < f.lo || (v > 0 && static_cast<std::uint64_t>(v) > f.hi)) : u > f.hi)
+        reject(option, text, range);
+      // An unsigned member gets u's bits back through the int64 (modular).
+      f.set_integer(p, f.lo < 0 ? v : static_cast<std::int64_t>(u));
+      return;
+    }
+  }
+}
+
+const RunParams& shown_defaults() {
+  static const RunParams d = [] {
+    RunParams p;
+    p.gr_r_max = RunParams::gr_r_max_when_on;
+    return p;
+  }();
+  return d;
+}
+
+void add_param_options(CLI::App& app, RunParams& p, bool (*pick)(const ParamField&)) {
+  for (const ParamField& f : param_fields()) {
+    if (!pick(f)) continue;
+    CLI::Option* o = app.add_option_function<std::string>(
+        option_of(f.name), [&p, &f](const std::string& v) { set_param(p, f, v); }, f.help);
+    o->type_name(f.kind == ParamField::Kind::text ? "TEXT" : f.kind == ParamField::Kind::integer ? "INT" : "FLOAT");
+    if (f.name == "dt") continue;
+    const RunParams& d = shown_defaults();
+    o->default_str(f.kind == ParamField::Kind::text      ? f.text(d)
+                   : f.kind == ParamField::Kind::integer ? f.shown(d)
+                                                         : str(f.number(d)));
+  }
 }
 
 nlohmann::json law_json(const LawParams& law) {

@@ -1,5 +1,6 @@
-// What every subcommand shares: contact-law options, validation messages,
-// provenance, atomic JSON output, number formatting and progress display.
+// What every subcommand shares: the state point's options (from the
+// parameter schema), validation messages, provenance, atomic JSON output,
+// number formatting and progress display.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -10,6 +11,8 @@
 #include <string>
 
 #include "contact.h"
+#include "params_schema.h"
+#include "run.h"
 #include "statistics.h"
 
 namespace jamscale::cli {
@@ -28,18 +31,21 @@ std::string str(double x);
 // where KEEP_LAYOUT.
 std::string printable(const std::string& s, bool keep_layout = false);
 
-// The law's options; defaults LawParams' own.
-struct LawOptions {
-  static inline const LawParams defaults{};
-  std::string law = to_string(defaults.law);
-  std::string damping = to_string(defaults.damping);
-  double delta = defaults.delta;
-  double k = defaults.k;
-  double eta = defaults.eta;
-  double epsilon = defaults.epsilon;
-};
-void add_law_options(CLI::App& app, LawOptions& o);
-LawParams validate_law(const LawOptions& o);
+// The command-line option of a RunParams field: gr_r_max -> --gr-r-max.
+std::string option_of(const std::string& field);
+// Sets the field F of P from TEXT as the command line spells it (the Python
+// module passes its arguments so too). Refused in reject's words, naming the
+// option: a name F does not accept, a text that is not a number (an
+// integer), an integer F's member cannot hold (a negative seed would wrap).
+// Ranges are check_run_params' (params_check.h).
+void set_param(RunParams& p, const ParamField& f, const std::string& text);
+// The default a user is told: RunParams{}'s, with g(r)'s range where g(r) is
+// taken (RunParams::gr_r_max_when_on).
+const RunParams& shown_defaults();
+// One option per schema field that PICK takes (params_schema.h), set into P
+// by set_param as it is parsed, with the schema's help and shown_defaults()'
+// value (dt's depends on the law, and its help says so).
+void add_param_options(CLI::App& app, RunParams& p, bool (*pick)(const ParamField&));
 nlohmann::json law_json(const LawParams& law);
 
 // The command line, set once by main().

@@ -116,56 +116,12 @@ void add_simulate(CLI::App& root) {
       "simulate",
       "Shear one state point (phi, gdot) under Lees-Edwards boundaries and print T, S, P, omega and Z\n"
       "with standard errors (blocking analysis of the steady-state time series).");
-  sub->add_option("--dim", o->p.dim, "Spatial dimension D: 2, 3 or 4")->capture_default_str();
-  sub->add_option("--dispersion", o->dispersion,
-                  "Diameters: poly (0.7, 0.8, 0.9, 1.0, N/4 each), bi (5/7 and 1, N/2 each), mono (1)")
-      ->capture_default_str();
-  add_law_options(*sub, o->law);
-  sub->add_option("--phi", o->p.phi, "Packing fraction phi, sum of ball volumes / box volume (0 < phi < 1)")
-      ->capture_default_str();
-  sub->add_option("--gdot", o->p.gdot, "Shear rate gdot (> 0), in inverse time units")->capture_default_str();
-  sub->add_option("--n", o->p.n, "Number of particles N (a multiple of the number of species)")
-      ->capture_default_str();
-  CLI::Option* dt = sub->add_option("--dt", o->p.dt, "Time step (default 0.2, or 0.01 for the LJ law, as in the paper; 0.05 for Delta < 1, where 0.2 heats the system)");
-  sub->add_option("--strain", o->p.strain,
-                  "Total strain gdot t to run; with --target-error, the strain cap")
-      ->capture_default_str();
-  sub->add_option("--discard-strain", o->p.discard_strain,
-                  "Strain discarded as transient at least (more if the automated test finds more)")
-      ->capture_default_str();
-  sub->add_option("--target-error", o->p.target_error,
-                  "Stop once the relative standard error of --target-observable is below this (0: off)")
-      ->capture_default_str();
-  sub->add_option("--target-observable", o->p.target_observable, "Observable for --target-error: S, P, T or Z")
-      ->capture_default_str();
-  sub->add_option("--seed", o->p.seed, "Random seed, 0 to 2^64-1 (same inputs and seed give identical results)")
-      ->check(CLI::Validator(  // CLI11 itself would wrap -3 to 2^64 - 3
-          [](std::string& v) {
-            return v.find('-') == std::string::npos
-                       ? std::string()
-                       : "a negative seed (" + v + ") would wrap around: give 0 to 18446744073709551615";
-          },
-          "UINT64"))
-      ->capture_default_str();
-  sub->add_option("--sample-every", o->p.sample_every, "Steps between measurements (0: auto, from gdot: every 10 steps above gdot = 3.1e-5, 30 at 1e-5, 110 at 1e-6; 10 with g(r))")
-      ->capture_default_str();
-  sub->add_option("--skin", o->p.skin, "Verlet-list skin, units of sigma_0")->capture_default_str();
-  sub->add_option("--threads", o->p.threads,
-                  "Threads for the pair loop and the update (same physics to round-off; pays from N ~ 10^4)")
-      ->capture_default_str();
+  // Every input of the state point, from the schema (params_schema.h).
+  add_param_options(*sub, o->p, [](const ParamField&) { return true; });
+  CLI::Option* dt = sub->get_option("--dt");
   sub->add_option("--structure", o->structure,
                   "Also accumulate g(r) in steady state (Eq. (barg:def)) and write g(r), S(k), the first peak g0, h0 "
                   "and Z, P from g(r) (Eqs. (Z:eq), (P:eq)) to this JSON file");
-  sub->add_option("--gr-r-max", o->gr_r_max, "Range of g(r), units of sigma_0 (below L/2 - sigma_max)")
-      ->capture_default_str();
-  sub->add_option("--gr-dr", o->p.gr_dr, "Bin width of g(r), units of sigma_0")->capture_default_str();
-  sub->add_option("--gr-r-min", o->p.gr_r_min,
-                  "First bin's lower edge, units of sigma_0: fine bins over the first peak only (no S(k) then; Z and P "
-                  "from g(r) assume no pair closer)")
-      ->capture_default_str();
-  sub->add_option("--gr-every", o->p.gr_every,
-                  "Measurements between g(r) configurations (each costs a neighbour search out to --gr-r-max)")
-      ->capture_default_str();
   sub->add_option("--json", o->json, "Write the results, inputs and provenance to this JSON file");
   sub->add_flag("--quiet", o->quiet, "No summary on stdout");
   sub->callback([o, dt] {

@@ -9,23 +9,14 @@
 
 namespace jamscale::cli {
 
-std::string option_of(const std::string& field) {
-  std::string o = "--" + field;
-  for (auto& c : o)
-    if (c == '_') c = '-';
-  return o;
-}
-
 RunParams validate_simulate(const SimulateOptions& o) {
   RunParams p = o.p;
-  const auto disp = parse_dispersion(o.dispersion);
-  if (!disp) reject("--dispersion", o.dispersion, "poly, bi or mono");
-  p.dispersion = *disp;
-  p.law = validate_law(o.law);
   // g(r) only with --structure; without it, its settings are RunParams' (off).
   const RunParams off;
-  p.gr_r_max = o.structure.empty() ? off.gr_r_max : o.gr_r_max;
-  if (o.structure.empty()) p.gr_dr = off.gr_dr, p.gr_r_min = off.gr_r_min, p.gr_every = off.gr_every;
+  if (o.structure.empty())
+    p.gr_r_max = off.gr_r_max, p.gr_dr = off.gr_dr, p.gr_r_min = off.gr_r_min, p.gr_every = off.gr_every;
+  else if (p.gr_r_max == 0.0)
+    p.gr_r_max = RunParams::gr_r_max_when_on;
   if (const auto e = check_run_params(p, o.dt_given)) {
     // check_box explains itself in a full sentence naming --n.
     if (e->range.rfind("--n ", 0) == 0) throw InvalidValue(e->range);

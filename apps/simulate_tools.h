@@ -13,26 +13,20 @@
 
 namespace jamscale::cli {
 
-// The command line's values. The numbers are the state point's own
-// (RunParams, with its defaults), bound to the options as they are; the
-// names (dispersion, law, damping) are parsed into it by validate_simulate.
-// Two values differ from RunParams': dt, whose default is the law's
-// (check_run_params fills it) until --dt is given, and the g(r) range of --structure,
-// 5 sigma_0 (S(k) rings below k ~ 2 pi / r_max; a scene's [structure]
-// defaults to 2.5, part of the scenes' identity), since RunParams' 0 means off.
+// The command line's values: the state point's own (RunParams, with its
+// defaults), each option set into it as parsed (add_param_options). Two
+// defaults are not RunParams': dt is the law's (check_run_params fills it)
+// until --dt is given, and g(r), off in RunParams, reaches
+// RunParams::gr_r_max_when_on where --structure asks for it without
+// --gr-r-max.
 struct SimulateOptions {
   RunParams p;
-  std::string dispersion = to_string(p.dispersion);
-  LawOptions law;
   bool dt_given = false;  // else the law's default
   std::string structure;  // g(r) and S(k) JSON; enables g(r)
-  double gr_r_max = 5.0;
   std::string json;
   bool quiet = false;
 };
 
-// The command-line option of a RunParams field: gr_r_max -> --gr-r-max.
-std::string option_of(const std::string& field);
 // One-line InvalidValue naming the option (--phi, --n, ...) and the accepted range.
 RunParams validate_simulate(const SimulateOptions& o);
 nlohmann::json inputs_json(const RunParams& p);

@@ -163,5 +163,59 @@ TEST(ParamsSchema, TheCommandLineTakesEveryFieldAndItsJsonRecordsEach) {
   fs::remove_all(dir);
 }
 
+// A scene that sets nothing but its grid runs with RunParams' defaults, and a
+// bare [structure] with RunParams::gr_r_max_when_on: the reader takes every
+// default from the schema, not from a table of its own.
+TEST(ParamsSchema, ASceneThatSetsNothingRunsWithEveryDefault) {
+  const std::string grid = "[grid]\nphi = [0.84]\ngdot = [1e-3]\n";
+  const RunParams d;
+  const RunParams q = parse_scene_text(grid, "bare.toml").point(0);
+  for (const ParamField& f : param_fields())
+    if (f.name != "seed") EXPECT_TRUE(f.same(q, d)) << f.name << ": " << f.shown(q) << ", not " << f.shown(d);
+  EXPECT_EQ(q.seed, d.seed);  // point 0's seed is the scene's
+  const RunParams g = parse_scene_text(grid + "[structure]\n", "bare.toml").point(0);
+  EXPECT_EQ(g.gr_r_max, RunParams::gr_r_max_when_on);
+  EXPECT_EQ(cli::shown_defaults().gr_r_max, RunParams::gr_r_max_when_on);
+  for (const char* name : {"gr_dr", "gr_r_min", "gr_every"}) EXPECT_TRUE(param_field(name).same(g, d)) << name;
+}
+
+// Each integer is refused, where it is read, beyond what its member holds;
+// the seed reaches its 64th bit from the command line.
+TEST(ParamsSchema, IntegersBeyondTheirMemberAreRefusedAtEachEdge) {
+  RunParams p;
+  EXPECT_THROW(cli::set_param(p, param_field("n"), "4294967360"), cli::InvalidValue);
+  EXPECT_THROW(cli::set_param(p, param_field("seed"), "-3"), cli::InvalidValue);
+  EXPECT_THROW(cli::set_param(p, param_field("dim"), "2.5"), cli::InvalidValue);
+  EXPECT_THROW(cli::set_param(p, param_field("phi"), "dense"), cli::InvalidValue);
+  EXPECT_THROW(cli::set_param(p, param_field("law"), "hooke"), cli::InvalidValue);
+  cli::set_param(p, param_field("seed"), "18446744073709551615");
+  EXPECT_EQ(p.seed, 18446744073709551615ull);
+  cli::set_param(p, param_field("n"), "-7");  // held; check_run_params refuses it
+  EXPECT_EQ(p.n, -7);
+  try {
+    cli::set_param(p, param_field("seed"), "-3");
+    ADD_FAILURE() << "a negative seed was taken";
+  } catch (const cli::InvalidValue& e) {
+    EXPECT_EQ(std::string(e.what()), "--seed -3: accepted range 0 to 18446744073709551615 (a negative value would wrap around)");
+  }
+}
+
+// --help shows every field's option with its schema help and default.
+TEST(ParamsSchema, TheCommandLinesHelpShowsEveryFieldAndDefault) {
+  const testing::Outcome o = testing::sh(std::string(JAMSCALE_BINARY) + " simulate --help");
+  ASSERT_EQ(o.status, 0) << o.out;
+  for (const ParamField& f : param_fields()) {
+    const std::string option = cli::option_of(f.name);
+    const auto at = o.out.find("  " + option + " ");
+    ASSERT_NE(at, std::string::npos) << option << "\n" << o.out;
+    const std::string line = o.out.substr(at, o.out.find('\n', at) - at);
+    EXPECT_NE(line.find(f.help.substr(0, 30)), std::string::npos) << line;
+    if (f.name == "dt") continue;  // the law's
+    const std::string shown = f.kind == ParamField::Kind::number ? cli::str(f.number(cli::shown_defaults()))
+                                                                : f.shown(cli::shown_defaults());
+    EXPECT_NE(line.find("=" + shown + " "), std::string::npos) << line;
+  }
+}
+
 }  // namespace
 }  // namespace jamscale

@@ -95,32 +95,50 @@ py::tuple read_table(const std::string& path) {
   return py::make_tuple(columns, metadata);
 }
 
-std::string simulate(int dim, double phi, double gdot, int n, double strain, double discard_strain, double target_error,
-                     const std::string& target_observable, std::uint64_t seed, int sample_every, std::optional<double> dt,
-                     const std::string& dispersion, const std::string& law, const std::string& damping, double delta,
-                     double k, double eta, double epsilon, double skin, int threads) {
+// The arguments of jamscale.simulate, by name as the command's options:
+// every input of the schema (params_schema.h) but g(r)'s (the command's
+// --structure writes a file of its own). The package checks each value's
+// type and passes it as text, which set_param reads as the command line's.
+bool simulate_takes(const ParamField& f) { return f.role != ParamField::Role::structure; }
+
+py::list simulate_arguments() {
+  py::list out;
+  const RunParams& d = cli::shown_defaults();
+  for (const ParamField& f : param_fields()) {
+    if (!simulate_takes(f)) continue;
+    py::dict a;
+    a["name"] = f.name;
+    a["kind"] = f.kind == ParamField::Kind::text ? "text" : f.kind == ParamField::Kind::integer ? "integer" : "number";
+    a["unit"] = f.unit;
+    a["help"] = f.help;
+    if (f.name == "dt")
+      a["default"] = py::none();  // the law's (check_run_params)
+    else if (f.kind == ParamField::Kind::text)
+      a["default"] = f.text(d);
+    else if (f.kind == ParamField::Kind::integer)
+      a["default"] = py::int_(static_cast<long long>(f.number(d)));
+    else
+      a["default"] = f.number(d);
+    out.append(a);
+  }
+  return out;
+}
+
+std::string simulate(const std::map<std::string, std::string>& args) {
   cli::SimulateOptions o;
-  o.p.dim = dim;
-  o.p.phi = phi;
-  o.p.gdot = gdot;
-  o.p.n = n;
-  o.p.strain = strain;
-  o.p.discard_strain = discard_strain;
-  o.p.target_error = target_error;
-  o.p.target_observable = target_observable;
-  o.p.seed = seed;
-  o.p.sample_every = sample_every;
-  o.dt_given = dt.has_value();
-  o.p.dt = dt.value_or(0.0);
-  o.dispersion = dispersion;
-  o.law.law = law;
-  o.law.damping = damping;
-  o.law.delta = delta;
-  o.law.k = k;
-  o.law.eta = eta;
-  o.law.epsilon = epsilon;
-  o.p.skin = skin;
-  o.p.threads = threads;
+  for (const auto& [name, text] : args) {
+    const ParamField* field = nullptr;
+    for (const ParamField& f : param_fields())
+      if (f.name == name && simulate_takes(f)) field = &f;
+    if (!field) {
+      std::string names;
+      for (const ParamField& f : param_fields())
+        if (simulate_takes(f)) names += (names.empty() ? "" : ", ") + f.name;
+      throw cli::InvalidValue("jamscale.simulate: no argument " + name + " (accepted: " + names + ")");
+    }
+    cli::set_param(o.p, *field, text);
+    if (name == "dt") o.dt_given = true;
+  }
   const RunParams p = cli::validate_simulate(o);
   RunResult r;
   {
@@ -145,6 +163,7 @@ PYBIND11_MODULE(_jamscale, m) {
   m.def("fit", &jp::fit);
   m.def("read_table", &jp::read_table);
   m.def("simulate", &jp::simulate);
+  m.def("simulate_arguments", &jp::simulate_arguments);
   m.attr("__version__") = JAMSCALE_VERSION;
   m.attr("git_commit") = JAMSCALE_GIT_COMMIT;
 }

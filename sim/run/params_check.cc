@@ -77,7 +77,8 @@ std::optional<ParamError> check_run_params(RunParams& p, bool dt_given) {
                         "4 dr <= r_max < L/2 - sigma_max = " + num(limit) + " (0: no g(r)); a larger --n allows more"};
     if (!(p.gr_r_min >= 0.0 && p.gr_r_min <= p.gr_r_max - 4.0 * p.gr_dr) || bad(p.gr_r_min))
       return ParamError{"gr_r_min", num(p.gr_r_min), "0 <= r_min <= r_max - 4 dr = " + num(p.gr_r_max - 4.0 * p.gr_dr)};
-    if (p.gr_every < 1) return ParamError{"gr_every", std::to_string(p.gr_every), ">= 1 (measurements)"};
+    if (p.gr_every < 1 || p.gr_every > 1'000'000)
+      return ParamError{"gr_every", std::to_string(p.gr_every), "1 to 1000000 measurements"};
   }
   if (p.threads < 1 || p.threads > 256) return ParamError{"threads", std::to_string(p.threads), "1 to 256"};
   if (!(p.skin > 0.0 && p.skin <= 2.0)) return ParamError{"skin", num(p.skin), "0 < skin <= 2 (units of sigma_0)"};
@@ -106,8 +107,8 @@ std::optional<ParamError> check_run_params(RunParams& p, bool dt_given) {
   const auto& t = p.target_observable;
   if (t != "S" && t != "P" && t != "T" && t != "Z")
     return ParamError{"target_observable", t, "S, P, T or Z"};
-  if (p.sample_every < 0)
-    return ParamError{"sample_every", std::to_string(p.sample_every), ">= 1 step, or 0 for auto (from gdot)"};
+  if (p.sample_every < 0 || p.sample_every > 1'000'000)
+    return ParamError{"sample_every", std::to_string(p.sample_every), "1 to 1000000 steps, or 0 for auto (from gdot)"};
   if (p.strain / (p.gdot * p.dt) > 1e13)
     return ParamError{"strain", num(p.strain), "at most 1e13 steps (strain / (gdot dt))"};
   return std::nullopt;

@@ -42,6 +42,9 @@ struct RunParams {
   // gr_r_max = 0. It costs (a neighbour search out to r_max), so it is taken
   // only every gr_every measurements. Checkpointed with the run.
   double gr_r_max = 0.0;
+  // The range where g(r) is asked for (a scene's [structure], simulate
+  // --structure) without one: the first three shells.
+  static constexpr double gr_r_max_when_on = 2.5;
   double gr_dr = 0.01;
   double gr_r_min = 0.0;  // bins from here on (sim/run/pair_correlation.h)
   int gr_every = 10;

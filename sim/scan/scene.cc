@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -192,60 +193,61 @@ Scene parse_scene_text(const std::string& text, const std::string& path) {
   const toml::table* grid = rd.table(root, "grid");
   if (!grid) throw SceneError("scene " + path + ": missing table [grid] (phi and gdot lists)");
 
+  // The keys of each table: the schema's (params_schema.h), and the scan's own.
+  std::map<std::string, std::set<std::string>> keys{{"system", {}}, {"contact", {}}, {"run", {"checkpoint_seconds"}},
+                                                    {"structure", {}}};
+  for (const ParamField& f : param_fields())
+    if (keys.count(f.scene_table())) keys[f.scene_table()].insert(f.scene_name());
   rd.only_keys(meta, "scene", {"name", "description"});
-  rd.only_keys(sys, "system", {"dim", "dispersion", "n"});
-  rd.only_keys(con, "contact", {"law", "delta", "damping", "k", "eta", "epsilon"});
-  rd.only_keys(run, "run", {"dt", "strain", "discard_strain", "target_error", "target_observable", "seed",
-                            "sample_every", "skin", "checkpoint_seconds"});
+  rd.only_keys(sys, "system", keys["system"]);
+  rd.only_keys(con, "contact", keys["contact"]);
+  rd.only_keys(run, "run", keys["run"]);
   rd.only_keys(*grid, "grid", {"phi", "phi_range", "gdot", "gdot_log", "observables"});
 
   s.name = rd.string(meta, "scene", "name", path);
   s.description = rd.string(meta, "scene", "description", "");
+  // Every input the schema gives a scene key, its default RunParams{}'s:
+  // g(r) ([structure], sim/run/pair_correlation.h) only where the table is
+  // given, out to RunParams::gr_r_max_when_on unless r_max says. The grid's
+  // phi and gdot come from [grid] below; the ranges are checked once the
+  // points are made.
   RunParams& p = s.base;
-  p.dim = rd.bounded(sys, "system", "dim", 2, 2, 4, "2, 3 or 4");
-  const std::string disp = rd.string(sys, "system", "dispersion", "poly");
-  const auto d = parse_dispersion(disp);
-  if (!d) rd.fail("system.dispersion", "\"" + disp + "\"", "range: poly, bi or mono");
-  p.dispersion = *d;
-  p.n = rd.bounded(sys, "system", "n", 500, 1, 50'000'000, "1 to 50000000");
-
-  const std::string law = rd.string(con, "contact", "law", "power");
-  const auto l = parse_law(law);
-  if (!l) rd.fail("contact.law", "\"" + law + "\"", "range: power or lj");
-  p.law.law = *l;
-  const std::string damping = rd.string(con, "contact", "damping", "linear");
-  const auto dm = parse_damping(damping);
-  if (!dm) rd.fail("contact.damping", "\"" + damping + "\"", "range: linear or hertz");
-  p.law.damping = *dm;
-  p.law.delta = rd.number(con, "contact", "delta", 1.0);
-  p.law.k = rd.number(con, "contact", "k", 1.0);
-  p.law.eta = rd.number(con, "contact", "eta", 1.0);
-  p.law.epsilon = rd.number(con, "contact", "epsilon", 1.0);
-
+  const toml::table* st = rd.table(root, "structure");
+  if (st) rd.only_keys(*st, "structure", keys["structure"]);
+  RunParams defaults;
+  defaults.gr_r_max = RunParams::gr_r_max_when_on;
+  for (const ParamField& f : param_fields()) {
+    const std::string where = f.scene_table();
+    const toml::table* t = where == "system"      ? &sys
+                           : where == "contact"   ? &con
+                           : where == "run"       ? &run
+                           : where == "structure" ? st
+                                                  : nullptr;
+    if (!t) continue;
+    const std::string name = f.scene_name();
+    switch (f.kind) {
+      case ParamField::Kind::number:
+        f.set_number(p, rd.number(*t, where, name.c_str(), f.number(defaults)));
+        break;
+      case ParamField::Kind::integer: {
+        // Checked as the 64-bit value written, before it is narrowed.
+        const long v = rd.integer(*t, where, name.c_str(), static_cast<long>(f.number(defaults)));
+        if (v < f.lo || (v > 0 && static_cast<std::uint64_t>(v) > f.hi))
+          rd.fail(f.scene_key, std::to_string(v), "range: " + std::to_string(f.lo) + " to " + std::to_string(f.hi));
+        f.set_integer(p, v);
+        break;
+      }
+      case ParamField::Kind::text: {
+        const std::string v = rd.string(*t, where, name.c_str(), f.text(defaults));
+        if (!f.set_text(p, v)) rd.fail(f.scene_key, "\"" + v + "\"", "range: " + f.choices);
+        break;
+      }
+    }
+  }
   s.dt_given = run.contains("dt");
-  p.dt = rd.number(run, "run", "dt", 0.0);
-  p.strain = rd.number(run, "run", "strain", 10.0);
-  p.discard_strain = rd.number(run, "run", "discard_strain", 1.0);
-  p.target_error = rd.number(run, "run", "target_error", 0.0);
-  p.target_observable = rd.string(run, "run", "target_observable", "S");
-  const long seed = rd.integer(run, "run", "seed", 1);
-  if (seed < 0) rd.fail("run.seed", std::to_string(seed), "range: seed >= 0");
-  p.seed = static_cast<std::uint64_t>(seed);
-  p.sample_every = rd.bounded(run, "run", "sample_every", 0, 0, 1'000'000, "0 (automatic) to 1000000 steps");
-  p.skin = rd.number(run, "run", "skin", 0.3);
   s.checkpoint_seconds = rd.number(run, "run", "checkpoint_seconds", 300.0);
   if (!(s.checkpoint_seconds > 0.0))
     rd.fail("run.checkpoint_seconds", format_number(s.checkpoint_seconds), "range: > 0");
-
-  // [structure]: g(r) in steady state (sim/run/pair_correlation.h); checked with
-  // the run parameters below.
-  if (const toml::table* st = rd.table(root, "structure")) {
-    rd.only_keys(*st, "structure", {"r_min", "r_max", "dr", "every"});
-    p.gr_r_max = rd.number(*st, "structure", "r_max", 2.5);
-    p.gr_dr = rd.number(*st, "structure", "dr", 0.01);
-    p.gr_r_min = rd.number(*st, "structure", "r_min", 0.0);
-    p.gr_every = rd.bounded(*st, "structure", "every", 10, 1, 1'000'000, "1 to 1000000 measurements");
-  }
   if (const toml::table* an = rd.table(root, "analysis")) {
     rd.only_keys(*an, "analysis", {"kinds", "phi_J", "x_max"});
     if (const toml::node* k = an->get("kinds")) {

@@ -110,6 +110,44 @@ def test_simulate_equals_the_command(tmp_path):
     assert without_run_facts(from_python) == without_run_facts(from_cli)
 
 
+# Every argument away from its default, valid and quick (as tests/params_schema_test.cc's point).
+EVERY_ARGUMENT = dict(phi=0.8, gdot=1e-2, dim=2, dispersion="bi", law="power", delta=1.5, damping="hertz", k=2.0,
+                      eta=0.5, epsilon=3.0, n=256, dt=0.05, strain=2.0, discard_strain=0.5, target_error=0.5,
+                      target_observable="P", seed=9, sample_every=20, skin=0.25, threads=2)
+
+
+def test_simulate_takes_every_argument_of_the_schema_and_records_each():
+    """The arguments come from the state point's parameter schema: this test must list every one (a field added
+    to the schema fails it until it is here), and each reaches the run's recorded inputs."""
+    arguments = jamscale.simulate_arguments()
+    assert set(arguments) == set(EVERY_ARGUMENT)
+    for name, a in arguments.items():
+        assert a["kind"] in ("number", "integer", "text") and a["help"], name
+        assert name in jamscale.simulate.__doc__, name
+    inputs = jamscale.simulate(**EVERY_ARGUMENT)["inputs"]
+    for name, value in EVERY_ARGUMENT.items():
+        assert inputs[name] == value, name
+
+
+def test_simulate_defaults_are_the_commands():
+    """The defaults simulate_arguments reports are those the command's --help shows."""
+    help_text = cli("simulate", "--help").stdout
+    for name, a in jamscale.simulate_arguments().items():
+        option = "--" + name.replace("_", "-")
+        line = next(ln for ln in help_text.splitlines() if ln.strip().startswith(option + " "))
+        if a["default"] is None:
+            assert "=" not in line.split()[1], line
+        else:
+            assert f"={a['default']:g} " in line if a["kind"] == "number" else f"={a['default']} " in line, line
+
+
+def test_simulate_refuses_an_argument_it_does_not_know():
+    with pytest.raises(ValueError, match=r"jamscale.simulate: no argument strian \(accepted: dim, dispersion"):
+        jamscale.simulate(phi=0.84, gdot=1e-3, strian=3)
+    with pytest.raises(ValueError, match=r"no argument gr_r_max"):
+        jamscale.simulate(phi=0.84, gdot=1e-3, gr_r_max=3)
+
+
 def test_simulate_releases_the_gil():
     """While simulate runs, this thread keeps running: the longest pause between two of its loops is a small
     part of the run. With the GIL held, the pause would last the whole run."""

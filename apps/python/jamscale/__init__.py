@@ -22,7 +22,7 @@ git_commit = _jamscale.git_commit
 
 OBSERVABLES = ("T", "S", "P", "omega")
 
-__all__ = ["fit", "read_table", "simulate", "Table", "OBSERVABLES"]
+__all__ = ["fit", "read_table", "simulate", "simulate_arguments", "Table", "OBSERVABLES"]
 
 
 # Arguments are checked here as strictly as the command line checks its
@@ -164,27 +164,55 @@ def fit(phi, gdot, value, error=None, observable="S", mode="free", delta=1.0, fi
     return json.loads(text)
 
 
-def simulate(*, phi, gdot, dim=2, n=500, strain=10.0, discard_strain=1.0, target_error=0.0,
-             target_observable="S", seed=1, sample_every=0, dt=None, dispersion="poly", law="power",
-             damping="linear", delta=1.0, k=1.0, eta=1.0, epsilon=1.0, skin=0.3, threads=1):
+def simulate_arguments():
+    """The arguments of simulate, from the state point's parameter schema (the C++ side): for each its name, kind
+    ("number", "integer" or "text"), unit, help and default (None for dt: the contact law's)."""
+    return {a["name"]: a for a in _jamscale.simulate_arguments()}
+
+
+def _as_text(option, kind, x):
+    """x as the command line would spell it, checked for its kind (the C++ side checks the range)."""
+    import numbers
+    if kind == "text":
+        return _str(option, x)
+    if kind == "integer":
+        if isinstance(x, bool) or not isinstance(x, numbers.Integral):
+            raise ValueError(f"{option} {x!r}: accepted range an integer")
+        return str(int(x))
+    return repr(_real(option, x))
+
+
+def simulate(*, phi, gdot, **options):
     """Shear one state point (phi, gdot) under Lees-Edwards boundaries, as
-    ``jamscale simulate`` does, with the same defaults (``jamscale simulate
-    --help`` explains each).
+    ``jamscale simulate`` does, with the same arguments (by name, as the
+    command's options: ``discard_strain`` for ``--discard-strain``) and the
+    same defaults. The arguments are listed below, from the same parameter
+    schema as the command's options.
 
     Returns a dict with the fields of ``jamscale simulate --json``: T, S, P,
     omega and Z (and the contact and kinetic parts) as {"value", "err"} with
     one standard error, the inputs, the strain run and the provenance. The GIL
     is released while the simulation runs.
     """
-    import numbers
-    if isinstance(seed, numbers.Integral) and not isinstance(seed, bool) and int(seed) < 0:
-        raise ValueError(f"--seed: a negative seed ({seed}) would wrap around: give 0 to 18446744073709551615")
-    text = _jamscale.simulate(_int("--dim", dim), _real("--phi", phi), _real("--gdot", gdot),
-                              _int("--n", n), _real("--strain", strain),
-                              _real("--discard-strain", discard_strain), _real("--target-error", target_error),
-                              _str("--target-observable", target_observable), _int("--seed", seed, 0, 2**64 - 1),
-                              _int("--sample-every", sample_every), None if dt is None else _real("--dt", dt),
-                              _str("--dispersion", dispersion), _str("--law", law), _str("--damping", damping),
-                              _real("--delta", delta), _real("--k", k), _real("--eta", eta),
-                              _real("--epsilon", epsilon), _real("--skin", skin), _int("--threads", threads))
-    return json.loads(text)
+    arguments = simulate_arguments()
+    given = dict(options, phi=phi, gdot=gdot)
+    text = {}
+    for name, x in given.items():
+        if name not in arguments:
+            raise ValueError(f"jamscale.simulate: no argument {name} (accepted: {', '.join(arguments)})")
+        if name == "dt" and x is None:
+            continue  # the law's default
+        text[name] = _as_text("--" + name.replace("_", "-"), arguments[name]["kind"], x)
+    return json.loads(_jamscale.simulate(text))
+
+
+def _simulate_doc():
+    lines = []
+    for a in simulate_arguments().values():
+        unit = f" [{a['unit']}]" if a["unit"] else ""
+        default = "the law's" if a["default"] is None else repr(a["default"])
+        lines.append(f"    {a['name']}{unit} (default {default}): {a['help']}")
+    return "\n\n    Arguments:\n\n" + "\n".join(lines) + "\n"
+
+
+simulate.__doc__ += _simulate_doc()
