@@ -827,13 +827,12 @@ bool choose_model(Core& c, const std::vector<int>& knots, std::size_t n, std::si
     if (t.aicc < plain.aicc) plain = t;
     fitted.push_back(std::move(t));
   }
-  // The correction at the best number of knots without it and at its two
-  // neighbours (a correction may take the place of a knot or two).
+  // The correction at every number of knots: a correction may take the
+  // place of several knots (on the decisive table, S: 12 knots with it have
+  // an AICc 43 below the best without, at 20 knots, whose neighbours were all
+  // that had been tried).
   if (corrections != Corrections::off && std::isfinite(plain.aicc)) {
-    std::size_t at = 0;
-    for (std::size_t i = 0; i < fitted.size(); ++i)
-      if (fitted[i].core.knots == plain.core.knots) at = i;
-    for (std::size_t i = at > 0 ? at - 1 : 0; i < std::min(fitted.size(), at + 2); ++i) {
+    for (std::size_t i = 0; i < fitted.size(); ++i) {
       Candidate u;
       if (!refit_with_correction(fitted[i].core, u.core)) continue;
       u.aicc = aicc_of(u.core.cost, static_cast<double>(free_parameters(u.core.knots) + observables + 1), n);
@@ -859,7 +858,7 @@ bool choose_model(Core& c, const std::vector<int>& knots, std::size_t n, std::si
   if (knots.size() > 1)
     res.notes.push_back("master-curve knots chosen by AICc: " + std::to_string(c.knots) + " (the smallest AICc of " +
                         std::to_string(knots.size()) + " candidates, 5 to 28" +
-                        (corrections != Corrections::off ? "; the correction tried at the best three)" : ")"));
+                        (corrections != Corrections::off ? ", each with and without the correction)" : ")"));
   return keep;
 }
 
