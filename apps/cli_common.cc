@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -9,6 +10,7 @@
 #include <fstream>
 #include <iomanip>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include "atomic_file.h"
@@ -54,33 +56,63 @@ std::string option_of(const std::string& field) {
   return o;
 }
 
+namespace {
+
+// T from the whole of TEXT, or nothing: std::from_chars reads decimal only
+// (no base prefixes, no sign on unsigned types) and says when a value is out
+// of T's range.
+template <class T>
+std::optional<T> whole(const std::string& text, std::errc* why) {
+  T v{};
+  const char* end = text.data() + text.size();
+  const auto [at, ec] = std::from_chars(text.data(), end, v);
+  *why = ec;
+  if (ec != std::errc() || at != end) return std::nullopt;
+  return v;
+}
+
+}  // namespace
+
 void set_param(RunParams& p, const ParamField& f, const std::string& text) {
   const std::string option = option_of(f.name);
+  std::errc why{};
   switch (f.kind) {
     case ParamField::Kind::text:
       if (!f.set_text(p, text)) reject(option, text, f.choices);
       return;
     case ParamField::Kind::number: {
-      double v = 0.0;
-      if (!CLI::detail::lexical_cast(text, v)) reject(option, text, "a number");
-      f.set_number(p, v);
+      const auto v = whole<double>(text, &why);
+      if (!v) reject(option, text, "a number");
+      f.set_number(p, *v);
       return;
     }
     case ParamField::Kind::integer: {
-      const std::string range = std::to_string(f.lo) + " to " + std::to_string(f.hi);
-      if (f.lo == 0 && text.find('-') != std::string::npos)  // strtoull would wrap -3 to 2^64 - 3
-        reject(option, text, range + " (a negative value would wrap around)");
-      std::int64_t v = 0;
-      std::uint64_t u = 0;
-      if (f.lo < 0 ? !CLI::detail::lexical_cast(text, v) : !CLI::detail::lexical_cast(text, u))
-        reject(option, text, "an integer");
-      if (f.lo < 0 ? (v < f.lo || (v > 0 && static_cast<std::uint64_t>(v) > f.hi)) : u > f.hi)
-        reject(option, text, range);
-      // An unsigned member gets u's bits back through the int64 (modular).
-      f.set_integer(p, f.lo < 0 ? v : static_cast<std::int64_t>(u));
+      const std::string at_most = "at most " + std::to_string(f.hi);
+      if (f.lo == 0 && !text.empty() && text[0] == '-')
+        reject(option, text, "0 to " + std::to_string(f.hi) + " (a negative value would wrap around)");
+      if (f.lo < 0) {
+        const auto v = whole<std::int64_t>(text, &why);
+        if (why == std::errc::result_out_of_range) reject(option, text, text[0] == '-' ? "at least " + std::to_string(f.lo) : at_most);
+        if (!v) reject(option, text, "an integer");
+        if (*v < f.lo) reject(option, text, "at least " + std::to_string(f.lo));
+        if (*v > 0 && static_cast<std::uint64_t>(*v) > f.hi) reject(option, text, at_most);
+        f.set_integer(p, *v);
+      } else {
+        const auto u = whole<std::uint64_t>(text, &why);
+        if (why == std::errc::result_out_of_range) reject(option, text, at_most);
+        if (!u) reject(option, text, "an integer");
+        if (*u > f.hi) reject(option, text, at_most);
+        // An unsigned member gets u's bits back through the int64 (modular).
+        f.set_integer(p, static_cast<std::int64_t>(*u));
+      }
       return;
     }
   }
+}
+
+void apply_params(RunParams& p, const GivenParams& given) {
+  for (const ParamField& f : param_fields())
+    if (const auto it = given.find(f.name); it != given.end()) set_param(p, f, it->second);
 }
 
 const RunParams& shown_defaults() {
@@ -92,11 +124,11 @@ const RunParams& shown_defaults() {
   return d;
 }
 
-void add_param_options(CLI::App& app, RunParams& p, bool (*pick)(const ParamField&)) {
+void add_param_options(CLI::App& app, GivenParams& given, bool (*pick)(const ParamField&)) {
   for (const ParamField& f : param_fields()) {
     if (!pick(f)) continue;
     CLI::Option* o = app.add_option_function<std::string>(
-        option_of(f.name), [&p, &f](const std::string& v) { set_param(p, f, v); }, f.help);
+        option_of(f.name), [&given, &f](const std::string& v) { given[f.name] = v; }, f.help);
     o->type_name(f.kind == ParamField::Kind::text ? "TEXT" : f.kind == ParamField::Kind::integer ? "INT" : "FLOAT");
     if (f.name == "dt") continue;
     const RunParams& d = shown_defaults();

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <map>
 #include <stdexcept>
 #include <string>
 
@@ -36,16 +37,23 @@ std::string option_of(const std::string& field);
 // Sets the field F of P from TEXT as the command line spells it (the Python
 // module passes its arguments so too). Refused in reject's words, naming the
 // option: a name F does not accept, a text that is not a number (an
-// integer), an integer F's member cannot hold (a negative seed would wrap).
-// Ranges are check_run_params' (params_check.h).
+// integer, decimal), an integer F's member cannot hold (a negative seed
+// would wrap). Numbers are read correctly rounded (std::from_chars), so a
+// Python float arrives as itself. Ranges are check_run_params'
+// (params_check.h).
 void set_param(RunParams& p, const ParamField& f, const std::string& text);
+// The options given, by field name, as typed. apply_params sets them in the
+// schema's order once the command line is parsed: --help then wins over a
+// bad value, and the command line and Python name the same bad value first.
+using GivenParams = std::map<std::string, std::string>;
+void apply_params(RunParams& p, const GivenParams& given);
 // The default a user is told: RunParams{}'s, with g(r)'s range where g(r) is
 // taken (RunParams::gr_r_max_when_on).
 const RunParams& shown_defaults();
-// One option per schema field that PICK takes (params_schema.h), set into P
-// by set_param as it is parsed, with the schema's help and shown_defaults()'
-// value (dt's depends on the law, and its help says so).
-void add_param_options(CLI::App& app, RunParams& p, bool (*pick)(const ParamField&));
+// One option per schema field that PICK takes (params_schema.h), recorded in
+// GIVEN, with the schema's help and shown_defaults()' value (dt's depends on
+// the law, and its help says so).
+void add_param_options(CLI::App& app, GivenParams& given, bool (*pick)(const ParamField&));
 nlohmann::json law_json(const LawParams& law);
 
 // The command line, set once by main().

@@ -13,7 +13,7 @@ namespace jamscale::cli {
 namespace {
 
 struct CollideOptions {
-  RunParams p;  // its law only
+  GivenParams law;  // the contact law's inputs
   double dt = 0.2;
   double v0 = 0.1;
   int phases = 32;
@@ -22,7 +22,9 @@ struct CollideOptions {
 
 void run(const CollideOptions& o) {
   CollisionParams p;
-  p.law = o.p.law;
+  RunParams with_law;
+  apply_params(with_law, o.law);
+  p.law = with_law.law;
   if (const auto e = check_law(p.law)) reject(option_of(e->field), e->value, e->range);
   if (!(o.dt > 0.0)) reject("--dt", str(o.dt), "dt > 0");
   bool exact = false;
@@ -71,7 +73,7 @@ void add_collide(CLI::App& root) {
       "collide",
       "Collide two equal grains (m = 1, sigma = 1) head-on and print the realised restitution\n"
       "coefficient beside the analytic one of the linear model.");
-  add_param_options(*sub, o->p, [](const ParamField& f) { return f.scene_table() == "contact"; });
+  add_param_options(*sub, o->law, [](const ParamField& f) { return f.scene_table() == "contact"; });
   sub->add_option("--dt", o->dt, "Time step, units of sqrt(m sigma_0^(1-Delta)/k)")->capture_default_str();
   sub->add_option("--v0", o->v0, "Approach speed, sigma_0 per time unit")->capture_default_str();
   sub->add_option("--phases", o->phases, "Contact onsets averaged over one step")->capture_default_str();

@@ -117,17 +117,13 @@ void add_simulate(CLI::App& root) {
       "Shear one state point (phi, gdot) under Lees-Edwards boundaries and print T, S, P, omega and Z\n"
       "with standard errors (blocking analysis of the steady-state time series).");
   // Every input of the state point, from the schema (params_schema.h).
-  add_param_options(*sub, o->p, [](const ParamField&) { return true; });
-  CLI::Option* dt = sub->get_option("--dt");
+  add_param_options(*sub, o->given, [](const ParamField&) { return true; });
   sub->add_option("--structure", o->structure,
                   "Also accumulate g(r) in steady state (Eq. (barg:def)) and write g(r), S(k), the first peak g0, h0 "
-                  "and Z, P from g(r) (Eqs. (Z:eq), (P:eq)) to this JSON file");
+                  "and Z, P from g(r) (Eqs. (Z:eq), (P:eq)) to this JSON file; S(k) is resolved above k ~ 2 pi / --gr-r-max");
   sub->add_option("--json", o->json, "Write the results, inputs and provenance to this JSON file");
   sub->add_flag("--quiet", o->quiet, "No summary on stdout");
-  sub->callback([o, dt] {
-    o->dt_given = dt->count() > 0;
-    run(*o);
-  });
+  sub->callback([o] { run(*o); });
 }
 
 }  // namespace jamscale::cli

@@ -10,14 +10,18 @@
 namespace jamscale::cli {
 
 RunParams validate_simulate(const SimulateOptions& o) {
-  RunParams p = o.p;
+  RunParams p;
+  apply_params(p, o.given);
   // g(r) only with --structure; without it, its settings are RunParams' (off).
   const RunParams off;
-  if (o.structure.empty())
+  if (o.structure.empty()) {
     p.gr_r_max = off.gr_r_max, p.gr_dr = off.gr_dr, p.gr_r_min = off.gr_r_min, p.gr_every = off.gr_every;
-  else if (p.gr_r_max == 0.0)
+  } else if (!o.given.count("gr_r_max")) {
     p.gr_r_max = RunParams::gr_r_max_when_on;
-  if (const auto e = check_run_params(p, o.dt_given)) {
+  } else if (p.gr_r_max == 0.0) {
+    reject("--gr-r-max", "0", "r_max > 0 with --structure (which asks for g(r))");
+  }
+  if (const auto e = check_run_params(p, o.given.count("dt") > 0)) {
     // check_box explains itself in a full sentence naming --n.
     if (e->range.rfind("--n ", 0) == 0) throw InvalidValue(e->range);
     reject(option_of(e->field), e->value, e->range);

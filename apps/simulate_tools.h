@@ -13,15 +13,13 @@
 
 namespace jamscale::cli {
 
-// The command line's values: the state point's own (RunParams, with its
-// defaults), each option set into it as parsed (add_param_options). Two
-// defaults are not RunParams': dt is the law's (check_run_params fills it)
-// until --dt is given, and g(r), off in RunParams, reaches
-// RunParams::gr_r_max_when_on where --structure asks for it without
-// --gr-r-max.
+// The command line's values: the state point's inputs as given (GivenParams,
+// set into RunParams' defaults by validate_simulate). Two defaults are not
+// RunParams': dt is the law's (check_run_params fills it) until dt is given,
+// and g(r), off in RunParams, reaches RunParams::gr_r_max_when_on where
+// --structure asks for it without --gr-r-max.
 struct SimulateOptions {
-  RunParams p;
-  bool dt_given = false;  // else the law's default
+  GivenParams given;
   std::string structure;  // g(r) and S(k) JSON; enables g(r)
   std::string json;
   bool quiet = false;

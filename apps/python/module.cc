@@ -127,18 +127,16 @@ py::list simulate_arguments() {
 std::string simulate(const std::map<std::string, std::string>& args) {
   cli::SimulateOptions o;
   for (const auto& [name, text] : args) {
-    const ParamField* field = nullptr;
-    for (const ParamField& f : param_fields())
-      if (f.name == name && simulate_takes(f)) field = &f;
-    if (!field) {
+    bool known = false;
+    for (const ParamField& f : param_fields()) known = known || (f.name == name && simulate_takes(f));
+    if (!known) {
       std::string names;
       for (const ParamField& f : param_fields())
         if (simulate_takes(f)) names += (names.empty() ? "" : ", ") + f.name;
       throw cli::InvalidValue("jamscale.simulate: no argument " + name + " (accepted: " + names + ")");
     }
-    cli::set_param(o.p, *field, text);
-    if (name == "dt") o.dt_given = true;
   }
+  o.given = args;
   const RunParams p = cli::validate_simulate(o);
   RunResult r;
   {

@@ -77,9 +77,10 @@ std::optional<ParamError> check_run_params(RunParams& p, bool dt_given) {
                         "4 dr <= r_max < L/2 - sigma_max = " + num(limit) + " (0: no g(r)); a larger --n allows more"};
     if (!(p.gr_r_min >= 0.0 && p.gr_r_min <= p.gr_r_max - 4.0 * p.gr_dr) || bad(p.gr_r_min))
       return ParamError{"gr_r_min", num(p.gr_r_min), "0 <= r_min <= r_max - 4 dr = " + num(p.gr_r_max - 4.0 * p.gr_dr)};
-    if (p.gr_every < 1 || p.gr_every > 1'000'000)
-      return ParamError{"gr_every", std::to_string(p.gr_every), "1 to 1000000 measurements"};
   }
+  // Checked whether g(r) is on or not, as a scene's [structure] always was.
+  if (p.gr_every < 1 || p.gr_every > 1'000'000)
+    return ParamError{"gr_every", std::to_string(p.gr_every), "1 to 1000000 measurements"};
   if (p.threads < 1 || p.threads > 256) return ParamError{"threads", std::to_string(p.threads), "1 to 256"};
   if (!(p.skin > 0.0 && p.skin <= 2.0)) return ParamError{"skin", num(p.skin), "0 < skin <= 2 (units of sigma_0)"};
   if (const auto why = check_box(p); !why.empty()) return ParamError{"n", std::to_string(p.n), why};

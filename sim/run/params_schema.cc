@@ -51,40 +51,37 @@ ParamField text_field(const char* name, const char* key, const char* help, const
   return f;
 }
 
+// A name field on the enum member that MEMBER reaches (a generic lambda), read by PARSE and
+// written by to_string.
+template <auto member, auto parse>
+ParamField name_field(const char* name, const char* key, const char* help, const char* choices) {
+  return text_field(
+      name, key, help, choices, [](const RunParams& p) { return to_string(member(p)); },
+      [](RunParams& p, const std::string& s) {
+        const auto v = parse(s);
+        if (v) member(p) = *v;
+        return v.has_value();
+      });
+}
+
 std::vector<ParamField> make_fields() {
   std::vector<ParamField> f;
   f.push_back(JAMSCALE_NUMBER("dim", dim, "system.dim", "", K::integer, R::physics, std::nullopt,
                               "Spatial dimension D: 2, 3 or 4"));
-  f.push_back(text_field(
+  f.push_back(name_field<[](auto& p) -> auto& { return p.dispersion; }, parse_dispersion>(
       "dispersion", "system.dispersion",
-      "Diameters: poly (0.7, 0.8, 0.9, 1.0, N/4 each), bi (5/7 and 1, N/2 each), mono (1)", "poly, bi or mono",
-      [](const RunParams& p) { return to_string(p.dispersion); },
-      [](RunParams& p, const std::string& s) {
-        const auto d = parse_dispersion(s);
-        if (d) p.dispersion = *d;
-        return d.has_value();
-      }));
-  f.push_back(text_field(
+      "Diameters: poly (0.7, 0.8, 0.9, 1.0, N/4 each), bi (5/7 and 1, N/2 each), mono (1)", "poly, bi or mono"));
+  f.push_back(name_field<[](auto& p) -> auto& { return p.law.law; }, parse_law>(
       "law", "contact.law",
       "Elastic contact law: 'power' = k xi^Delta, Eq. (elastic:force); 'lj' = repulsive Lennard-Jones cut at "
       "sigma_ij, Eq. (repLJ)",
-      "power or lj", [](const RunParams& p) { return to_string(p.law.law); },
-      [](RunParams& p, const std::string& s) {
-        const auto l = parse_law(s);
-        if (l) p.law.law = *l;
-        return l.has_value();
-      }));
+      "power or lj"));
   f.push_back(JAMSCALE_NUMBER("delta", law.delta, "contact.delta", "", K::number, R::physics, std::nullopt,
                               "Exponent Delta of the power law (> 0; 1 = linear spring, 1.5 = Hertz)"));
-  f.push_back(text_field(
+  f.push_back(name_field<[](auto& p) -> auto& { return p.law.damping; }, parse_damping>(
       "damping", "contact.damping",
       "Dashpot: 'linear' f_vis = -eta v_n, Eq. (dis:lin); 'hertz' f_vis = -eta sqrt(xi) v_n, Eq. (dis:her)",
-      "linear or hertz", [](const RunParams& p) { return to_string(p.law.damping); },
-      [](RunParams& p, const std::string& s) {
-        const auto d = parse_damping(s);
-        if (d) p.law.damping = *d;
-        return d.has_value();
-      }));
+      "linear or hertz"));
   // Units (docs/model.md): m = sigma_0 = 1 and k = 1 (epsilon = 1 for LJ),
   // so t_0 = sqrt(m sigma_0^(1-Delta) / k).
   f.push_back(JAMSCALE_NUMBER("k", law.k, "contact.k", "m sigma_0^(1-Delta) / t_0^2", K::number, R::physics,

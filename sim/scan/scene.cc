@@ -232,8 +232,9 @@ Scene parse_scene_text(const std::string& text, const std::string& path) {
       case ParamField::Kind::integer: {
         // Checked as the 64-bit value written, before it is narrowed.
         const long v = rd.integer(*t, where, name.c_str(), static_cast<long>(f.number(defaults)));
-        if (v < f.lo || (v > 0 && static_cast<std::uint64_t>(v) > f.hi))
-          rd.fail(f.scene_key, std::to_string(v), "range: " + std::to_string(f.lo) + " to " + std::to_string(f.hi));
+        if (v < f.lo) rd.fail(f.scene_key, std::to_string(v), "range: at least " + std::to_string(f.lo));
+        if (v > 0 && static_cast<std::uint64_t>(v) > f.hi)
+          rd.fail(f.scene_key, std::to_string(v), "range: at most " + std::to_string(f.hi));
         f.set_integer(p, v);
         break;
       }
@@ -303,20 +304,27 @@ std::string scene_to_toml(const Scene& s, const std::string& comment) {
   for (double x : s.phi) phi.push_back(x);
   for (double x : s.gdot) gdot.push_back(x);
   for (const auto& o : s.observables) obs.push_back(o);
-  toml::table t{
-      {"scene", toml::table{{"name", s.name}, {"description", s.description}}},
-      {"system", toml::table{{"dim", p.dim}, {"dispersion", to_string(p.dispersion)}, {"n", p.n}}},
-      {"contact", toml::table{{"law", to_string(p.law.law)}, {"delta", p.law.delta}, {"damping", to_string(p.law.damping)},
-                              {"k", p.law.k}, {"eta", p.law.eta}, {"epsilon", p.law.epsilon}}},
-      {"run", toml::table{{"dt", p.dt}, {"strain", p.strain}, {"discard_strain", p.discard_strain},
-                          {"target_error", p.target_error}, {"target_observable", p.target_observable},
-                          {"seed", static_cast<std::int64_t>(p.seed)}, {"sample_every", p.sample_every}, {"skin", p.skin},
-                          {"checkpoint_seconds", s.checkpoint_seconds}}},
-      {"grid", toml::table{{"phi", phi}, {"gdot", gdot}, {"observables", obs}}}};
-  if (p.gr_r_max > 0.0) {
-    toml::table st{{"r_max", p.gr_r_max}, {"dr", p.gr_dr}, {"every", p.gr_every}};
-    if (p.gr_r_min > 0.0) st.insert("r_min", p.gr_r_min);  // absent: 0, as scenes before r_min
-    t.insert("structure", std::move(st));
+  // Every input with a scene key, from the schema (params_schema.h); toml++
+  // orders each table's keys. [structure] only where g(r) is taken, r_min
+  // only where not 0 (as scenes before r_min). This text is the scene's
+  // identity (simulation_identity): tests/reference_scan_test.cc holds it.
+  toml::table t{{"scene", toml::table{{"name", s.name}, {"description", s.description}}},
+                {"system", toml::table{}},
+                {"contact", toml::table{}},
+                {"run", toml::table{{"checkpoint_seconds", s.checkpoint_seconds}}},
+                {"grid", toml::table{{"phi", phi}, {"gdot", gdot}, {"observables", obs}}}};
+  if (p.gr_r_max > 0.0) t.insert("structure", toml::table{});
+  for (const ParamField& f : param_fields()) {
+    toml::table* at = t[f.scene_table()].as_table();
+    if (!at || f.scene_table() == "grid" || f.scene_table() == "scene") continue;
+    if (f.name == "gr_r_min" && p.gr_r_min == 0.0) continue;
+    const std::string key = f.scene_name();
+    if (f.kind == ParamField::Kind::text)
+      at->insert(key, f.text(p));
+    else if (f.kind == ParamField::Kind::integer)
+      at->insert(key, f.name == "seed" ? static_cast<std::int64_t>(p.seed) : static_cast<std::int64_t>(f.number(p)));
+    else
+      at->insert(key, f.number(p));
   }
   if (!s.analyses.empty() || std::isfinite(s.analysis_phi_J)) {
     toml::array kinds;

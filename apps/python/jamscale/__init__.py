@@ -215,4 +215,4 @@ def _simulate_doc():
     return "\n\n    Arguments:\n\n" + "\n".join(lines) + "\n"
 
 
-simulate.__doc__ += _simulate_doc()
+simulate.__doc__ = (simulate.__doc__ or "") + _simulate_doc()  # None under python -OO
