@@ -11,6 +11,11 @@
 
 namespace jamscale::cli {
 
+namespace {
+// JSON has no NaN or infinity: null.
+nlohmann::json finite_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+}  // namespace
+
 // Columns of one observable, checked row by row.
 CollapseData load_observable(const Table& t, const std::string& path, Observable obs, double relative_error) {
   const std::string name = to_string(obs);
@@ -199,9 +204,10 @@ nlohmann::json result_json(const FitResult& r, double delta) {
   j["knots"] = r.knots;
   if (r.correction_exponent) j["correction_exponent"] = param_json(*r.correction_exponent);
   j["corrections"] = {{"included", r.correction_exponent.has_value()},
-                      {"aicc_without", std::isfinite(r.aicc_without_correction) ? nlohmann::json(r.aicc_without_correction) : nlohmann::json(nullptr)},
-                      {"aicc_with", std::isfinite(r.aicc_with_correction) ? nlohmann::json(r.aicc_with_correction) : nlohmann::json(nullptr)}};
-  for (const auto& [k, aicc] : r.knot_scan) j["knot_scan"].push_back({{"knots", k}, {"aicc", aicc}});
+                      {"aicc_without", finite_or_null(r.aicc_without_correction)},
+                      {"aicc_with", finite_or_null(r.aicc_with_correction)}};
+  for (const auto& k : r.knot_scan)
+    j["knot_scan"].push_back({{"knots", k.knots}, {"aicc", k.aicc}, {"aicc_corrected", finite_or_null(k.aicc_corrected)}});
   if (r.consistency) {
     const PhiJConsistency& c = *r.consistency;
     nlohmann::json cj{{"checked", c.checked},     {"chi2", c.chi2},           {"dof", c.dof},
@@ -224,7 +230,7 @@ nlohmann::json window_test_json(const WindowTest& t) {
     j["parameters"][sh.name] = {{"value", sh.full}, {"err", sh.err}, {"spread", sh.spread},
                                 {"shift_in_combined_errors", sh.shift}, {"stable", sh.stable}};
   for (const auto& w : t.windows) {
-    nlohmann::json wj{{"gdot_min", w.gdot_min}, {"gdot_max", std::isfinite(w.gdot_max) ? nlohmann::json(w.gdot_max) : nlohmann::json(nullptr)},
+    nlohmann::json wj{{"gdot_min", w.gdot_min}, {"gdot_max", finite_or_null(w.gdot_max)},
                       {"limit_moved", w.upper ? "upper" : "lower"}, {"chi2_per_dof", w.fit.chi2_per_dof},
                       {"n_points", w.fit.n_points}};
     for (const auto& sh : t.shifts)
@@ -271,8 +277,8 @@ FitRun compute_fit(const FitOptions& o, const Table& t, const std::string& sourc
   j["table"] = source;
   j["observable"] = o.observable;
   j["delta"] = run.delta;
-  j["window"] = {{"gdot_min", o.gdot_min}, {"gdot_max", std::isfinite(o.gdot_max) ? nlohmann::json(o.gdot_max) : nlohmann::json(nullptr)},
-                 {"dphi_max", std::isfinite(o.dphi_max) ? nlohmann::json(o.dphi_max) : nlohmann::json(nullptr)}};
+  j["window"] = {{"gdot_min", o.gdot_min}, {"gdot_max", finite_or_null(o.gdot_max)},
+                 {"dphi_max", finite_or_null(o.dphi_max)}};
   j["bootstrap_replicas"] = run.spec.bootstrap;
   // Two-point local exponents at phi_J, Eqs. (eq20)-(eq21).
   for (const auto& d : run.data) {

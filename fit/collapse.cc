@@ -784,10 +784,18 @@ bool refit_knots(const Core& base, int K, Core& out) {
   return true;
 }
 
-// c refitted with the correction, from w = 0.3, 0.6, 1 (knots kept, then
-// re-placed and polished); the best of the three.
+// c refitted with the correction, from w = 0.3, 0.6, 1 and c = 0 (so no
+// worse than c itself): knots kept, then re-placed and polished; the best of
+// the six, since re-placing the knots can land in a worse optimum.
 bool refit_with_correction(const Core& c, Core& out) {
   bool any = false;
+  auto consider = [&](const Core& t, const Solved& r) {
+    if (!r.ok || (any && r.cost >= out.cost)) return;
+    out = t;
+    out.best = r.st;
+    out.cost = r.cost;
+    any = true;
+  };
   for (double w0 : {0.3, 0.6, 1.0}) {
     Core t = c;
     t.fixed.no_correction = false;
@@ -796,15 +804,10 @@ bool refit_with_correction(const Core& c, Core& out) {
     for (auto& b : st.blocks) b.corr = 0.0;
     Solved r = solve(t.data, st, t.fixed, t.phi_lo, t.phi_hi);
     if (!r.ok) continue;
-    reknot(t.data, r.st, t.knots);
-    r = solve(t.data, r.st, t.fixed, t.phi_lo, t.phi_hi);
-    if (!r.ok) continue;
-    if (!any || r.cost < out.cost) {
-      t.best = r.st;
-      t.cost = r.cost;
-      out = t;
-      any = true;
-    }
+    consider(t, r);
+    Core u = t;
+    reknot(u.data, r.st, u.knots);
+    consider(u, solve(u.data, r.st, u.fixed, u.phi_lo, u.phi_hi));
   }
   return any;
 }
@@ -823,7 +826,7 @@ bool choose_model(Core& c, const std::vector<int>& knots, std::size_t n, std::si
       continue;
     }
     t.aicc = aicc_of(t.core.cost, static_cast<double>(free_parameters(K)), n);
-    if (knots.size() > 1) res.knot_scan.push_back({K, t.aicc});
+    if (knots.size() > 1) res.knot_scan.push_back({K, t.aicc, NAN});
     if (t.aicc < plain.aicc) plain = t;
     fitted.push_back(std::move(t));
   }
@@ -836,6 +839,8 @@ bool choose_model(Core& c, const std::vector<int>& knots, std::size_t n, std::si
       Candidate u;
       if (!refit_with_correction(fitted[i].core, u.core)) continue;
       u.aicc = aicc_of(u.core.cost, static_cast<double>(free_parameters(u.core.knots) + observables + 1), n);
+      for (auto& k : res.knot_scan)
+        if (k.knots == u.core.knots) k.aicc_corrected = u.aicc;
       if (u.aicc < corrected.aicc) corrected = u;
     }
   }

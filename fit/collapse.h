@@ -3,6 +3,7 @@
 // covariance, a parametric bootstrap and the spread over fitting windows.
 #pragma once
 
+#include <cmath>
 #include <limits>
 #include <map>
 #include <optional>
@@ -134,8 +135,15 @@ struct FitResult {
   bool converged = true;
   std::vector<std::string> notes;
   int knots = 0;  // spline knots per master curve used
-  // With FitSpec::knots = 0: (knots, AICc) of each candidate tried.
-  std::vector<std::pair<int, double>> knot_scan;
+  // With FitSpec::knots = 0: each candidate number of knots tried, with the
+  // AICc of its fit without and with the correction to scaling (NaN where
+  // the correction was off or its fit did not converge).
+  struct KnotCandidate {
+    int knots = 0;
+    double aicc = NAN;
+    double aicc_corrected = NAN;
+  };
+  std::vector<KnotCandidate> knot_scan;
   std::optional<PhiJConsistency> consistency;  // joint fits (FitSpec::consistency)
   const FitParam* find(const std::string& name) const;  // "phi_J", "y_gamma", ...
 };
