@@ -199,7 +199,8 @@ void add_fit_options(CLI::App* sub, FitOptions& o, bool with_mode) {
   sub->add_option("table", o.table, "Table: HDF5 from jamscale generate, or CSV with a header naming phi, gdot, the "
                                     "observable and <obs>_err ('#' lines are comments); a directory stands for its table.h5")
       ->required();
-  sub->add_option("--observable", o.observable, with_mode ? "T, S, P, omega, or all (joint fit sharing phi_J)" : "T, S, P or omega")
+  sub->add_option("--observable", o.observable, with_mode ? "T, S, P, omega, or all (joint fit sharing phi_J), or a comma list of them fitted jointly (T,S,P)"
+                            : "T, S, P or omega")
       ->capture_default_str();
   if (with_mode)
     sub->add_option("--mode", o.mode, "free: all exponents fitted; mean-field: Eq. (exponents) for --delta; hatano: "

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 #include <thread>
 
 #include "cli_common.h"
@@ -242,9 +243,18 @@ nlohmann::json window_test_json(const WindowTest& t) {
 
 std::vector<Observable> observables_of(const std::string& s) {
   if (s == "all") return {Observable::T, Observable::S, Observable::P, Observable::omega};
-  const auto o = parse_observable(s);
-  if (!o) reject("--observable", s, "T, S, P, omega or all");
-  return {*o};
+  // A comma list fits those jointly (one phi_J): T,S,P leaves omega out.
+  std::vector<Observable> out;
+  std::stringstream list(s);
+  std::string name;
+  while (std::getline(list, name, ',')) {
+    const auto o = parse_observable(name);
+    if (!o || std::find(out.begin(), out.end(), *o) != out.end())
+      reject("--observable", s, "T, S, P, omega, all, or a list of distinct ones such as T,S,P");
+    out.push_back(*o);
+  }
+  if (out.empty() || s.back() == ',') reject("--observable", s, "T, S, P, omega, all, or a list of distinct ones such as T,S,P");
+  return out;
 }
 
 

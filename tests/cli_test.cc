@@ -101,6 +101,10 @@ TEST(Cli, FitAndCompareRefuseBadOptionsBeforeAnyWork) {
   expect_refused("fit " + t + " --fix phi_J=-0.5", "--fix phi_J=-0.5");
   expect_refused("fit " + t + " --fix phi_J=0.5", "within the table's phi, 0.826 to 0.856");
   expect_refused("fit " + t + " --threads -1", "--threads -1");
+  expect_refused("fit " + t + " --observable T,T", "--observable T,T");
+  expect_refused("fit " + t + " --observable T,Q", "a list of distinct ones");
+  expect_refused("fit " + t + " --observable T,", "--observable T,");
+  expect_refused("compare " + t + " --observable T,S", "one observable");
   expect_refused("fit " + t + " --relative-error -0.1", "--relative-error -0.1");
   expect_refused("compare " + t + " --knots 2", "--knots 2");
   // An unwritable --json is found before the fit, not after it.
@@ -108,6 +112,21 @@ TEST(Cli, FitAndCompareRefuseBadOptionsBeforeAnyWork) {
   EXPECT_NE(o.status, 0);
   EXPECT_NE(o.err.find("--json /nonexistent-dir/fit.json"), std::string::npos) << o.err;
   EXPECT_EQ(o.out.find("phi_J"), std::string::npos) << o.out;
+}
+
+// A comma list is a joint fit of those observables alone: one phi_J, each
+// observable's amplitudes, and the consistency check over just them.
+TEST(Cli, FitOfAListOfObservablesIsAJointFitOfThose) {
+  const std::string t = std::string(JAMSCALE_SOURCE_DIR) + "/data/tables/poly2d_delta1_n1000/table.h5";
+  const std::string json = ::testing::TempDir() + "/list_" + std::to_string(getpid()) + ".json";
+  const Outcome o = run("fit " + t + " --observable T,S --bootstrap 0 --knots 8 --corrections off --json " + json);
+  ASSERT_EQ(o.status, 0) << o.err;
+  const auto j = nlohmann::json::parse(std::ifstream(json));
+  EXPECT_TRUE(j.contains("A_T") && j.contains("A_S")) << j.dump();
+  EXPECT_FALSE(j.contains("A_P") || j.contains("A_omega")) << j.dump();
+  ASSERT_TRUE(j.contains("phi_J_consistency"));
+  EXPECT_EQ(j["phi_J_consistency"]["single"].size(), 2u) << j["phi_J_consistency"].dump();
+  std::filesystem::remove(json);
 }
 
 TEST(Cli, CompareWithoutAVerdictExitsNonZeroAndWritesNoJson) {
