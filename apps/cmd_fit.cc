@@ -241,7 +241,7 @@ void add_fit(CLI::App& root) {
                 "Refit with the upper gdot limit lowered and the lower one raised, one rate at a time: are phi_J and "
                 "the exponents stable? A parameter that moves beyond its error bar gets the spread in it");
   sub->add_flag("--shared-alpha", o->shared_alpha,
-                "With --observable all: one ratio alpha = x_phi/x_gamma = y_phi/y_gamma = ... for all, Eq. (alpha)");
+                "With a joint fit (--observable all or a list): one ratio alpha = x_phi/x_gamma = y_phi/y_gamma = ... for all, Eq. (alpha)");
   sub->callback([o] { run_fit(*o); });
 
   auto c = std::make_shared<FitOptions>();

@@ -76,6 +76,8 @@ double table_delta(const Table& t, double given) {
 
 FitSpec make_spec(const FitOptions& o, double delta) {
   FitSpec s;
+  if (o.scan && observables_of(o.observable).size() != 1)
+    reject("--observable", o.observable, "one observable with --scan (the window scan fits one)");
   if (o.mode == "free")
     s.mode = FitMode::free;
   else if (o.mode == "mean-field")
@@ -290,8 +292,18 @@ FitRun compute_fit(const FitOptions& o, const Table& t, const std::string& sourc
   j["window"] = {{"gdot_min", o.gdot_min}, {"gdot_max", finite_or_null(o.gdot_max)},
                  {"dphi_max", finite_or_null(o.dphi_max)}};
   j["bootstrap_replicas"] = run.spec.bootstrap;
-  // Two-point local exponents at phi_J, Eqs. (eq20)-(eq21).
-  for (const auto& d : run.data) {
+  // Two-point local exponents at phi_J, Eqs. (eq20)-(eq21), from the rates
+  // of the fit's window only.
+  for (const auto& all : run.data) {
+    CollapseData d;
+    d.observable = all.observable;
+    for (std::size_t i = 0; i < all.size(); ++i)
+      if (all.gdot[i] >= o.gdot_min && all.gdot[i] <= o.gdot_max) {
+        d.phi.push_back(all.phi[i]);
+        d.gdot.push_back(all.gdot[i]);
+        d.value.push_back(all.value[i]);
+        d.err.push_back(all.err[i]);
+      }
     run.local.push_back(local_exponent(d, r.phi_J.value));
     const LocalExponent& le = run.local.back();
     if (le.values.empty()) continue;
@@ -299,7 +311,7 @@ FitRun compute_fit(const FitOptions& o, const Table& t, const std::string& sourc
         {"phi", le.phi},       {"mean", le.mean},   {"two_sd", le.two_sd},
         {"values", le.values}, {"pairs", le.pairs}, {"two_sd_propagated", le.two_sd_propagated}};
   }
-  if (o.scan && run.data.size() == 1) {
+  if (o.scan) {
     run.scan = window_scan(run.data[0], run.spec);
     const ExponentNames nm = exponent_names(run.data[0].observable);
     for (const auto& w : run.scan)

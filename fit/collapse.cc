@@ -130,6 +130,8 @@ struct Fixed {
 // The correction's exponent w is kept away from 0, where c (r gdot)^w turns
 // into c + c w ln(r gdot) and trades against ln A and b.
 constexpr double kCorrectionExponentMin = 0.15, kCorrectionExponentMax = 2.0;
+// |c| at most this: beyond, the term would be the model, not a correction.
+constexpr double kCorrectionAmplitudeMax = 50.0;
 
 struct Solved {
   State st;
@@ -165,8 +167,8 @@ Solved solve(const std::vector<Prepared>& data, const State& start, const Fixed&
       b.corr = 0.0;
       problem->SetParameterBlockConstant(&b.corr);
     } else {
-      problem->SetParameterLowerBound(&b.corr, 0, -50.0);
-      problem->SetParameterUpperBound(&b.corr, 0, 50.0);
+      problem->SetParameterLowerBound(&b.corr, 0, -kCorrectionAmplitudeMax);
+      problem->SetParameterUpperBound(&b.corr, 0, kCorrectionAmplitudeMax);
     }
     problem->SetParameterLowerBound(&b.a, 0, 0.2);
     problem->SetParameterUpperBound(&b.a, 0, 20.0);
@@ -832,7 +834,7 @@ bool choose_model(Core& c, const std::vector<int>& knots, std::size_t n, std::si
   }
   // The correction at every number of knots: a correction may take the
   // place of several knots (on the decisive table, S: 12 knots with it have
-  // an AICc 43 below the best without, at 20 knots, whose neighbours were all
+  // an AICc 49 below the best without, at 20 knots, whose neighbours were all
   // that had been tried).
   if (corrections != Corrections::off && std::isfinite(plain.aicc)) {
     for (std::size_t i = 0; i < fitted.size(); ++i) {
@@ -1032,6 +1034,14 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
       res.correction_exponent->identifiable = false;
       res.notes.push_back("the correction's exponent ran to the edge of its range (0.15 to 2): not identifiable");
     }
+    // An amplitude at its bound: the covariance there does not measure its
+    // error (nor, through it, the exponents'); the bootstrap and the windows
+    // still do.
+    for (std::size_t o = 0; o < c.best.blocks.size(); ++o)
+      if (std::abs(c.best.blocks[o].corr) >= kCorrectionAmplitudeMax * (1 - 1e-6))
+        res.notes.push_back("the correction's amplitude for " + to_string(c.data[o].obs) +
+                            " ran to its bound (|c| = 50): the correction is poorly determined, and the covariance "
+                            "error bars understate it");
   }
   if (res.chi2_per_dof > 1) {
     char buf[160];

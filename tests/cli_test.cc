@@ -105,6 +105,7 @@ TEST(Cli, FitAndCompareRefuseBadOptionsBeforeAnyWork) {
   expect_refused("fit " + t + " --observable T,Q", "a list of distinct ones");
   expect_refused("fit " + t + " --observable T,", "--observable T,");
   expect_refused("compare " + t + " --observable T,S", "one observable");
+  expect_refused("fit " + t + " --observable T,S --scan", "one observable with --scan");
   expect_refused("fit " + t + " --relative-error -0.1", "--relative-error -0.1");
   expect_refused("compare " + t + " --knots 2", "--knots 2");
   // An unwritable --json is found before the fit, not after it.

@@ -150,6 +150,16 @@ TEST(Collapse, KnotsChosenByTheDataGiveChi2PerDofNearOne) {
     EXPECT_GT(r.knots, 12);
     EXPECT_GE(r.knot_scan.size(), 6u);
     EXPECT_NEAR(r.phi_J.value, t.phi_J, 2 * r.phi_J.err);
+    // The fit with the correction starts from the one without (c = 0), so
+    // its chi2 is never larger: its AICc exceeds the other's by at most the
+    // two parameters' penalty (k = K + 3 for one observable: phi_J, a, b,
+    // ln A, ln r and K - 2 spline values; AICc = chi2 + 2k + 2k(k+1)/(n-k-1)).
+    const double n = static_cast<double>(d.size());
+    auto penalty = [&](double k) { return 2 * k + 2 * k * (k + 1) / (n - k - 1); };
+    for (const auto& k : r.knot_scan) {
+      ASSERT_TRUE(std::isfinite(k.aicc_corrected)) << k.knots << " knots";
+      EXPECT_LE(k.aicc_corrected, k.aicc + penalty(k.knots + 5) - penalty(k.knots + 3) + 1e-6) << k.knots << " knots";
+    }
   }
 }
 

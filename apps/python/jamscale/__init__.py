@@ -111,8 +111,9 @@ def fit(phi, gdot, value, error=None, observable="S", mode="free", delta=1.0, fi
     as ``jamscale fit`` does (docs/fitting.md).
 
     phi, gdot, value, error: one value per state point (array-like). For a
-    joint fit (``observable="all"``, one phi_J shared by T, S, P and omega),
-    value and error are dicts keyed by observable. Without error bars, give
+    joint fit (``observable="all"``, one phi_J shared by T, S, P and omega,
+    or a comma list such as ``"T,S,P"``), value and error are dicts keyed by
+    observable. Without error bars, give
     ``relative_error``.
 
     delta: Delta of the contact law, which the mean-field and Hatano exponents
@@ -143,8 +144,9 @@ def fit(phi, gdot, value, error=None, observable="S", mode="free", delta=1.0, fi
                 columns[name + "_err"] = _array(name + "_err", error[name])
                 order.append(name + "_err")
     else:
-        if observable == "all":
-            raise ValueError("jamscale.fit: observable all needs value (and error) as dicts {observable: values}")
+        if observable == "all" or "," in observable:
+            raise ValueError(f"jamscale.fit: observable {observable} (a joint fit) needs value (and error) as dicts "
+                             "{observable: values}")
         if isinstance(error, Mapping):
             raise ValueError("jamscale.fit: error is a dict but value is not")
         columns[observable] = _array(observable, value)
