@@ -75,6 +75,10 @@ void print_result(const FitResult& r, double delta) {
 }
 
 void print_window_test(const WindowTest& t) {
+  if (!t.tested()) {
+    std::printf("  window test: untested (%s)\n", t.notes.empty() ? "no window" : t.notes.back().c_str());
+    return;
+  }
   std::printf("  window test (%s): each window's fit against the full one\n", t.stable ? "stable" : "NOT stable");
   std::printf("    %-24s", "window");
   for (const auto& sh : t.shifts) std::printf(" %-22s", sh.name.c_str());

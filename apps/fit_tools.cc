@@ -228,7 +228,8 @@ nlohmann::json result_json(const FitResult& r, double delta) {
 }
 
 nlohmann::json window_test_json(const WindowTest& t) {
-  nlohmann::json j{{"stable", t.stable}, {"notes", t.notes}};
+  nlohmann::json j{{"tested", t.tested()}, {"stable", t.tested() ? nlohmann::json(t.stable) : nlohmann::json(nullptr)},
+                   {"notes", t.notes}};
   for (const auto& sh : t.shifts)
     j["parameters"][sh.name] = {{"value", sh.full}, {"err", sh.err}, {"spread", sh.spread},
                                 {"shift_in_combined_errors", sh.shift}, {"stable", sh.stable}};

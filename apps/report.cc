@@ -190,6 +190,12 @@ Answer the_answer(const nlohmann::json& an) {
     if (!oa.contains("window_test")) continue;
     const auto& wt = oa["window_test"];
     std::ostringstream line;
+    if (!wt.value("tested", true)) {
+      const std::string why = wt["notes"].empty() ? "no window" : wt["notes"].back().get<std::string>();
+      h << "<li>" << html_escape(name + ": untested: " + why) << "</li>\n";
+      m << "- " << name << ": untested: " << why << "\n";
+      continue;
+    }
     line << name << " (" << wt["windows"].size() << " windows, the upper limit lowered and the lower raised): ";
     bool first = true;
     for (const auto& [p, v] : wt["parameters"].items()) {

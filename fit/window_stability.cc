@@ -56,6 +56,13 @@ WindowTest window_test(const std::vector<CollapseData>& data, const FitSpec& spe
         t.notes.push_back(std::string("a window could not be fitted: ") + e.what());
       }
     }
+  if (t.windows.empty()) {
+    t.stable = false;
+    t.notes.push_back("no narrower window could be fitted (" + std::to_string(rates.size()) +
+                      " rates in the window; each window keeps at least " + std::to_string(keep) +
+                      " and needs more points than the fit has parameters): stability untested");
+    return t;
+  }
   for (const auto& name : tested_names(full)) {
     const FitParam* p = full.find(name);
     if (!p || !p->identifiable) continue;
@@ -93,7 +100,9 @@ void include_window_spread(FitResult& full, const WindowTest& test) {
   for (const auto& sh : test.shifts)
     if (!sh.stable) moved += (moved.empty() ? "" : ", ") + sh.name;
   char buf[240];
-  if (moved.empty())
+  if (!test.tested())
+    std::snprintf(buf, sizeof buf, "window test: not made: %s", test.notes.back().c_str());
+  else if (moved.empty())
     std::snprintf(buf, sizeof buf, "window test: phi_J and the exponents stay within 3 combined errors in all %zu windows",
                   test.windows.size());
   else

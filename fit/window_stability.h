@@ -29,9 +29,13 @@ struct WindowShift {
 
 struct WindowTest {
   std::vector<WindowFit> windows;
-  std::vector<WindowShift> shifts;
-  bool stable = true;
+  std::vector<WindowShift> shifts;  // none where no window was fitted
+  bool stable = true;               // meaningful only where tested()
   std::vector<std::string> notes;
+  // False where no narrower window could be fitted (too few rates, or too
+  // few points for the fit's parameters): then nothing was tested, and
+  // nothing may be called stable.
+  bool tested() const { return !windows.empty(); }
 };
 
 // The windows of the data's rates, each fitted with the full fit's knots and

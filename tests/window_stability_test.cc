@@ -21,6 +21,21 @@ FitSpec covariance_only(Corrections c) {
   return s;
 }
 
+// Four rates leave no narrower window of at least four: the test is not
+// made, and it says so instead of calling the parameters stable.
+TEST(WindowStability, AWindowOfFourRatesIsUntestedNotStable) {
+  const CollapseData d = make_table(Truth{}, 0.005, 0.005, 1);
+  FitSpec s = covariance_only(Corrections::off);
+  s.gdot_max = 3.5e-5;  // of the half decades from 1e-6: 1e-6, 3.2e-6, 1e-5, 3.2e-5
+  FitResult r = fit_collapse({d}, s);
+  const WindowTest wt = window_test({d}, s, r);
+  EXPECT_FALSE(wt.tested());
+  EXPECT_FALSE(wt.stable);
+  EXPECT_TRUE(wt.shifts.empty());
+  include_window_spread(r, wt);
+  EXPECT_NE(r.notes.back().find("stability untested"), std::string::npos) << r.notes.back();
+}
+
 TEST(WindowStability, AMissingCorrectionDriftsAcrossWindowsAndWidensTheErrors) {
   Truth t;
   t.corr = 3.0;
