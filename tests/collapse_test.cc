@@ -18,6 +18,14 @@ using synthetic::make_table;
 
 // The cross-check of the observables' phi_J is tested on its own below.
 FitSpec quick() { return synthetic::covariance_only(); }
+// For tests of what a correction to scaling is not about, on tables of
+// exact scaling: the model choice tries no correction (it would try one at
+// each knot count, the better half of these tests' time).
+FitSpec quick_exact() {
+  FitSpec s = quick();
+  s.corrections = Corrections::off;
+  return s;
+}
 
 TEST(Collapse, NoiseFreeTableGivesTheTruth) {
   const Truth t;  // S, mean-field Delta = 1: y_phi = 1, y_gamma = 2/5
@@ -174,7 +182,7 @@ TEST(Collapse, ConvergesWhenPhiJIsFarFromTheMiddleOfTheData) {
 TEST(Collapse, MeanFieldDataPreferMeanFieldModeAndHatanoDataHatanoMode) {
   Truth mf;  // mean-field S exponents for Delta = 1
   const auto data_mf = make_table(mf, 0.02, 0.02, 11);
-  FitSpec s = quick();
+  FitSpec s = quick_exact();
   s.mode = FitMode::mean_field;
   const FitResult a = fit_collapse({data_mf}, s);
   s.mode = FitMode::hatano;
@@ -216,7 +224,7 @@ TEST(Collapse, TooFewPointsIsAClearError) {
 
 TEST(Collapse, FixedParametersStayFixedAndJointFitSharesPhiJ) {
   const Truth t;
-  FitSpec s = quick();
+  FitSpec s = quick_exact();
   s.fixed["phi_J"] = 0.84285;
   const FitResult r = fit_collapse({make_table(t, 0.01, 0.01, 4)}, s);
   EXPECT_EQ(r.phi_J.value, 0.84285);
@@ -224,10 +232,10 @@ TEST(Collapse, FixedParametersStayFixedAndJointFitSharesPhiJ) {
   Truth p = t;
   p.obs = Observable::P;
   p.A = 0.3;
-  const FitResult j = fit_collapse({make_table(t, 0.01, 0.01, 5), make_table(p, 0.01, 0.01, 6)}, quick());
+  const FitResult j = fit_collapse({make_table(t, 0.01, 0.01, 5), make_table(p, 0.01, 0.01, 6)}, quick_exact());
   ASSERT_EQ(j.fits.size(), 2u);
   EXPECT_NEAR(j.phi_J.value, t.phi_J, 3 * j.phi_J.err);
-  EXPECT_LT(j.phi_J.err, fit_collapse({make_table(t, 0.01, 0.01, 5)}, quick()).phi_J.err);
+  EXPECT_LT(j.phi_J.err, fit_collapse({make_table(t, 0.01, 0.01, 5)}, quick_exact()).phi_J.err);
 }
 
 // Two observables generated with phi_J 0.003 apart (S at 0.84135, P at
