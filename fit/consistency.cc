@@ -24,7 +24,7 @@ PhiJConsistency include_tension(FitResult& joint, const std::vector<PhiJConsiste
     wx += w * s.phi_J;
     ++m;
   }
-  if (joint.phi_J.fixed || !joint.phi_J.identifiable) return c;  // nothing to widen
+  if (joint.phi_J.fixed) return c;  // nothing to check against
   if (m < 2) {
     joint.notes.push_back("phi_J of the observables not cross-checked: fewer than two single fits determine it");
     return c;
@@ -42,11 +42,21 @@ PhiJConsistency include_tension(FitResult& joint, const std::vector<PhiJConsiste
   c.birge = std::sqrt(c.chi2 / c.dof);
   c.p_value = gsl_cdf_chisq_Q(c.chi2, c.dof);
   c.tension = c.p_value < 0.01;
+  char buf[320];
+  if (!joint.phi_J.identifiable) {
+    // Nothing to widen, but the disagreement is still said: a joint fit that
+    // cannot determine phi_J may be failing because the observables differ.
+    std::snprintf(buf, sizeof buf,
+                  "the observables %s on phi_J: chi2 = %.3g for %d dof (p = %.2g) about their weighted mean %.6g (the "
+                  "joint phi_J is not identifiable)",
+                  c.tension ? "disagree" : "agree", c.chi2, c.dof, c.p_value, c.weighted_mean);
+    joint.notes.push_back(buf);
+    return c;
+  }
   FitParam& p = joint.phi_J;
   const double widened = std::max({p.err, p.err * c.birge, c.tension ? far : 0.0});
   p.err_tension = std::sqrt(std::max(0.0, widened * widened - p.err * p.err));
   p.err = widened;
-  char buf[320];
   if (c.tension)
     std::snprintf(buf, sizeof buf,
                   "the observables disagree on phi_J: chi2 = %.3g for %d dof (p = %.2g, Birge ratio %.3g) about "

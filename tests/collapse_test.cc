@@ -273,6 +273,26 @@ TEST(Collapse, JointFitReportsTheTensionOfObservablesThatDisagreeOnPhiJ) {
   for (const auto& one : k.consistency->single) EXPECT_LE(k.phi_J.err, 1.5 * one.err);
 }
 
+// The same two observables without the correction: the joint fit fails to
+// determine phi_J (the two branches cannot share it), and it still says that
+// the observables disagree, rather than nothing.
+TEST(Collapse, AJointFitThatCannotDeterminePhiJStillSaysTheObservablesDisagree) {
+  Truth s, p;
+  p.obs = Observable::P;
+  p.A = 0.3;
+  s.phi_J = 0.84135;
+  p.phi_J = 0.84435;
+  FitSpec checked = quick_exact();
+  checked.consistency = true;
+  const FitResult j = fit_collapse({make_table(s, 0.01, 0.01, 7), make_table(p, 0.01, 0.01, 8)}, checked);
+  ASSERT_TRUE(j.consistency);
+  EXPECT_TRUE(j.consistency->checked);
+  EXPECT_TRUE(j.consistency->tension);
+  bool said = false;
+  for (const auto& n : j.notes) said = said || n.find("disagree on phi_J") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
 // A table with a known correction to scaling, X (1 + c (r gdot)^w) with
 // c = 3, w = 0.3 (a 13 % correction at the largest rate, 2 % at the
 // smallest), 0.5 % noise. Without the correction the fit is biased (y_gamma
