@@ -76,7 +76,7 @@ void print_result(const FitResult& r, double delta) {
 
 void print_window_test(const WindowTest& t) {
   if (!t.tested()) {
-    std::printf("  window test: untested (%s)\n", t.notes.empty() ? "no window" : t.notes.back().c_str());
+    std::printf("  window test: untested (the note above says why)\n");
     return;
   }
   std::printf("  window test (%s): each window's fit against the full one\n", t.stable ? "stable" : "NOT stable");

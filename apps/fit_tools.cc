@@ -216,7 +216,8 @@ nlohmann::json result_json(const FitResult& r, double delta) {
     nlohmann::json cj{{"checked", c.checked},     {"chi2", c.chi2},           {"dof", c.dof},
                       {"birge_ratio", c.birge},   {"p_value", c.p_value},
                       {"tension", c.tension},     {"weighted_mean", c.weighted_mean},
-                      {"weighted_err", c.weighted_err}, {"joint_err_before", c.err_before}};
+                      {"weighted_err", c.weighted_err}, {"joint_err_before", finite_or_null(c.err_before)},
+                      {"widened", c.widened}};
     for (const auto& s : c.single)
       cj["single"][to_string(s.observable)] =
           s.identifiable ? nlohmann::json{{"phi_J", s.phi_J}, {"err", s.err}}
@@ -299,7 +300,7 @@ FitRun compute_fit(const FitOptions& o, const Table& t, const std::string& sourc
     CollapseData d;
     d.observable = all.observable;
     for (std::size_t i = 0; i < all.size(); ++i)
-      if (all.gdot[i] >= o.gdot_min && all.gdot[i] <= o.gdot_max) {
+      if (in_gdot_window(all.gdot[i], run.spec)) {
         d.phi.push_back(all.phi[i]);
         d.gdot.push_back(all.gdot[i]);
         d.value.push_back(all.value[i]);

@@ -149,11 +149,16 @@ Answer the_answer(const nlohmann::json& an) {
     } else if (j.contains("phi_J_consistency")) {
       const auto& c = j["phi_J_consistency"];
       const bool tension = c.value("tension", false);
+      const double before = c.contains("joint_err_before") && c["joint_err_before"].is_number()
+                                ? c["joint_err_before"].get<double>()
+                                : NAN;
+      const std::string widened = !tension                    ? std::string()
+                                  : c.value("widened", true) ? "; the joint error bar includes the tension (it was +- " +
+                                                                   num(before, 2) + ")"
+                                                             : "; the joint phi_J is not identifiable";
       h << "<p id='consistency'>" << (tension ? "<b>The observables disagree on phi_J</b>" : "The observables agree on phi_J")
         << ": chi2 = " << num(c.value("chi2", NAN), 3) << " for " << c.value("dof", 0) << " dof (p = "
-        << num(c.value("p_value", NAN), 2) << ", Birge ratio " << num(c.value("birge_ratio", NAN), 3) << ")"
-        << (tension ? "; the joint error bar includes the tension (it was +- " + num(c.value("joint_err_before", NAN), 2) + ")"
-                    : std::string())
+        << num(c.value("p_value", NAN), 2) << ", Birge ratio " << num(c.value("birge_ratio", NAN), 3) << ")" << widened
         << ".</p>\n";
       m << (tension ? "**The observables disagree on phi_J**" : "The observables agree on phi_J") << ": chi2 = "
         << num(c.value("chi2", NAN), 3) << " for " << c.value("dof", 0) << " dof (p = " << num(c.value("p_value", NAN), 2)
@@ -198,7 +203,8 @@ Answer the_answer(const nlohmann::json& an) {
     }
     line << name << " (" << wt["windows"].size() << " windows, the upper limit lowered and the lower raised): ";
     bool first = true;
-    for (const auto& [p, v] : wt["parameters"].items()) {
+    const nlohmann::json params = wt.value("parameters", nlohmann::json::object());  // none where nothing was identifiable
+    for (const auto& [p, v] : params.items()) {
       line << (first ? "" : ", ") << p << " " << (v.value("stable", true) ? "stable" : "moves") << " ("
            << num(v.value("shift_in_combined_errors", NAN), 2) << " combined errors at most)";
       first = false;

@@ -295,7 +295,7 @@ std::vector<Prepared> prepare(const std::vector<CollapseData>& in, const FitSpec
     Prepared p;
     p.obs = d.observable;
     for (std::size_t i = 0; i < d.size(); ++i) {
-      if (d.gdot[i] < spec.gdot_min * (1 - 1e-12) || d.gdot[i] > spec.gdot_max * (1 + 1e-12)) continue;
+      if (!in_gdot_window(d.gdot[i], spec)) continue;
       if (std::isfinite(spec.dphi_max) && std::abs(d.phi[i] - phi_J_for_window) > spec.dphi_max) continue;
       p.phi.push_back(d.phi[i]);
       p.ln_gdot.push_back(std::log(d.gdot[i]));

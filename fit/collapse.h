@@ -100,6 +100,12 @@ struct FitResult;
 // small if the observables share phi_J) and, where they disagree (p < 0.01),
 // at least the largest distance from the joint phi_J to an observable's own,
 // so that the +- covers every one of them.
+// Whether a rate lies in the spec's window [gdot_min, gdot_max], to a
+// rounding: the fit, its window test and the local exponents all ask this.
+inline bool in_gdot_window(double gdot, const FitSpec& spec) {
+  return gdot >= spec.gdot_min * (1 - 1e-12) && gdot <= spec.gdot_max * (1 + 1e-12);
+}
+
 struct PhiJConsistency {
   struct Single {
     Observable observable;
@@ -113,6 +119,7 @@ struct PhiJConsistency {
   int dof = 0;
   bool checked = false;       // at least two observables' phi_J were determined
   bool tension = false;       // p_value < 0.01
+  bool widened = false;       // the joint error bar was widened for it (not where the joint phi_J is undetermined)
   double err_before = 0;      // the joint phi_J's error before the tension
 };
 

@@ -56,6 +56,7 @@ PhiJConsistency include_tension(FitResult& joint, const std::vector<PhiJConsiste
   FitParam& p = joint.phi_J;
   const double widened = std::max({p.err, p.err * c.birge, c.tension ? far : 0.0});
   p.err_tension = std::sqrt(std::max(0.0, widened * widened - p.err * p.err));
+  c.widened = true;
   p.err = widened;
   if (c.tension)
     std::snprintf(buf, sizeof buf,

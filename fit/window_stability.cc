@@ -34,7 +34,7 @@ WindowTest window_test(const std::vector<CollapseData>& data, const FitSpec& spe
   std::set<double> all;
   for (const auto& d : data)
     for (double g : d.gdot)
-      if (g >= spec.gdot_min * (1 - 1e-12) && g <= spec.gdot_max * (1 + 1e-12)) all.insert(g);
+      if (in_gdot_window(g, spec)) all.insert(g);
   const std::vector<double> rates(all.begin(), all.end());
   FitSpec s = spec;
   s.bootstrap = 0;

@@ -285,11 +285,16 @@ TEST(Collapse, AJointFitThatCannotDeterminePhiJStillSaysTheObservablesDisagree) 
   FitSpec checked = quick_exact();
   checked.consistency = true;
   const FitResult j = fit_collapse({make_table(s, 0.01, 0.01, 7), make_table(p, 0.01, 0.01, 8)}, checked);
+  ASSERT_FALSE(j.phi_J.identifiable);  // what this test is about
   ASSERT_TRUE(j.consistency);
   EXPECT_TRUE(j.consistency->checked);
   EXPECT_TRUE(j.consistency->tension);
+  EXPECT_FALSE(j.consistency->widened);
+  EXPECT_EQ(j.phi_J.err_tension, 0.0);
   bool said = false;
-  for (const auto& n : j.notes) said = said || n.find("disagree on phi_J") != std::string::npos;
+  for (const auto& n : j.notes)
+    said = said || (n.find("disagree on phi_J") != std::string::npos &&
+                    n.find("the joint phi_J is not identifiable") != std::string::npos);
   EXPECT_TRUE(said);
 }
 
