@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include "collapse.h"
 #include "synthetic.h"
@@ -242,12 +243,18 @@ TEST(Collapse, FixedParametersStayFixedAndJointFitSharesPhiJ) {
 // 0.84435), each precise to about 5e-5: a joint fit must say that they
 // disagree and widen its phi_J error to cover both; two that share phi_J
 // are found to agree, their joint error not widened beyond the single ones.
-TEST(Collapse, JointFitReportsTheTensionOfObservablesThatDisagreeOnPhiJ) {
+// S at 0.84135 and P at 0.84435.
+std::pair<Truth, Truth> s_and_p_apart() {
   Truth s, p;
   p.obs = Observable::P;
   p.A = 0.3;
   s.phi_J = 0.84135;
   p.phi_J = 0.84435;
+  return {s, p};
+}
+
+TEST(Collapse, JointFitReportsTheTensionOfObservablesThatDisagreeOnPhiJ) {
+  auto [s, p] = s_and_p_apart();
   FitSpec checked = quick();
   checked.consistency = true;
   const FitResult j = fit_collapse({make_table(s, 0.01, 0.01, 7), make_table(p, 0.01, 0.01, 8)}, checked);
@@ -277,11 +284,7 @@ TEST(Collapse, JointFitReportsTheTensionOfObservablesThatDisagreeOnPhiJ) {
 // determine phi_J (the two branches cannot share it), and it still says that
 // the observables disagree, rather than nothing.
 TEST(Collapse, AJointFitThatCannotDeterminePhiJStillSaysTheObservablesDisagree) {
-  Truth s, p;
-  p.obs = Observable::P;
-  p.A = 0.3;
-  s.phi_J = 0.84135;
-  p.phi_J = 0.84435;
+  const auto [s, p] = s_and_p_apart();
   FitSpec checked = quick_exact();
   checked.consistency = true;
   const FitResult j = fit_collapse({make_table(s, 0.01, 0.01, 7), make_table(p, 0.01, 0.01, 8)}, checked);
