@@ -248,16 +248,16 @@ nlohmann::json window_test_json(const WindowTest& t) {
 std::vector<Observable> observables_of(const std::string& s) {
   if (s == "all") return {Observable::T, Observable::S, Observable::P, Observable::omega};
   // A comma list fits those jointly (one phi_J): T,S,P leaves omega out.
+  const auto refuse = [&] { reject("--observable", s, "T, S, P, omega, all, or a list of distinct ones such as T,S,P"); };
   std::vector<Observable> out;
   std::stringstream list(s);
   std::string name;
   while (std::getline(list, name, ',')) {
     const auto o = parse_observable(name);
-    if (!o || std::find(out.begin(), out.end(), *o) != out.end())
-      reject("--observable", s, "T, S, P, omega, all, or a list of distinct ones such as T,S,P");
+    if (!o || std::find(out.begin(), out.end(), *o) != out.end()) refuse();
     out.push_back(*o);
   }
-  if (out.empty() || s.back() == ',') reject("--observable", s, "T, S, P, omega, all, or a list of distinct ones such as T,S,P");
+  if (out.empty() || s.back() == ',') refuse();
   return out;
 }
 

@@ -37,13 +37,14 @@ nlohmann::json inputs_json(const RunParams& p) {
   for (const ParamField& f : param_fields()) {
     if (f.kind == ParamField::Kind::text)
       j[f.name] = f.text(p);
+    else if (f.kind == ParamField::Kind::integer && f.hi > static_cast<std::uint64_t>(INT64_MAX))
+      j[f.name] = static_cast<std::uint64_t>(f.integer(p));  // the seed, to 2^64 - 1: its bits back
     else if (f.kind == ParamField::Kind::integer)
-      j[f.name] = static_cast<std::int64_t>(f.number(p));
+      j[f.name] = f.integer(p);
     else
       j[f.name] = f.number(p);
   }
   j.update(law_json(p.law));
-  j["seed"] = p.seed;  // exactly: seeds go to 2^64 - 1, beyond a double's whole numbers
   j["mass"] = 1.0;
   return j;
 }

@@ -55,6 +55,12 @@ struct FitSpec {
   Corrections corrections = Corrections::automatic;
 };
 
+// Whether a rate lies in the spec's window [gdot_min, gdot_max], to a
+// rounding: the fit, its window test and the local exponents all ask this.
+inline bool in_gdot_window(double gdot, const FitSpec& spec) {
+  return gdot >= spec.gdot_min * (1 - 1e-12) && gdot <= spec.gdot_max * (1 + 1e-12);
+}
+
 struct FitParam {
   std::string name;
   // err: the total, sqrt(stat^2 + err_sys^2 + err_tension^2).
@@ -100,12 +106,6 @@ struct FitResult;
 // small if the observables share phi_J) and, where they disagree (p < 0.01),
 // at least the largest distance from the joint phi_J to an observable's own,
 // so that the +- covers every one of them.
-// Whether a rate lies in the spec's window [gdot_min, gdot_max], to a
-// rounding: the fit, its window test and the local exponents all ask this.
-inline bool in_gdot_window(double gdot, const FitSpec& spec) {
-  return gdot >= spec.gdot_min * (1 - 1e-12) && gdot <= spec.gdot_max * (1 + 1e-12);
-}
-
 struct PhiJConsistency {
   struct Single {
     Observable observable;

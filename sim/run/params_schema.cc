@@ -37,6 +37,7 @@ ParamField described(const char* name, const char* key, const char* unit, const 
     if constexpr (std::is_integral_v<M>) {                                                                     \
       f.lo = static_cast<std::int64_t>(std::numeric_limits<M>::min());                                        \
       f.hi = static_cast<std::uint64_t>(std::numeric_limits<M>::max());                                       \
+      f.integer = [](const RunParams& p) { return static_cast<std::int64_t>(p.member); };                     \
       f.set_integer = [](RunParams& p, std::int64_t v) { p.member = static_cast<M>(v); };                     \
     }                                                                                                          \
     return f;                                                                                                  \

@@ -52,7 +52,9 @@ struct ParamField {
   double (*number)(const RunParams&) = nullptr;
   void (*set_number)(RunParams&, double) = nullptr;
   std::string (*text)(const RunParams&) = nullptr;
-  // Integers exactly (a seed beyond 2^53 too).
+  // Integers exactly (a seed beyond 2^53 too; an unsigned member's bits
+  // through the int64, modular).
+  std::int64_t (*integer)(const RunParams&) = nullptr;
   void (*set_integer)(RunParams&, std::int64_t) = nullptr;
   // false for a name the field does not know.
   bool (*set_text)(RunParams&, const std::string&) = nullptr;

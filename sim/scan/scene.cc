@@ -55,14 +55,6 @@ struct Reader {
     if (n->is_integer()) return static_cast<long>(*n->value<std::int64_t>());
     fail(where + "." + key, shown(*n), "range: an integer");
   }
-  // An integer checked against [lo, hi] as the 64-bit value written, before
-  // it is narrowed: n = 4294967360 must not run as N = 64.
-  int bounded(const toml::table& t, const std::string& where, const char* key, long def, long lo, long hi,
-              const std::string& range) const {
-    const long v = integer(t, where, key, def);
-    if (v < lo || v > hi) fail(where + "." + key, shown(*t.get(key)), "range: " + range);
-    return static_cast<int>(v);
-  }
   std::string string(const toml::table& t, const std::string& where, const char* key, const std::string& def) const {
     const toml::node* n = t.get(key);
     if (!n) return def;
@@ -316,13 +308,13 @@ std::string scene_to_toml(const Scene& s, const std::string& comment) {
   if (p.gr_r_max > 0.0) t.insert("structure", toml::table{});
   for (const ParamField& f : param_fields()) {
     toml::table* at = t[f.scene_table()].as_table();
-    if (!at || f.scene_table() == "grid" || f.scene_table() == "scene") continue;
+    if (!at || f.scene_table() == "grid") continue;
     if (f.name == "gr_r_min" && p.gr_r_min == 0.0) continue;
     const std::string key = f.scene_name();
     if (f.kind == ParamField::Kind::text)
       at->insert(key, f.text(p));
     else if (f.kind == ParamField::Kind::integer)
-      at->insert(key, f.name == "seed" ? static_cast<std::int64_t>(p.seed) : static_cast<std::int64_t>(f.number(p)));
+      at->insert(key, f.integer(p));
     else
       at->insert(key, f.number(p));
   }
