@@ -10,6 +10,7 @@
 #include <set>
 #include <thread>
 
+#include "collapse_residual.h"
 #include "master_curve.h"
 
 namespace jamscale {
@@ -64,32 +65,6 @@ struct Prepared {  // one observable's points in the window
   std::vector<std::size_t> index;
   std::shared_ptr<ClampedSpline> spline;
   int zero_knot = 0;
-};
-
-// Residual of one point: (ln X - ln model) / sigma_rel.
-struct Residual {
-  double phi, ln_gdot, ln_x, inv_sigma, c_jam, c_unj;
-  const ClampedSpline* spline;
-  int zero_knot;
-  bool shared_ratio = false;  // p[2] is 1/alpha, shared: b = a / alpha, Eq. (alpha)
-
-  template <class T>
-  bool operator()(T const* const* p, T* r) const {
-    const T& phi_J = p[0][0];
-    const T& a = p[1][0];
-    const T b = shared_ratio ? a * p[2][0] : p[2][0];
-    const T& lnA = p[3][0];
-    const T& lnr = p[4][0];
-    const int K = spline->size();
-    std::vector<T> y(K, T(0.0));
-    for (int k = 0, j = 0; k < K - 1; ++k)
-      if (k != zero_knot) y[k] = p[5][j++];
-    const T model = log_collapse_model(phi_J, a, b, lnA, lnr, p[6][0], p[7][0], phi, ln_gdot, Asymptotes{c_jam, c_unj},
-                                       *spline, y.data());
-    r[0] = (ln_x - model) * inv_sigma;
-    // Far from the data the scaled rate can overflow: reject that step.
-    return std::isfinite(value_of(r[0]));
-  }
 };
 
 double zeta_of(double phi, double ln_gdot, double phi_J, const Block& b) {
@@ -152,14 +127,8 @@ Solved solve(const std::vector<Prepared>& data, const State& start, const Fixed&
     Block& b = st.blocks[o];
     const Asymptotes as = asymptotes(d.obs);
     for (std::size_t i = 0; i < d.phi.size(); ++i) {
-      auto* f = new ceres::DynamicAutoDiffCostFunction<Residual, 8>(
-          new Residual{d.phi[i], d.ln_gdot[i], d.ln_x[i], d.inv_sigma[i], as.c_jammed, as.c_unjammed, d.spline.get(),
-                       d.zero_knot, fixed.shared_ratio});
-      for (int k = 0; k < 5; ++k) f->AddParameterBlock(1);
-      f->AddParameterBlock(static_cast<int>(b.s.size()));
-      f->AddParameterBlock(1);
-      f->AddParameterBlock(1);
-      f->SetNumResiduals(1);
+      auto* f = new CollapseCost(CollapsePoint{d.phi[i], d.ln_gdot[i], d.ln_x[i], d.inv_sigma[i], as, d.spline.get(),
+                                               d.zero_knot, fixed.shared_ratio});
       double* b_or_ratio = fixed.shared_ratio ? &st.ratio : &b.b;
       problem->AddResidualBlock(f, nullptr, {&st.phi_J, &b.a, b_or_ratio, &b.lnA, &b.lnr, b.s.data(), &b.corr, &st.w});
     }
@@ -754,7 +723,8 @@ FitParam make_param(const std::string& name, double value, double jac, bool fixe
 // --- stage 1b: the master curves' flexibility and the correction to scaling,
 // chosen by the data. Each candidate number of knots is refitted from the
 // multi-start optimum (knots re-placed, curves carried over, polished twice);
-// each is also refitted with the correction from three exponents w. Each fit
+// each is also refitted with the correction, first from one exponent w, and
+// the most promising of these from three (refit_with_correction). Each fit
 // is scored by the corrected Akaike criterion
 //   AICc = chi2 + 2 k + 2 k (k + 1) / (n - k - 1)   (k free parameters, n points):
 // as flexible as the data ask, no more. Knots and correction are chosen
@@ -786,32 +756,54 @@ bool refit_knots(const Core& base, int K, Core& out) {
   return true;
 }
 
-// c refitted with the correction, from w = 0.3, 0.6, 1 and c = 0 (so no
-// worse than c itself): knots kept, then re-placed and polished; the best of
-// the six, since re-placing the knots can land in a worse optimum.
-bool refit_with_correction(const Core& c, Core& out) {
-  bool any = false;
+// How many knot counts, the best of the screen, get the full refit with the
+// correction; the exponent w the screen starts from.
+constexpr std::size_t kScreenedKept = 3;
+constexpr double kScreenW = 0.6;
+
+// c with the correction switched on into t, solved from the exponent w0 and
+// c = 0 (so no worse than c itself), knots kept.
+Solved solve_with_correction(const Core& c, double w0, Core& t) {
+  t = c;
+  t.fixed.no_correction = false;
+  State st = c.best;
+  st.w = w0;
+  for (auto& b : st.blocks) b.corr = 0.0;
+  return solve(t.data, st, t.fixed, t.phi_lo, t.phi_hi);
+}
+
+// The screen of choose_model: one solve, from w = kScreenW.
+bool screen_correction(const Core& c, Core& out) {
+  const Solved r = solve_with_correction(c, kScreenW, out);
+  if (!r.ok) return false;
+  out.best = r.st;
+  out.cost = r.cost;
+  return true;
+}
+
+// c refitted with the correction from w = 0.3, kScreenW and 1: knots kept,
+// then re-placed and polished; the best of the six (re-placing the knots can
+// land in a worse optimum). screened is c's screen, the second of the six.
+void refit_with_correction(const Core& c, const Core& screened, Core& out) {
+  out = screened;
   auto consider = [&](const Core& t, const Solved& r) {
-    if (!r.ok || (any && r.cost >= out.cost)) return;
+    if (!r.ok || r.cost >= out.cost) return;
     out = t;
     out.best = r.st;
     out.cost = r.cost;
-    any = true;
   };
-  for (double w0 : {0.3, 0.6, 1.0}) {
-    Core t = c;
-    t.fixed.no_correction = false;
-    State st = c.best;
-    st.w = w0;
-    for (auto& b : st.blocks) b.corr = 0.0;
-    Solved r = solve(t.data, st, t.fixed, t.phi_lo, t.phi_hi);
-    if (!r.ok) continue;
-    consider(t, r);
+  for (double w0 : {0.3, kScreenW, 1.0}) {
+    Core t = screened;
+    Solved r{screened.best, screened.cost, true};
+    if (w0 != kScreenW) {
+      r = solve_with_correction(c, w0, t);
+      if (!r.ok) continue;
+      consider(t, r);
+    }
     Core u = t;
     reknot(u.data, r.st, u.knots);
     consider(u, solve(u.data, r.st, u.fixed, u.phi_lo, u.phi_hi));
   }
-  return any;
 }
 
 // Returns whether the correction was kept; c becomes the chosen fit.
@@ -835,15 +827,34 @@ bool choose_model(Core& c, const std::vector<int>& knots, std::size_t n, std::si
   // The correction at every number of knots: a correction may take the
   // place of several knots (on the decisive table, S: 12 knots with it have
   // an AICc 49 below the best without, at 20 knots, whose neighbours were all
-  // that had been tried).
+  // that had been tried). Each is screened by one solve (w = 0.6, c = 0,
+  // knots kept); the kScreenedKept best of the screen get the full refit
+  // (three w, knots re-placed), which costs six solves.
   if (corrections != Corrections::off && std::isfinite(plain.aicc)) {
-    for (std::size_t i = 0; i < fitted.size(); ++i) {
-      Candidate u;
-      if (!refit_with_correction(fitted[i].core, u.core)) continue;
-      u.aicc = aicc_of(u.core.cost, static_cast<double>(free_parameters(u.core.knots) + observables + 1), n);
+    const double k_corr = static_cast<double>(observables + 1);
+    auto record = [&](const Candidate& u) {
       for (auto& k : res.knot_scan)
         if (k.knots == u.core.knots) k.aicc_corrected = u.aicc;
       if (u.aicc < corrected.aicc) corrected = u;
+    };
+    std::vector<Candidate> screened;
+    for (const Candidate& t : fitted) {
+      Candidate u;
+      if (!screen_correction(t.core, u.core)) continue;
+      u.aicc = aicc_of(u.core.cost, static_cast<double>(free_parameters(u.core.knots)) + k_corr, n);
+      record(u);
+      screened.push_back(std::move(u));
+    }
+    std::sort(screened.begin(), screened.end(),
+              [](const Candidate& a, const Candidate& b) { return a.aicc < b.aicc; });
+    if (screened.size() > kScreenedKept) screened.resize(kScreenedKept);
+    for (const Candidate& s : screened) {
+      const auto it = std::find_if(fitted.begin(), fitted.end(),
+                                   [&](const Candidate& t) { return t.core.knots == s.core.knots; });
+      Candidate u;
+      refit_with_correction(it->core, s.core, u.core);
+      u.aicc = aicc_of(u.core.cost, static_cast<double>(free_parameters(u.core.knots)) + k_corr, n);
+      record(u);
     }
   }
   if (!std::isfinite(plain.aicc)) return false;  // c stays: the multi-start optimum

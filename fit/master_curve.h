@@ -69,15 +69,16 @@ class ClampedSpline {
   const std::vector<double>& knots() const { return x_; }
   int size() const { return static_cast<int>(x_.size()); }
 
-  template <class T>
-  T operator()(const T& zeta, const T* y) const {
+  // s(zeta) for the values y at the knots (y may be plain numbers while zeta
+  // carries derivatives).
+  template <class T, class Y>
+  T operator()(const T& zeta, const Y* y) const {
     const int n = size();
     const double z = value_of(zeta);
-    if (z <= x_.front()) return y[0];
-    if (z >= x_.back()) return y[n - 1];
-    int k = static_cast<int>(std::upper_bound(x_.begin(), x_.end(), z) - x_.begin()) - 1;
-    k = std::min(std::max(k, 0), n - 2);
-    T Mk = T(0.0), Mk1 = T(0.0);
+    if (z <= x_.front()) return T(y[0]);
+    if (z >= x_.back()) return T(y[n - 1]);
+    const int k = interval(z);
+    Y Mk = Y(0.0), Mk1 = Y(0.0);
     for (int j = 0; j < n; ++j) {
       Mk += C_(k, j) * y[j];
       Mk1 += C_(k + 1, j) * y[j];
@@ -88,7 +89,35 @@ class ClampedSpline {
     return u * y[k] + t * y[k + 1] + (h * h / 6.0) * ((u * u * u - u) * Mk + (t * t * t - t) * Mk1);
   }
 
+  // The weights B_k(zeta) of s(zeta) = sum_k B_k(zeta) y_k (s is linear in
+  // y), into w[0 .. size()): d s / d y_k, the same terms as operator().
+  void weights(double zeta, double* w) const {
+    const int n = size();
+    std::fill(w, w + n, 0.0);
+    if (zeta <= x_.front()) {
+      w[0] = 1.0;
+      return;
+    }
+    if (zeta >= x_.back()) {
+      w[n - 1] = 1.0;
+      return;
+    }
+    const int k = interval(zeta);
+    const double h = x_[k + 1] - x_[k];
+    const double t = (zeta - x_[k]) / h, u = 1.0 - t;
+    const double ck = (h * h / 6.0) * (u * u * u - u), ck1 = (h * h / 6.0) * (t * t * t - t);
+    for (int j = 0; j < n; ++j) w[j] = ck * C_(k, j) + ck1 * C_(k + 1, j);
+    w[k] += u;
+    w[k + 1] += t;
+  }
+
  private:
+  // The k with x_k <= z < x_(k+1), for x_0 < z < x_(n-1).
+  int interval(double z) const {
+    const int k = static_cast<int>(std::upper_bound(x_.begin(), x_.end(), z) - x_.begin()) - 1;
+    return std::min(std::max(k, 0), size() - 2);
+  }
+
   std::vector<double> x_;
   Eigen::MatrixXd C_;
 };
@@ -102,12 +131,15 @@ T asinh_t(const T& y) {
   return log(y + sqrt(y * y + 1.0));
 }
 
-// ln H(u) of the header, given the spline values y (size = knots).
-template <class T>
-T log_master_curve(const T& u, const T& j_plus, const T& j_minus, const ClampedSpline& s, const T* y) {
+// ln H(u) of the header, given the spline values y (size = knots); zeta,
+// if given, receives the spline's argument zeta(u).
+template <class T, class Y>
+T log_master_curve(const T& u, const T& j_plus, const T& j_minus, const ClampedSpline& s, const Y* y,
+                   T* zeta = nullptr) {
   using std::log;
   const T p = 0.5 * log(1.0 + u * u);
   const T q = asinh_t(0.5 * u);
+  if (zeta) *zeta = q;
   const T L_plus = 0.5 * (p + q), L_minus = 0.5 * (p - q);
   return j_plus * L_plus + j_minus * L_minus + s(q, y);
 }
@@ -122,14 +154,15 @@ T log_master_curve(const T& u, const T& j_plus, const T& j_minus, const ClampedS
 // (Olsson and Teitel, PRE 83, 030302 (2011); Vagberg, Olsson and Teitel, PRE
 // 93, 052902 (2016)), here with h proportional to the leading one, so that
 // X = A (r gdot)^b H(u) (1 + c (r gdot)^w) to first order in c; w = omega / z nu.
-template <class T>
+template <class T, class Y>
 T log_collapse_model(const T& phi_J, const T& a, const T& b, const T& lnA, const T& lnr, const T& c, const T& w,
-                     double phi, double ln_gdot, const Asymptotes& as, const ClampedSpline& s, const T* y) {
+                     double phi, double ln_gdot, const Asymptotes& as, const ClampedSpline& s, const Y* y,
+                     T* zeta = nullptr) {
   using std::exp;
   const T ln_rg = lnr + ln_gdot;
   const T u = (phi - phi_J) * exp(-(b / a) * ln_rg);
   const T j_plus = a * (1.0 - as.c_jammed / b), j_minus = a * (1.0 - as.c_unjammed / b);
-  return lnA + b * ln_rg + log_master_curve(u, j_plus, j_minus, s, y) + c * exp(w * ln_rg);
+  return lnA + b * ln_rg + log_master_curve(u, j_plus, j_minus, s, y, zeta) + c * exp(w * ln_rg);
 }
 
 }  // namespace jamscale

@@ -44,6 +44,7 @@ if(JAMSCALE_NATIVE)  # so that the test sees the production loop's instruction s
 endif()
 add_dependencies(generate_test jamscale)
 jamscale_test(collapse_test jamscale_fit)
+jamscale_test(collapse_residual_test jamscale_fit)
 jamscale_test(exponents_test jamscale_fit)
 jamscale_test(quality_collapse_test jamscale_fit)
 jamscale_test(window_stability_test jamscale_fit)
