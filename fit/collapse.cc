@@ -783,19 +783,29 @@ bool screen_correction(const Core& c, Core& out) {
 
 // c refitted with the correction from w = 0.3, kScreenW and 1: knots kept,
 // then re-placed and polished; the best of the six (re-placing the knots can
-// land in a worse optimum). screened is c's screen, the second of the six.
-void refit_with_correction(const Core& c, const Core& screened, Core& out) {
-  out = screened;
+// land in a worse optimum). screened, if given, is c's screen: the third of
+// the six (w = kScreenW, knots kept), not solved again. Returns whether any
+// converged.
+bool refit_with_correction(const Core& c, const Core* screened, Core& out) {
+  bool any = false;
   auto consider = [&](const Core& t, const Solved& r) {
-    if (!r.ok || r.cost >= out.cost) return;
+    if (!r.ok || (any && r.cost >= out.cost)) return;
     out = t;
     out.best = r.st;
     out.cost = r.cost;
+    any = true;
   };
+  if (screened) {
+    out = *screened;
+    any = true;
+  }
   for (double w0 : {0.3, kScreenW, 1.0}) {
-    Core t = screened;
-    Solved r{screened.best, screened.cost, true};
-    if (w0 != kScreenW) {
+    Core t;
+    Solved r;
+    if (screened && w0 == kScreenW) {
+      t = *screened;
+      r = {screened->best, screened->cost, true};
+    } else {
       r = solve_with_correction(c, w0, t);
       if (!r.ok) continue;
       consider(t, r);
@@ -804,6 +814,7 @@ void refit_with_correction(const Core& c, const Core& screened, Core& out) {
     reknot(u.data, r.st, u.knots);
     consider(u, solve(u.data, r.st, u.fixed, u.phi_lo, u.phi_hi));
   }
+  return any;
 }
 
 // Returns whether the correction was kept; c becomes the chosen fit.
@@ -837,22 +848,25 @@ bool choose_model(Core& c, const std::vector<int>& knots, std::size_t n, std::si
         if (k.knots == u.core.knots) k.aicc_corrected = u.aicc;
       if (u.aicc < corrected.aicc) corrected = u;
     };
-    std::vector<Candidate> screened;
-    for (const Candidate& t : fitted) {
-      Candidate u;
-      if (!screen_correction(t.core, u.core)) continue;
-      u.aicc = aicc_of(u.core.cost, static_cast<double>(free_parameters(u.core.knots)) + k_corr, n);
-      record(u);
-      screened.push_back(std::move(u));
+    std::vector<Candidate> screen(fitted.size());
+    std::vector<char> screen_ok(fitted.size());
+    for (std::size_t i = 0; i < fitted.size(); ++i) {
+      screen_ok[i] = screen_correction(fitted[i].core, screen[i].core);
+      if (!screen_ok[i]) continue;  // its AICc stays infinite: sorted last
+      screen[i].aicc = aicc_of(screen[i].core.cost, static_cast<double>(free_parameters(screen[i].core.knots)) + k_corr, n);
+      record(screen[i]);
     }
-    std::sort(screened.begin(), screened.end(),
-              [](const Candidate& a, const Candidate& b) { return a.aicc < b.aicc; });
-    if (screened.size() > kScreenedKept) screened.resize(kScreenedKept);
-    for (const Candidate& s : screened) {
-      const auto it = std::find_if(fitted.begin(), fitted.end(),
-                                   [&](const Candidate& t) { return t.core.knots == s.core.knots; });
+    std::vector<std::size_t> order(fitted.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return screen[a].aicc < screen[b].aicc; });
+    // The best screens get the full refit, and so does a knot count whose
+    // screen failed (rare; the refit's other starts may converge).
+    for (std::size_t rank = 0; rank < order.size(); ++rank) {
+      const std::size_t i = order[rank];
+      if (rank >= kScreenedKept && screen_ok[i]) continue;
       Candidate u;
-      refit_with_correction(it->core, s.core, u.core);
+      if (!refit_with_correction(fitted[i].core, screen_ok[i] ? &screen[i].core : nullptr, u.core)) continue;
       u.aicc = aicc_of(u.core.cost, static_cast<double>(free_parameters(u.core.knots)) + k_corr, n);
       record(u);
     }

@@ -144,7 +144,9 @@ struct FitResult {
   int knots = 0;  // spline knots per master curve used
   // With FitSpec::knots = 0: each candidate number of knots tried, with the
   // AICc of its fit without and with the correction to scaling (NaN where
-  // the correction was off or its fit did not converge).
+  // the correction was off or its fit did not converge). With it: the full
+  // refit's for the three best of the screen, the screen's (one solve, an
+  // upper bound of the refit's) for the others (fitting.md).
   struct KnotCandidate {
     int knots = 0;
     double aicc = NAN;

@@ -19,6 +19,7 @@
 #include <ceres/jet.h>
 
 #include <array>
+#include <cassert>
 #include <cmath>
 
 #include "exponents.h"
@@ -64,6 +65,7 @@ struct CollapseResidual {
 class CollapseCost final : public ceres::CostFunction {
  public:
   explicit CollapseCost(const CollapsePoint& pt) : pt_(pt) {
+    assert(pt.spline->size() <= kMaxKnots);
     set_num_residuals(1);
     auto* sizes = mutable_parameter_block_sizes();
     *sizes = {1, 1, 1, 1, 1, pt.free_values(), 1, 1};

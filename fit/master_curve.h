@@ -1,5 +1,6 @@
-// The master curve of a collapse, as a templated function so that Ceres'
-// automatic differentiation reaches its coefficients (ceres::CubicInterpolator
+// The master curve of a collapse, as templated functions: the fit's residual
+// (collapse_residual.h) differentiates them with respect to the scalars, its
+// autodiff twin also with respect to the spline values (ceres::CubicInterpolator
 // cannot differentiate with respect to its grid values).
 //
 // In the single-variable form X = A (r gdot)^b H(u), u = Phi / (r gdot)^(b/a)

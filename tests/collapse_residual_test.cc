@@ -50,7 +50,7 @@ TEST(ClampedSpline, WeightsReproduceTheSplineInsideAndBeyondItsEnds) {
 TEST(CollapseCost, EqualsItsAutodiffTwinInValueAndEveryDerivative) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> U(0, 1);
-  int checked = 0;
+  int checked = 0, below = 0, above = 0, inside = 0;
   for (int K : {5, 12, 28, 40})
     for (bool shared : {false, true})
       for (Observable obs : {Observable::S, Observable::T}) {
@@ -93,16 +93,47 @@ TEST(CollapseCost, EqualsItsAutodiffTwinInValueAndEveryDerivative) {
             for (std::size_t j = 0; j < jt[b].size(); ++j)
               EXPECT_NEAR(jf[b][j], jt[b][j], 1e-10 * (1.0 + std::abs(jt[b][j])))
                   << "K " << K << ", shared " << shared << ", block " << b << ", entry " << j;
-          // The residual alone, and a Jacobian left out (a constant block).
+          // The residual alone, and Jacobians left out (constant blocks:
+          // c, and the spline values): the others as before.
           double r_only = NAN;
           ASSERT_TRUE(fast.Evaluate(p, &r_only, nullptr));
           EXPECT_EQ(r_only, rf);
-          jfp[6] = nullptr;
-          ASSERT_TRUE(fast.Evaluate(p, &r_only, jfp));
+          std::vector<std::vector<double>> jp(8);
+          double* jpp[8];
+          for (int b = 0; b < 8; ++b) {
+            jp[b].assign(jf[b].size(), NAN);
+            jpp[b] = (b == 5 || b == 6) ? nullptr : jp[b].data();
+          }
+          ASSERT_TRUE(fast.Evaluate(p, &r_only, jpp));
+          for (int b = 0; b < 8; ++b)
+            if (jpp[b]) EXPECT_EQ(jp[b], jf[b]) << "block " << b;
+          // Where the point lies on the spline: beyond either end (flat) or inside.
+          const double b_val = shared ? a * p2 : p2;
+          const double zeta = std::asinh(0.5 * (pt.phi - phi_J) * std::exp(-(b_val / a) * (lnr + pt.ln_gdot)));
+          (zeta <= s.knots().front() ? below : zeta >= s.knots().back() ? above : inside) += 1;
           ++checked;
         }
       }
-  EXPECT_GT(checked, 250);  // of 320: few random states overflow
+  EXPECT_EQ(checked, 320);
+  EXPECT_GT(below, 10);
+  EXPECT_GT(above, 10);
+  EXPECT_GT(inside, 50);
+}
+
+// Far from the data the scaled rate overflows: both twins reject the step.
+TEST(CollapseCost, RejectsAnOverflowingStateAsItsTwinDoes) {
+  int zero = 0;
+  const ClampedSpline s = spline_of(8, &zero);
+  const CollapsePoint pt{0.85, std::log(1e-6), std::log(0.1), 50.0, asymptotes(Observable::S), &s, zero, false};
+  double phi_J = 0.84, a = 1.0, b = 0.4, lnA = 0.0, lnr = 0.0, c = 1.0, w = 800.0;  // (r gdot)^w: 1e-4800 -> 0
+  std::vector<double> free(6, 0.1);
+  const double* p[8] = {&phi_J, &a, &b, &lnA, &lnr, free.data(), &c, &w};
+  const CollapseCost fast(pt);
+  double r = 0;
+  EXPECT_TRUE(fast.Evaluate(p, &r, nullptr));
+  w = -800.0;  // (r gdot)^w overflows
+  EXPECT_FALSE(fast.Evaluate(p, &r, nullptr));
+  EXPECT_FALSE(CollapseResidual{pt}(p, &r));
 }
 
 }  // namespace
