@@ -6,6 +6,7 @@
 
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace jamscale::cli {
@@ -39,6 +40,19 @@ struct Plot {
   // x range from the layers with error bars, widened a little (else gnuplot's own).
   bool xrange_from_data = false;
 };
+
+// A plot with its name, caption, axes and scales; the rest filled in after.
+inline Plot make_plot(std::string name, std::string caption, std::string xlabel, std::string ylabel, bool logx,
+                      bool logy) {
+  Plot p;
+  p.name = std::move(name);
+  p.caption = std::move(caption);
+  p.xlabel = std::move(xlabel);
+  p.ylabel = std::move(ylabel);
+  p.logx = logx;
+  p.logy = logy;
+  return p;
+}
 
 // Writes dir/NAME.dat, dir/NAME.gp, and runs gnuplot for dir/NAME.png and
 // dir/NAME.svg; true when both images are written (false also for a plot

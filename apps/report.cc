@@ -265,8 +265,8 @@ std::string write_report(const std::string& dir, const nlohmann::json& analysis)
 
     // 1. Raw data: X against gdot, one curve per phi.
     {
-      Plot p{"raw_" + obs_name, obs_name + " against gdot for each phi (raw data, one standard error)",
-             "shear rate gdot", obs_name, true, true};
+      Plot p = make_plot("raw_" + obs_name, obs_name + " against gdot for each phi (raw data, one standard error)",
+             "shear rate gdot", obs_name, true, true);
       p.data_comment = "gdot " + obs_name + " " + obs_name + "_err, one block per phi";
       std::map<double, std::vector<std::size_t>> by_phi;
       for (std::size_t i = 0; i < d.size(); ++i) by_phi[d.phi[i]].push_back(i);
@@ -362,8 +362,8 @@ std::string write_report(const std::string& dir, const nlohmann::json& analysis)
         crit_amplitude = std::exp(both ? 0.5 * (log_c[0] + log_c[1]) : std::isfinite(log_c[0]) ? log_c[0] : log_c[1]);
       }
       const Asymptotes as = asymptotes(obs);
-      Plot p{(mode == "free" ? "collapse_" : "collapse_mf_") + obs_name, "",
-             "gdot / |Phi|^{" + num(a / b) + "}", obs_name + " / |Phi|^{" + num(a) + "}", true, true};
+      Plot p = make_plot((mode == "free" ? "collapse_" : "collapse_mf_") + obs_name, "",
+             "gdot / |Phi|^{" + num(a / b) + "}", obs_name + " / |Phi|^{" + num(a) + "}", true, true);
       p.caption = (mode == "free" ? std::string("collapse of ")
                                   : "collapse with the mean-field exponents (chi2/dof " + num(fit.value("chi2_per_dof", NAN), 3) +
                                         ") of ") +
@@ -412,8 +412,8 @@ std::string write_report(const std::string& dir, const nlohmann::json& analysis)
     }
     // 3. Residuals of the free fit, coloured by phi.
     if (oa.contains("residuals")) {
-      Plot p{"residuals_" + obs_name, "normalised residuals of the free fit of " + obs_name, "shear rate gdot",
-             "normalised residual", true, false};
+      Plot p = make_plot("residuals_" + obs_name, "normalised residuals of the free fit of " + obs_name, "shear rate gdot",
+             "normalised residual", true, false);
       p.data_comment = "gdot residual phi; residual = (ln X - ln model) / sigma_rel";
       Layer l;
       l.kind = Layer::Kind::coloured_points;
@@ -428,8 +428,8 @@ std::string write_report(const std::string& dir, const nlohmann::json& analysis)
     }
     // 4. Window scan.
     if (oa.contains("scan") && !oa["scan"].empty()) {
-      Plot p{"scan_" + obs_name, "free exponents of " + obs_name + " against the upper gdot limit of the fit (Sec. V (i))",
-             "upper limit of gdot", "fitted exponent", true, false};
+      Plot p = make_plot("scan_" + obs_name, "free exponents of " + obs_name + " against the upper gdot limit of the fit (Sec. V (i))",
+             "upper limit of gdot", "fitted exponent", true, false);
       p.data_comment = "gdot_max exponent err, one block per exponent";
       std::vector<double> x, g, ge, f, fe;
       for (const auto& w : oa["scan"]) {
@@ -451,10 +451,10 @@ std::string write_report(const std::string& dir, const nlohmann::json& analysis)
     // 5. Local exponents, Eqs. (eq20)-(eq21).
     if (oa.contains("local") && oa["local"].contains("values") && !oa["local"]["values"].empty()) {
       const auto& L = oa["local"];
-      Plot p{"local_" + obs_name,
+      Plot p = make_plot("local_" + obs_name,
              "two-point local exponent " + std::string(nm.gamma) +
                  " against gdot at the phi nearest phi_J, Eqs. (eq20)-(eq21): where the exponent changes",
-             "sqrt(gdot_1 gdot_2)", "local " + std::string(nm.gamma), true, false};
+             "sqrt(gdot_1 gdot_2)", "local " + std::string(nm.gamma), true, false);
       p.data_comment = "sqrt(gdot1 gdot2) local_exponent its_standard_error";
       p.title = "'phi = " + num(L["phi"].get<double>()) + ": mean " + num(L["mean"].get<double>()) + " +- " +
                 num(L["two_sd"].get<double>(), 2) +

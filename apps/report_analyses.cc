@@ -36,12 +36,15 @@ std::string md_cell(const std::string& s) {
 // points (joined unless the figure says not), each curve without as a line,
 // each guide A |x - x0|^e as a function.
 bool draw(const AnalysisFigure& f, const std::string& dir) {
-  Plot p{f.name, f.caption, f.xlabel, f.ylabel, f.logx, f.logy};
+  Plot p = make_plot(f.name, f.caption, f.xlabel, f.ylabel, f.logx, f.logy);
   p.data_comment = "x y err, one block per curve";
   p.xrange_from_data = true;
   for (const auto& c : f.curves) {
     const Layer::Kind kind = c.err.empty() ? Layer::Kind::line : f.join ? Layer::Kind::error_lines : Layer::Kind::error_bars;
-    Layer l{kind, c.label, {}, {}, c.err.empty() ? "lw 2 lc 'black'" : "pt 7"};
+    Layer l;
+    l.kind = kind;
+    l.title = c.label;
+    l.style = c.err.empty() ? "lw 2 lc 'black'" : "pt 7";
     for (std::size_t i = 0; i < c.x.size() && i < c.y.size(); ++i) {
       if (!std::isfinite(c.x[i]) || !std::isfinite(c.y[i])) continue;  // nothing to draw
       // A point without an error bar is drawn with none (gnuplot would drop a NaN).

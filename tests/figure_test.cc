@@ -31,7 +31,7 @@ std::vector<std::string> blocks_of(const std::string& path) {
 TEST(Figure, EveryDataLayerIsOneBlockEvenWhenEmptyAndFunctionsAreNone) {
   const std::string dir = ::testing::TempDir() + "/figure_" + std::to_string(getpid());
   fs::create_directories(dir);
-  Plot p{"f", "a test", "x", "y_1", true, true};
+  Plot p = make_plot("f", "a test", "x", "y_1", true, true);
   p.layers.push_back(data_layer(Layer::Kind::error_bars, "first", {1, 2}, {3, 4}, {0.1, 0.2}));
   p.layers.push_back(data_layer(Layer::Kind::error_bars, "empty", {}, {}, {}));
   p.layers.push_back(function_layer("2 * x", "a line"));
