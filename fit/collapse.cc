@@ -284,12 +284,12 @@ void reknot(std::vector<Prepared>& d, State& st, int K) {
     auto old = d[o].spline;
     const int old_zero = d[o].zero_knot;
     d[o].spline = make_spline(d[o], st.phi_J, st.blocks[o], K, &d[o].zero_knot);
-    std::vector<double> y(old->size(), 0.0);
-    for (int k = 0, j = 0; k < old->size() - 1; ++k)
-      if (k != old_zero) y[k] = st.blocks[o].s[j++];
+    std::vector<double> y(old->size());
+    spread_free_values(st.blocks[o].s.data(), old->size(), old_zero, y.data());
     std::vector<double> s_new;
-    for (int k = 0; k < d[o].spline->size() - 1; ++k)
-      if (k != d[o].zero_knot) s_new.push_back((*old)(d[o].spline->knots()[k], y.data()));
+    for (int k = 0; k < d[o].spline->size(); ++k)
+      if (is_free_knot(k, d[o].spline->size(), d[o].zero_knot))
+        s_new.push_back((*old)(d[o].spline->knots()[k], y.data()));
     st.blocks[o].s = s_new;
   }
 }
@@ -646,9 +646,8 @@ std::vector<double> systematic_variance(const std::vector<double>& best, const s
 
 // The spline values of block b at every knot (zero at the knot u = 0).
 std::vector<double> knot_values(const Block& b, const Prepared& d) {
-  std::vector<double> y(d.spline->knots().size(), 0.0);
-  for (int k = 0, j = 0; k < static_cast<int>(y.size()) - 1; ++k)
-    if (k != d.zero_knot) y[k] = b.s[j++];
+  std::vector<double> y(d.spline->knots().size());
+  spread_free_values(b.s.data(), static_cast<int>(y.size()), d.zero_knot, y.data());
   return y;
 }
 

@@ -27,6 +27,16 @@
 
 namespace jamscale {
 
+// Whether knot k of K carries a free spline value: all but the one at
+// zeta = 0 and the jammed end (the last), both 0.
+inline bool is_free_knot(int k, int K, int zero_knot) { return k != zero_knot && k < K - 1; }
+
+// y at each of the K knots from the free values, in order.
+template <class T>
+void spread_free_values(const T* free, int K, int zero_knot, T* y) {
+  for (int k = 0, j = 0; k < K; ++k) y[k] = is_free_knot(k, K, zero_knot) ? free[j++] : T(0.0);
+}
+
 struct CollapsePoint {
   double phi, ln_gdot, ln_x, inv_sigma;
   Asymptotes asymptotes;
@@ -38,8 +48,7 @@ struct CollapsePoint {
   // y at every knot from the free values (0 at the zero knot and the jammed end).
   template <class T>
   void knot_values(const T* free, T* y) const {
-    const int K = spline->size();
-    for (int k = 0, j = 0; k < K; ++k) y[k] = (k != zero_knot && k < K - 1) ? free[j++] : T(0.0);
+    spread_free_values(free, spline->size(), zero_knot, y);
   }
 };
 
@@ -95,8 +104,8 @@ class CollapseCost final : public ceres::CostFunction {
       std::array<double, kMaxKnots> weight;
       pt_.spline->weights(zeta.a, weight.data());
       const int K = pt_.spline->size();
-      for (int k = 0, j = 0; k < K - 1; ++k)
-        if (k != pt_.zero_knot) jac[5][j++] = -pt_.inv_sigma * weight[k];
+      for (int k = 0, j = 0; k < K; ++k)
+        if (is_free_knot(k, K, pt_.zero_knot)) jac[5][j++] = -pt_.inv_sigma * weight[k];
     }
     return true;
   }
