@@ -25,6 +25,7 @@ std::string pm(const FitParam& p) {
   if (p.fixed) return os.str() + " (fixed)";
   os.precision(2);
   os << " +- " << p.err << "  (cov " << p.err_cov << ", boot " << p.err_boot << ", sys " << p.err_sys;
+  if (p.err_model > 0) os << ", model " << p.err_model;
   if (p.err_tension > 0) os << ", tension " << p.err_tension;
   if (p.err_window > 0) os << ", windows " << p.err_window;
   os << ")";

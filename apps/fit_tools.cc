@@ -145,7 +145,7 @@ std::string compare_verdict(double aic_mf, double aic_h, double chi_mf, double c
 nlohmann::json param_json(const FitParam& p) {
   if (!p.identifiable) return {{"value", nullptr}, {"err", nullptr}, {"identifiable", false}};
   nlohmann::json j{{"value", p.value}, {"err", p.err}, {"err_cov", p.err_cov}, {"err_boot", p.err_boot},
-                   {"err_sys", p.err_sys}};
+                   {"err_sys", p.err_sys}, {"err_model", p.err_model}};
   if (p.err_tension > 0) j["err_tension"] = p.err_tension;
   if (p.err_window > 0) j["err_window"] = p.err_window;
   if (p.fixed) j["fixed"] = true;

@@ -33,10 +33,15 @@ inline std::string exact(double x) {
 
 // gnuplot's enhanced text reads '_' as a subscript: escape it in names; and
 // a quote inside gnuplot's single-quoted strings is written twice (y'_gamma).
-inline std::string esc(std::string s) {
-  for (std::size_t i = 0; (i = s.find('_', i)) != std::string::npos; i += 2) s.insert(i, "\\");
-  for (std::size_t i = 0; (i = s.find('\'', i)) != std::string::npos; i += 2) s.insert(i, "'");
-  return s;
+inline std::string esc(const std::string& s) {
+  std::string out;
+  out.reserve(s.size() + 8);
+  for (char ch : s) {
+    if (ch == '_') out += '\\';
+    if (ch == '\'') out += '\'';
+    out += ch;
+  }
+  return out;
 }
 
 struct Figure {

@@ -12,6 +12,7 @@
 
 #include "collapse_residual.h"
 #include "master_curve.h"
+#include "model_choice.h"
 
 namespace jamscale {
 
@@ -696,7 +697,7 @@ std::vector<BandPoint> master_curve_band(const Core& c, std::size_t o, const std
 // One parameter's value and error parts from the stages; jac converts a
 // log-scale slot (lnA, lnr) to the reported amplitude.
 FitParam make_param(const std::string& name, double value, double jac, bool fixed_flag, bool ident, double err_cov,
-                    const std::vector<double>& boot, double sys2) {
+                    const std::vector<double>& boot, double sys2, double model2) {
   FitParam p;
   p.name = name;
   p.value = value;
@@ -706,6 +707,7 @@ FitParam make_param(const std::string& name, double value, double jac, bool fixe
   p.err_cov = std::abs(jac) * err_cov;
   p.err_boot = std::abs(jac) * sd(boot);
   p.err_sys = std::abs(jac) * std::sqrt(sys2);
+  p.err_model = std::abs(jac) * std::sqrt(model2);
   // Two estimates of the same statistical variance: their mean; but when
   // they disagree by more than a factor 2 (a nonlinear fit, or a covariance
   // from a pseudo-inverse) the larger.
@@ -714,7 +716,7 @@ FitParam make_param(const std::string& name, double value, double jac, bool fixe
     const double lo = std::min(p.err_cov, p.err_boot), hi = std::max(p.err_cov, p.err_boot);
     stat = hi > 2 * lo ? hi : std::sqrt(0.5 * (p.err_cov * p.err_cov + p.err_boot * p.err_boot));
   }
-  p.err = std::sqrt(stat * stat + p.err_sys * p.err_sys);
+  p.err = std::sqrt(stat * stat + p.err_sys * p.err_sys + p.err_model * p.err_model);
   if (!std::isfinite(p.err)) p.identifiable = false;
   return p;
 }
@@ -819,9 +821,12 @@ bool refit_with_correction(const Core& c, const Core* screened, Core& out) {
 // Returns whether the correction was kept; c becomes the chosen fit.
 template <class FreeParameters>
 bool choose_model(Core& c, const std::vector<int>& knots, std::size_t n, std::size_t observables,
-                  FreeParameters free_parameters, Corrections corrections, FitResult& res) {
+                  FreeParameters free_parameters, Corrections corrections, FitResult& res,
+                  std::vector<ScoredModel>& considered) {
   Candidate plain, corrected;
   std::vector<Candidate> fitted;
+  std::vector<Candidate> corrected_at(knots.size());  // the best with the correction, per knot count
+  const double k_corr = static_cast<double>(observables + 1);  // a c per observable, one w
   for (int K : knots) {
     Candidate t;
     if (K == c.knots) {
@@ -841,11 +846,12 @@ bool choose_model(Core& c, const std::vector<int>& knots, std::size_t n, std::si
   // knots kept); the kScreenedKept best of the screen get the full refit
   // (three w, knots re-placed), which costs six solves.
   if (corrections != Corrections::off && std::isfinite(plain.aicc)) {
-    const double k_corr = static_cast<double>(observables + 1);
     auto record = [&](const Candidate& u) {
       for (auto& k : res.knot_scan)
         if (k.knots == u.core.knots) k.aicc_corrected = u.aicc;
       if (u.aicc < corrected.aicc) corrected = u;
+      for (std::size_t i = 0; i < knots.size(); ++i)
+        if (knots[i] == u.core.knots && u.aicc < corrected_at[i].aicc) corrected_at[i] = u;
     };
     std::vector<Candidate> screen(fitted.size());
     std::vector<char> screen_ok(fitted.size());
@@ -871,6 +877,15 @@ bool choose_model(Core& c, const std::vector<int>& knots, std::size_t n, std::si
     }
   }
   if (!std::isfinite(plain.aicc)) return false;  // c stays: the multi-start optimum
+  // What the model choice chose among (model_choice.h): with the correction
+  // forced on, only the fits with it.
+  if (corrections != Corrections::on)
+    for (const Candidate& t : fitted)
+      considered.push_back({headline(t.core.best), 2 * t.core.cost, static_cast<double>(free_parameters(t.core.knots)), false});
+  for (const Candidate& u : corrected_at)
+    if (std::isfinite(u.aicc))
+      considered.push_back(
+          {headline(u.core.best), 2 * u.core.cost, static_cast<double>(free_parameters(u.core.knots)) + k_corr, true});
   res.aicc_without_correction = plain.aicc;
   bool keep = false;
   if (corrections != Corrections::off) {
@@ -953,7 +968,8 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
 
   if (!fit_core(c, setup.given, phi_J_given)) throw FitError("the fit did not converge from any start");
   const std::vector<int> knots = auto_knots ? candidates : std::vector<int>{c.knots};
-  const bool corrected = choose_model(c, knots, n, in.size(), free_parameters, spec.corrections, res);
+  std::vector<ScoredModel> considered;
+  const bool corrected = choose_model(c, knots, n, in.size(), free_parameters, spec.corrections, res, considered);
   n_free = free_parameters(c.knots) + (corrected ? in.size() + 1 : 0);
   res.knots = c.knots;
   res.n_points = n;
@@ -984,10 +1000,30 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
   const auto window_h = refit_windows(c.data, c, windows);
   const BootstrapStage boot = bootstrap_stage(c, windows, spec, best_h.size());
   const std::vector<double> sys2 = systematic_variance(best_h, windows, window_h, boot, cov.err, n);
+  // The model choice's own uncertainty (model_choice.h).
+  const double c_hat = std::max(1.0, res.chi2_per_dof);
+  std::vector<bool> corrected_only(best_h.size(), false);
+  for (std::size_t o = 0; o < c.data.size(); ++o) corrected_only[slot(o, kCorr)] = true;
+  corrected_only[w_slot(c.data.size())] = true;
+  const std::vector<double> model2 =
+      considered.size() > 1 ? model_choice_variance(considered, best_h, corrected, corrected_only, n, c_hat)
+                            : std::vector<double>(best_h.size(), 0.0);
+  if (considered.size() > 1) {
+    const std::vector<double> weight = akaike_weights(considered, n, c_hat);
+    double chosen_weight = 0;
+    for (std::size_t i = 0; i < considered.size(); ++i)
+      if (considered[i].values == best_h) chosen_weight = std::max(chosen_weight, weight[i]);
+    char buf[240];
+    std::snprintf(buf, sizeof buf,
+                  "model choice: %zu candidate master curves, the chosen one's Akaike weight %.2f (QAICc, c_hat = "
+                  "%.3g); each error bar includes the weighted spread over them (err_model; phi_J: %.2g)",
+                  considered.size(), chosen_weight, c_hat, std::sqrt(model2[kPhiJSlot]));
+    res.notes.push_back(buf);
+  }
 
   // --- assemble ------------------------------------------------------------
   auto make = [&](std::size_t h, const std::string& name, double value, double jac, bool fixed_flag) {
-    return make_param(name, value, jac, fixed_flag, ident[h], cov.err[h], boot.headline[h], sys2[h]);
+    return make_param(name, value, jac, fixed_flag, ident[h], cov.err[h], boot.headline[h], sys2[h], model2[h]);
   };
   res.phi_J = make(kPhiJSlot, "phi_J", c.best.phi_J, 1.0, c.fixed.phi_J);
   if (c.fixed.shared_ratio) {

@@ -63,8 +63,9 @@ inline bool in_gdot_window(double gdot, const FitSpec& spec) {
 
 struct FitParam {
   std::string name;
-  // err: the total, sqrt(stat^2 + err_sys^2 + err_tension^2).
+  // err: the total, sqrt(stat^2 + err_sys^2 + err_model^2 + err_tension^2).
   double value = 0, err = 0, err_cov = 0, err_boot = 0, err_sys = 0;
+  double err_model = 0;    // the spread over the candidate master curves, Akaike-weighted (model_choice.h)
   double err_tension = 0;  // joint phi_J: the disagreement of the observables (PhiJConsistency)
   double err_window = 0;   // the spread over the window test's windows, where beyond err (window_stability.h)
   bool fixed = false;

@@ -159,6 +159,17 @@ TEST(Collapse, KnotsChosenByTheDataGiveChi2PerDofNearOne) {
     EXPECT_GT(r.knots, 12);
     EXPECT_GE(r.knot_scan.size(), 6u);
     EXPECT_NEAR(r.phi_J.value, t.phi_J, 2 * r.phi_J.err);
+    // On exact scaling the candidates that carry weight agree: the model
+    // choice's spread (fit/model_choice.h) is there, but within the
+    // statistical error (its weights, not a plain mean over all 20
+    // candidates, some of them far off with 5 knots).
+    EXPECT_GT(r.phi_J.err_model, 0.0) << "seed " << seed;
+    EXPECT_LT(r.phi_J.err_model, r.phi_J.err_cov) << "seed " << seed;
+    EXPECT_LT(r.find("y_gamma")->err_model, r.find("y_gamma")->err_cov) << "seed " << seed;
+    EXPECT_NEAR(r.phi_J.err * r.phi_J.err,
+                r.phi_J.err_cov * r.phi_J.err_cov + r.phi_J.err_sys * r.phi_J.err_sys +
+                    r.phi_J.err_model * r.phi_J.err_model,
+                1e-12 * r.phi_J.err * r.phi_J.err);
     // The fit with the correction starts from the one without (c = 0), so
     // its chi2 is never larger: its AICc exceeds the other's by at most the
     // two parameters' penalty (k = K + 3 for one observable: phi_J, a, b,

@@ -126,7 +126,7 @@ def fit(phi, gdot, value, error=None, observable="S", mode="free", delta=1.0, fi
 
     Returns a dict with the fields of ``jamscale fit --json``: phi_J and every
     fitted parameter as {"value", "err", "err_cov", "err_boot", "err_sys",
-    ...}, chi2, chi2_per_dof, aic, identifiable, notes, predictions
+    "err_model", ...}, chi2, chi2_per_dof, aic, identifiable, notes, predictions
     (z-scores against the mean-field and Hatano exponents), ...
     """
     columns = {"phi": _array("phi", phi), "gdot": _array("gdot", gdot)}
