@@ -225,6 +225,10 @@ void add_fit_options(CLI::App* sub, FitOptions& o, bool with_mode) {
                   "Leading correction to scaling, X -> X (1 + c (r gdot)^w) with c per observable and w fitted: "
                   "auto (kept where it lowers AICc by more than 2), on or off")
       ->capture_default_str();
+  sub->add_option("--search", o.search,
+                  "With --knots 0: how many of the multi-start's next-best optima the knot scan also starts from "
+                  "(each knot count keeps its best fit; 0: the best optimum only, about 3 times faster)")
+      ->capture_default_str();
   sub->add_option("--relative-error", o.relative_error, "Error bars as this fraction of the value when the table has none");
   sub->add_option("--threads", o.threads, "Threads for the bootstrap (default: all cores)");
   sub->add_option("--json", o.json, "Write the results here");

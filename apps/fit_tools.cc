@@ -115,6 +115,8 @@ FitSpec make_spec(const FitOptions& o, double delta) {
   s.dphi_max = o.dphi_max;
   s.bootstrap = o.bootstrap;
   s.knots = o.knots;
+  if (o.search < 0 || o.search > 8) reject("--search", std::to_string(o.search), "0 to 8");
+  s.search = o.search;
   s.shared_alpha = o.shared_alpha;
   if (o.threads < 0 || o.threads > 256) reject("--threads", std::to_string(o.threads), "0 (all cores) to 256");
   if (!(o.relative_error >= 0 && o.relative_error < 1))

@@ -25,6 +25,7 @@ struct FitOptions {
   int bootstrap = 200;
   int knots = 0;
   std::string corrections = "auto";
+  int search = 2;
   bool window_test = false;
   bool scan = false;
   bool shared_alpha = false;

@@ -295,10 +295,15 @@ void reknot(std::vector<Prepared>& d, State& st, int K) {
   }
 }
 
-// Multi-start fit of prepared data; knots placed from each start.
-bool fit_core(Core& c, const std::vector<Block>& given, double phi_J_given) {
+// Multi-start fit of prepared data; knots placed from each start. With
+// runners_up, also the next best optima (each at least 1e-6 in cost from the
+// one before: the same optimum reached from several starts counts once),
+// best first, at most that many.
+bool fit_core(Core& c, const std::vector<Block>& given, double phi_J_given, std::size_t wanted = 0,
+              std::vector<Core>* runners_up = nullptr) {
   const auto st = starts(c.data, given, c.fixed, phi_J_given);
   bool any = false;
+  std::vector<Core> finals;
   for (State s : st) {
     std::vector<Prepared> d = c.data;
     for (std::size_t o = 0; o < d.size(); ++o) {
@@ -311,6 +316,13 @@ bool fit_core(Core& c, const std::vector<Block>& given, double phi_J_given) {
     reknot(d, r.st, c.knots);
     Solved r2 = solve(d, r.st, c.fixed, c.phi_lo, c.phi_hi);
     if (!r2.ok) continue;
+    if (runners_up) {
+      Core f = c;
+      f.data = d;
+      f.best = r2.st;
+      f.cost = r2.cost;
+      finals.push_back(std::move(f));
+    }
     if (!any || r2.cost < c.cost) {
       c.cost = r2.cost;
       c.best = r2.st;
@@ -319,6 +331,17 @@ bool fit_core(Core& c, const std::vector<Block>& given, double phi_J_given) {
         c.data[o].zero_knot = d[o].zero_knot;
       }
       any = true;
+    }
+  }
+  if (runners_up) {
+    runners_up->clear();
+    std::stable_sort(finals.begin(), finals.end(), [](const Core& a, const Core& b) { return a.cost < b.cost; });
+    double last = any ? c.cost : INFINITY;
+    for (Core& f : finals) {
+      if (runners_up->size() >= wanted) break;
+      if (f.cost <= last * (1 + 1e-6)) continue;
+      last = f.cost;
+      runners_up->push_back(std::move(f));
     }
   }
   return any;
@@ -723,9 +746,11 @@ FitParam make_param(const std::string& name, double value, double jac, bool fixe
 
 // --- stage 1b: the master curves' flexibility and the correction to scaling,
 // chosen by the data. Each candidate number of knots is refitted from the
-// multi-start optimum (knots re-placed, curves carried over, polished twice);
-// each is also refitted with the correction, first from one exponent w, and
-// the most promising of these from three (refit_with_correction). Each fit
+// multi-start optimum and from its FitSpec::search next best (knots
+// re-placed, curves carried over, polished twice), and keeps the best; each
+// of these bases is also refitted with the correction, first from one
+// exponent w, and the most promising of these from three
+// (refit_with_correction). Each fit
 // is scored by the corrected Akaike criterion
 //   AICc = chi2 + 2 k + 2 k (k + 1) / (n - k - 1)   (k free parameters, n points):
 // as flexible as the data ask, no more. Knots and correction are chosen
@@ -821,10 +846,10 @@ bool refit_with_correction(const Core& c, const Core* screened, Core& out) {
 // Returns whether the correction was kept; c becomes the chosen fit.
 template <class FreeParameters>
 bool choose_model(Core& c, const std::vector<int>& knots, std::size_t n, std::size_t observables,
-                  FreeParameters free_parameters, Corrections corrections, FitResult& res,
-                  std::vector<ScoredModel>& considered) {
+                  FreeParameters free_parameters, Corrections corrections, const std::vector<Core>& runners_up,
+                  FitResult& res, std::vector<ScoredModel>& considered) {
   Candidate plain, corrected;
-  std::vector<Candidate> fitted;
+  std::vector<Candidate> fitted, seeds;
   std::vector<Candidate> corrected_at(knots.size());  // the best with the correction, per knot count
   const double k_corr = static_cast<double>(observables + 1);  // a c per observable, one w
   for (int K : knots) {
@@ -833,6 +858,20 @@ bool choose_model(Core& c, const std::vector<int>& knots, std::size_t n, std::si
       t.core = c;
     } else if (!refit_knots(c, K, t.core)) {
       continue;
+    }
+    seeds.push_back(t);
+    // Also from the multi-start's runners-up (FitSpec::search): from one
+    // optimum alone a knot count can end in a poorer minimum, and which one
+    // can hang on round-off.
+    for (const Core& base : runners_up) {
+      Candidate u;
+      if (K == base.knots) {
+        u.core = base;
+      } else if (!refit_knots(base, K, u.core)) {
+        continue;
+      }
+      if (u.core.cost < t.core.cost) t.core = u.core;
+      seeds.push_back(std::move(u));
     }
     t.aicc = aicc_of(t.core.cost, static_cast<double>(free_parameters(K)), n);
     if (knots.size() > 1) res.knot_scan.push_back({K, t.aicc, NAN});
@@ -848,20 +887,26 @@ bool choose_model(Core& c, const std::vector<int>& knots, std::size_t n, std::si
   if (corrections != Corrections::off && std::isfinite(plain.aicc)) {
     auto record = [&](const Candidate& u) {
       for (auto& k : res.knot_scan)
-        if (k.knots == u.core.knots) k.aicc_corrected = u.aicc;
+        if (k.knots == u.core.knots && !(k.aicc_corrected <= u.aicc)) k.aicc_corrected = u.aicc;
       if (u.aicc < corrected.aicc) corrected = u;
       for (std::size_t i = 0; i < knots.size(); ++i)
         if (knots[i] == u.core.knots && u.aicc < corrected_at[i].aicc) corrected_at[i] = u;
     };
-    std::vector<Candidate> screen(fitted.size());
-    std::vector<char> screen_ok(fitted.size());
-    for (std::size_t i = 0; i < fitted.size(); ++i) {
-      screen_ok[i] = screen_correction(fitted[i].core, screen[i].core);
+    // Screened from every base of the scan, not only from each count's best
+    // plain fit: the best start for the correction is not always the best
+    // fit without it (on the decisive table, T in the seed's window: the
+    // best fit with the correction has AICc 95.5 this way, 106.2 screened
+    // only from each count's best fit without it).
+    const std::vector<Candidate>& from = seeds;
+    std::vector<Candidate> screen(from.size());
+    std::vector<char> screen_ok(from.size());
+    for (std::size_t i = 0; i < from.size(); ++i) {
+      screen_ok[i] = screen_correction(from[i].core, screen[i].core);
       if (!screen_ok[i]) continue;  // its AICc stays infinite: sorted last
       screen[i].aicc = aicc_of(screen[i].core.cost, static_cast<double>(free_parameters(screen[i].core.knots)) + k_corr, n);
       record(screen[i]);
     }
-    std::vector<std::size_t> order(fitted.size());
+    std::vector<std::size_t> order(from.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
     std::stable_sort(order.begin(), order.end(),
                      [&](std::size_t a, std::size_t b) { return screen[a].aicc < screen[b].aicc; });
@@ -871,7 +916,7 @@ bool choose_model(Core& c, const std::vector<int>& knots, std::size_t n, std::si
       const std::size_t i = order[rank];
       if (rank >= kScreenedKept && screen_ok[i]) continue;
       Candidate u;
-      if (!refit_with_correction(fitted[i].core, screen_ok[i] ? &screen[i].core : nullptr, u.core)) continue;
+      if (!refit_with_correction(from[i].core, screen_ok[i] ? &screen[i].core : nullptr, u.core)) continue;
       u.aicc = aicc_of(u.core.cost, static_cast<double>(free_parameters(u.core.knots)) + k_corr, n);
       record(u);
     }
@@ -966,10 +1011,13 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
   c.phi_hi = phi_max + 0.25 * span + 1e-6;
   if (c.fixed.phi_J) c.phi_lo = c.phi_hi = phi_J_given;
 
-  if (!fit_core(c, setup.given, phi_J_given)) throw FitError("the fit did not converge from any start");
+  std::vector<Core> runners_up;
+  if (!fit_core(c, setup.given, phi_J_given, auto_knots ? static_cast<std::size_t>(spec.search) : 0, &runners_up))
+    throw FitError("the fit did not converge from any start");
   const std::vector<int> knots = auto_knots ? candidates : std::vector<int>{c.knots};
   std::vector<ScoredModel> considered;
-  const bool corrected = choose_model(c, knots, n, in.size(), free_parameters, spec.corrections, res, considered);
+  const bool corrected =
+      choose_model(c, knots, n, in.size(), free_parameters, spec.corrections, runners_up, res, considered);
   n_free = free_parameters(c.knots) + (corrected ? in.size() + 1 : 0);
   res.knots = c.knots;
   res.n_points = n;

@@ -53,6 +53,9 @@ struct FitSpec {
   // phi_J in the joint error bar (PhiJConsistency).
   bool consistency = true;
   Corrections corrections = Corrections::automatic;
+  // With knots = 0: how many of the multi-start's next-best optima the knot
+  // scan also starts from (each knot count keeps its best fit).
+  int search = 2;
 };
 
 // Whether a rate lies in the spec's window [gdot_min, gdot_max], to a

@@ -108,6 +108,7 @@ TEST(Cli, FitAndCompareRefuseBadOptionsBeforeAnyWork) {
   expect_refused("fit " + t + " --observable T,S --scan", "one observable with --scan");
   expect_refused("fit " + t + " --relative-error -0.1", "--relative-error -0.1");
   expect_refused("compare " + t + " --knots 2", "--knots 2");
+  expect_refused("fit " + t + " --search 9", "--search 9");
   // An unwritable --json is found before the fit, not after it.
   const Outcome o = run("fit " + t + " --json /nonexistent-dir/fit.json");
   EXPECT_NE(o.status, 0);

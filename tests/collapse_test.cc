@@ -10,6 +10,7 @@
 
 #include "collapse.h"
 #include "synthetic.h"
+#include "table.h"
 
 namespace jamscale {
 namespace {
@@ -181,6 +182,31 @@ TEST(Collapse, KnotsChosenByTheDataGiveChi2PerDofNearOne) {
       EXPECT_LE(k.aicc_corrected, k.aicc + penalty(k.knots + 5) - penalty(k.knots + 3) + 1e-6) << k.knots << " knots";
     }
   }
+}
+
+TEST(Collapse, AWiderSearchNeverEndsAKnotCountInAPoorerOptimum) {
+  // The decisive table's T in the seed's window, where the knot scan from the
+  // multi-start's best optimum alone ends some counts in poorer minima: each
+  // count keeps the best of its bases, so its AICc can only fall, and here
+  // it does for some.
+  const Table t = read_table(JAMSCALE_SOURCE_DIR "/data/tables/poly2d_delta1_n2000/table.csv");
+  CollapseData d;
+  d.observable = Observable::T;
+  d.phi = t.column("phi"), d.gdot = t.column("gdot"), d.value = t.column("T"), d.err = t.column("T_err");
+  FitSpec spec = quick();
+  spec.gdot_min = 1e-6, spec.gdot_max = 5e-5;
+  spec.corrections = Corrections::off;
+  spec.search = 0;
+  const FitResult narrow = fit_collapse({d}, spec);
+  spec.search = 2;
+  const FitResult wide = fit_collapse({d}, spec);
+  ASSERT_EQ(narrow.knot_scan.size(), wide.knot_scan.size());
+  int lower = 0;
+  for (std::size_t i = 0; i < wide.knot_scan.size(); ++i) {
+    EXPECT_LE(wide.knot_scan[i].aicc, narrow.knot_scan[i].aicc + 1e-6) << wide.knot_scan[i].knots << " knots";
+    lower += wide.knot_scan[i].aicc < narrow.knot_scan[i].aicc - 0.1;
+  }
+  EXPECT_GE(lower, 1);
 }
 
 TEST(Collapse, ConvergesWhenPhiJIsFarFromTheMiddleOfTheData) {
