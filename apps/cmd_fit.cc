@@ -136,13 +136,17 @@ void run_compare(const FitOptions& o) {
   probe_writable("--json", o.json);
   const Table t = load_table(o.table);
   const double delta = table_delta(t, o.delta);
-  make_spec(o, delta);  // every option checked before anything is printed
+  const FitSpec given = make_spec(o, delta);  // every option checked before anything is printed
   const auto obs = observables_of(o.observable);
   if (obs.size() != 1) reject("--observable", o.observable, "T, S, P or omega (one observable)");
   const CollapseData d = load_observable(t, o.table, obs[0], o.relative_error);
-  std::set<double> rates(d.gdot.begin(), d.gdot.end());
+  // The rates inside --gdot-min, --gdot-max: the halves are of those.
+  std::set<double> rates;
+  for (double g : d.gdot)
+    if (in_gdot_window(g, given)) rates.insert(g);
   const std::vector<double> r(rates.begin(), rates.end());
-  // Windows: all rates, the smaller half, the larger half (Sec. V (i)).
+  // Windows: all rates (of --gdot-min, --gdot-max), the smaller half, the
+  // larger half (Sec. V (i)).
   struct Win {
     std::string name;
     double lo, hi;
@@ -227,7 +231,7 @@ void add_fit_options(CLI::App* sub, FitOptions& o, bool with_mode) {
       ->capture_default_str();
   sub->add_option("--search", o.search,
                   "With --knots 0: how many of the multi-start's next-best optima the knot scan also starts from "
-                  "(each knot count keeps its best fit; 0: the best optimum only, about 3 times faster)")
+                  "(each knot count keeps its best fit; 0: the best optimum only, about 1.6 times faster)")
       ->capture_default_str();
   sub->add_option("--relative-error", o.relative_error, "Error bars as this fraction of the value when the table has none");
   sub->add_option("--threads", o.threads, "Threads for the bootstrap (default: all cores)");

@@ -131,6 +131,22 @@ TEST(Cli, FitOfAListOfObservablesIsAJointFitOfThose) {
   std::filesystem::remove(json);
 }
 
+// compare halves the rates inside its --gdot-min, --gdot-max window (the
+// table's rates 1e-6 to 1e-3; above 3e-5: four of them), not the table's.
+TEST(Cli, CompareHalvesTheRatesOfItsWindow) {
+  const std::string t = std::string(JAMSCALE_SOURCE_DIR) + "/data/tables/poly2d_delta1_n1000/table.h5";
+  const std::string json = ::testing::TempDir() + "/halves_" + std::to_string(getpid()) + ".json";
+  const Outcome o = run("compare " + t + " --observable T --gdot-min 3e-5 --bootstrap 0 --knots 8 --json " + json);
+  ASSERT_EQ(o.status, 0) << o.err;
+  const auto j = nlohmann::json::parse(std::ifstream(json));
+  ASSERT_EQ(j["windows"].size(), 3u) << j.dump();
+  EXPECT_EQ(j["windows"][1]["window"], "gdot <= 0.0001");
+  EXPECT_EQ(j["windows"][2]["window"], "gdot >= 0.000316227766");
+  // The lower half: the two rates 3.16e-5 and 1e-4 at each of the six phi.
+  EXPECT_EQ(j["windows"][1]["mean-field"]["n_points"], 12) << j["windows"][1].dump().substr(0, 300);
+  std::filesystem::remove(json);
+}
+
 TEST(Cli, CompareWithoutAVerdictExitsNonZeroAndWritesNoJson) {
   const std::string csv = ::testing::TempDir() + "/three_rows_" + std::to_string(getpid()) + ".csv";
   std::ofstream(csv) << "phi,gdot,S,S_err\n0.83,1e-4,1e-4,1e-6\n0.84,1e-4,2e-4,2e-6\n0.85,1e-4,3e-3,3e-5\n";
