@@ -55,7 +55,7 @@ Table table_of(const std::map<std::string, Column>& columns, const std::vector<s
 std::string fit(const std::map<std::string, Column>& columns, const std::vector<std::string>& order,
                 const std::string& observable, const std::string& mode, double delta,
                 const std::map<std::string, double>& fix, double gdot_min, double gdot_max, double dphi_max,
-                int bootstrap, int knots, const std::string& corrections, bool window_test, bool scan,
+                int bootstrap, int knots, int search, const std::string& corrections, bool window_test, bool scan,
                 bool shared_alpha, double relative_error, int threads) {
   const Table t = table_of(columns, order);
   cli::FitOptions o;
@@ -72,6 +72,7 @@ std::string fit(const std::map<std::string, Column>& columns, const std::vector<
   o.dphi_max = dphi_max;
   o.bootstrap = bootstrap;
   o.knots = knots;
+  o.search = search;
   o.corrections = corrections;
   o.window_test = window_test;
   o.scan = scan;

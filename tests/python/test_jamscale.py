@@ -182,6 +182,7 @@ def test_simulate_releases_the_gil():
     (lambda: jamscale.fit([0.84], [1e-3], [1.0], [0.1], mode="bogus"),
      ["fit", TABLE / "table.csv", "--mode", "bogus"]),
     (lambda: jamscale.fit([0.84], [1e-3], [1.0], [0.1], knots=2), ["fit", TABLE / "table.csv", "--knots", "2"]),
+    (lambda: jamscale.fit([0.84], [1e-3], [1.0], [0.1], search=9), ["fit", TABLE / "table.csv", "--search", "9"]),
     (lambda: jamscale.fit([0.84], [1e-3], [1.0], [0.1], observable="Q"),
      ["fit", TABLE / "table.csv", "--observable", "Q"]),
     (lambda: jamscale.fit([0.84], [1e-3], [1.0], [0.1], threads=-1), ["fit", TABLE / "table.csv", "--threads", "-1"]),
@@ -233,5 +234,6 @@ def test_the_notebook_example_in_docs_runs(tmp_path):
     env = dict(os.environ, MPLBACKEND="Agg", PYTHONPATH=str(pathlib.Path(jamscale.__file__).resolve().parents[1]))
     p = subprocess.run(["/usr/bin/python3", "example.py"], cwd=tmp_path, env=env, capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
-    assert re.search(r"phi_J = 0\.84\d+ \+- 0\.000\d+", p.stdout), p.stdout
+    # phi_J near 0.840 (0.83998 +- 0.00048 with the knot scan's wider search, 0.84016 without), to a few 1e-4
+    assert re.search(r"phi_J = 0\.8(39|40)\d+ \+- 0\.000\d+", p.stdout), p.stdout
     assert (tmp_path / "collapse.png").stat().st_size > 10000

@@ -104,7 +104,7 @@ def read_table(path, frame=None):
 
 
 def fit(phi, gdot, value, error=None, observable="S", mode="free", delta=1.0, fix=None,
-        gdot_min=0.0, gdot_max=math.inf, dphi_max=math.inf, bootstrap=200, knots=0,
+        gdot_min=0.0, gdot_max=math.inf, dphi_max=math.inf, bootstrap=200, knots=0, search=2,
         corrections="auto", window_test=False, scan=False, shared_alpha=False,
         relative_error=0.0, threads=0):
     """Fit phi_J, the critical exponents and the amplitudes by data collapse,
@@ -121,7 +121,9 @@ def fit(phi, gdot, value, error=None, observable="S", mode="free", delta=1.0, fi
     ``delta=float(t.metadata["delta"])`` for a table t of ``read_table``.
 
     mode: "free", "mean-field" or "hatano"; fix: {"phi_J": 0.84285, ...};
-    knots: 0 chooses the master curve's knots by AICc; corrections: "auto",
+    knots: 0 chooses the master curve's knots by AICc; search: how many of
+    the multi-start's next-best optima that choice also starts from (0 to 8);
+    corrections: "auto",
     "on" or "off" (leading correction to scaling); threads: 0 uses all cores.
 
     Returns a dict with the fields of ``jamscale fit --json``: phi_J and every
@@ -159,7 +161,7 @@ def fit(phi, gdot, value, error=None, observable="S", mode="free", delta=1.0, fi
         fixed[_str("--fix", k)] = _real(f"--fix {k}=", v)
     text = _jamscale.fit(columns, order, observable, _str("--mode", mode), _real("--delta", delta), fixed,
                          _real("--gdot-min", gdot_min), _real("--gdot-max", gdot_max), _real("--dphi-max", dphi_max),
-                         _int("--bootstrap", bootstrap), _int("--knots", knots),
+                         _int("--bootstrap", bootstrap), _int("--knots", knots), _int("--search", search),
                          _str("--corrections", corrections), _bool("--window-test", window_test),
                          _bool("--scan", scan), _bool("--shared-alpha", shared_alpha),
                          _real("--relative-error", relative_error), _int("--threads", threads))
