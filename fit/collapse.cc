@@ -853,26 +853,27 @@ bool choose_model(Core& c, const std::vector<int>& knots, std::size_t n, std::si
   std::vector<Candidate> corrected_at(knots.size());  // the best with the correction, per knot count
   const double k_corr = static_cast<double>(observables + 1);  // a c per observable, one w
   for (int K : knots) {
+    // From the multi-start optimum and from its runners-up (FitSpec::search):
+    // from one optimum alone a knot count can end in a poorer minimum, and
+    // which one can hang on round-off. The count keeps its best fit; each
+    // distinct fit is a base for the correction's screen below.
     Candidate t;
-    if (K == c.knots) {
-      t.core = c;
-    } else if (!refit_knots(c, K, t.core)) {
-      continue;
-    }
-    seeds.push_back(t);
-    // Also from the multi-start's runners-up (FitSpec::search): from one
-    // optimum alone a knot count can end in a poorer minimum, and which one
-    // can hang on round-off.
-    for (const Core& base : runners_up) {
+    bool have = false;
+    auto from_base = [&](const Core& base) {
       Candidate u;
       if (K == base.knots) {
         u.core = base;
       } else if (!refit_knots(base, K, u.core)) {
-        continue;
+        return;
       }
-      if (u.core.cost < t.core.cost) t.core = u.core;
+      for (const Candidate& b : seeds)  // the same optimum again: no new base
+        if (b.core.knots == K && std::abs(b.core.cost - u.core.cost) <= 1e-6 * b.core.cost) return;
+      if (!have || u.core.cost < t.core.cost) t.core = u.core, have = true;
       seeds.push_back(std::move(u));
-    }
+    };
+    from_base(c);
+    for (const Core& base : runners_up) from_base(base);
+    if (!have) continue;  // no base refitted at K
     t.aicc = aicc_of(t.core.cost, static_cast<double>(free_parameters(K)), n);
     if (knots.size() > 1) res.knot_scan.push_back({K, t.aicc, NAN});
     if (t.aicc < plain.aicc) plain = t;
@@ -1011,8 +1012,10 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
   c.phi_hi = phi_max + 0.25 * span + 1e-6;
   if (c.fixed.phi_J) c.phi_lo = c.phi_hi = phi_J_given;
 
+  if (spec.search < 0 || spec.search > 8) throw FitError("search: accepted range 0 to 8");
   std::vector<Core> runners_up;
-  if (!fit_core(c, setup.given, phi_J_given, auto_knots ? static_cast<std::size_t>(spec.search) : 0, &runners_up))
+  const std::size_t wanted = auto_knots ? static_cast<std::size_t>(spec.search) : 0;
+  if (!fit_core(c, setup.given, phi_J_given, wanted, wanted > 0 ? &runners_up : nullptr))
     throw FitError("the fit did not converge from any start");
   const std::vector<int> knots = auto_knots ? candidates : std::vector<int>{c.knots};
   std::vector<ScoredModel> considered;
@@ -1049,7 +1052,7 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
   const BootstrapStage boot = bootstrap_stage(c, windows, spec, best_h.size());
   const std::vector<double> sys2 = systematic_variance(best_h, windows, window_h, boot, cov.err, n);
   // The model choice's own uncertainty (model_choice.h).
-  const double c_hat = std::max(1.0, res.chi2_per_dof);
+  const double c_hat = overdispersion(considered, n);
   std::vector<bool> corrected_only(best_h.size(), false);
   for (std::size_t o = 0; o < c.data.size(); ++o) corrected_only[slot(o, kCorr)] = true;
   corrected_only[w_slot(c.data.size())] = true;

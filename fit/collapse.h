@@ -148,9 +148,10 @@ struct FitResult {
   int knots = 0;  // spline knots per master curve used
   // With FitSpec::knots = 0: each candidate number of knots tried, with the
   // AICc of its fit without and with the correction to scaling (NaN where
-  // the correction was off or its fit did not converge). With it: the full
-  // refit's for the three best of the screen, the screen's (one solve, an
-  // upper bound of the refit's) for the others (fitting.md).
+  // the correction was off or its fit did not converge). With it: the
+  // smallest of the count's screens and full refits; only the three best
+  // screens get a full refit, so for the others it is a screen's (one solve,
+  // an upper bound of the refit's) (fitting.md).
   struct KnotCandidate {
     int knots = 0;
     double aicc = NAN;

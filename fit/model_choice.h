@@ -10,16 +10,23 @@
 // Akaike weight
 //   w_i = exp(-Delta_i / 2) / sum_j exp(-Delta_j / 2),
 //   Delta_i = QAICc_i - min_j QAICc_j,
-//   QAICc = chi2 / c_hat + 2 k + 2 k (k + 1) / (n - k - 1)      (their Eq. 6.7),
-// where c_hat = max(1, chi2/dof of the chosen model) is the overdispersion:
-// residuals larger than their error bars make chi2 differences, and so AICc
-// differences, larger than they mean. A parameter's model-choice variance is
+//   QAICc = chi2 / c_hat + 2 K + 2 K (K + 1) / (n - K - 1)      (their Ch. 2),
+// where c_hat is the overdispersion: residuals larger than their error bars
+// make chi2 differences, and so AICc differences, larger than they mean.
+// They estimate it from the global model, chi2/dof of the most general one,
+// and count it as a parameter (K = k + 1 where c_hat > 1). Here the most
+// general candidate (28 knots and the correction) can have a handful of
+// degrees of freedom, so c_hat = max(1, the smallest chi2/dof of the
+// candidates): the candidate that fits best per degree of freedom stands in
+// for the global model (and a smaller c_hat gives sharper weights, not an
+// inflated spread). A parameter's model-choice variance is
 // the weighted spread of its values about the chosen model's,
 //   var_model = sum_i w_i (theta_i - theta_chosen)^2,
-// the between-model part of their unconditional variance (their Eq. 4.9,
+// the between-model part of their unconditional variance (their Ch. 4,
 // about the chosen value instead of the averaged one: never smaller).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <vector>
@@ -38,7 +45,19 @@ struct ScoredModel {
 
 inline double qaicc(double chi2, double k, std::size_t n, double c_hat) {
   const double nd = static_cast<double>(n);
+  if (c_hat > 1) k += 1;  // c_hat is estimated too
   return nd - k - 1 > 0 ? chi2 / c_hat + 2 * k + 2 * k * (k + 1) / (nd - k - 1) : INFINITY;
+}
+
+// c_hat = max(1, min_i chi2_i / (n - k_i)) over the candidates with degrees
+// of freedom left.
+inline double overdispersion(const std::vector<ScoredModel>& models, std::size_t n) {
+  double best = INFINITY;
+  for (const auto& m : models) {
+    const double dof = static_cast<double>(n) - m.k;
+    if (dof > 0 && std::isfinite(m.chi2)) best = std::min(best, m.chi2 / dof);
+  }
+  return std::isfinite(best) ? std::max(1.0, best) : 1.0;
 }
 
 // The Akaike weights of the candidates (zero for one with no finite QAICc).

@@ -39,6 +39,15 @@ TEST(ModelChoice, OverdispersionShrinksTheDifferencesAndParametersArePenalised) 
   EXPECT_DOUBLE_EQ(model_choice_variance(bad, {0.0}, false, {false}, 100, 1.0)[0], 0.0);
 }
 
+TEST(ModelChoice, OverdispersionIsTheSmallestChi2PerDofAndCountsAsAParameter) {
+  // n = 40: chi2/dof 60/30 = 2 and 105/35 = 3: c_hat = 2; below 1: 1.
+  EXPECT_DOUBLE_EQ(overdispersion({{{0.0}, 60.0, 10, false}, {{0.0}, 105.0, 5, false}}, 40), 2.0);
+  EXPECT_DOUBLE_EQ(overdispersion({{{0.0}, 15.0, 10, false}, {{0.0}, 105.0, 5, false}}, 40), 1.0);
+  // With c_hat = 2, K = k + 1: QAICc = 60/2 + 2*11 + 2*11*12/(40-12).
+  EXPECT_NEAR(qaicc(60.0, 10, 40, 2.0), 30 + 22 + 264.0 / 28, 1e-12);
+  EXPECT_NEAR(qaicc(60.0, 10, 40, 1.0), 60 + 20 + 220.0 / 29, 1e-12);
+}
+
 TEST(ModelChoice, TheCorrectionsSlotsAreSpreadOverTheCorrectedCandidatesOnly) {
   // Slots: phi_J, the correction's exponent w. The plain candidate's w means
   // nothing; the two corrected ones have equal weight among themselves.

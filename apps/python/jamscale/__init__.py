@@ -104,9 +104,9 @@ def read_table(path, frame=None):
 
 
 def fit(phi, gdot, value, error=None, observable="S", mode="free", delta=1.0, fix=None,
-        gdot_min=0.0, gdot_max=math.inf, dphi_max=math.inf, bootstrap=200, knots=0, search=2,
+        gdot_min=0.0, gdot_max=math.inf, dphi_max=math.inf, bootstrap=200, knots=0,
         corrections="auto", window_test=False, scan=False, shared_alpha=False,
-        relative_error=0.0, threads=0):
+        relative_error=0.0, threads=0, search=2):
     """Fit phi_J, the critical exponents and the amplitudes by data collapse,
     as ``jamscale fit`` does (docs/fitting.md).
 
@@ -121,9 +121,9 @@ def fit(phi, gdot, value, error=None, observable="S", mode="free", delta=1.0, fi
     ``delta=float(t.metadata["delta"])`` for a table t of ``read_table``.
 
     mode: "free", "mean-field" or "hatano"; fix: {"phi_J": 0.84285, ...};
-    knots: 0 chooses the master curve's knots by AICc; search: how many of
-    the multi-start's next-best optima that choice also starts from (0 to 8);
-    corrections: "auto",
+    knots: 0 chooses the master curve's knots by AICc; search: with knots=0,
+    how many of the multi-start's next-best optima that choice also starts
+    from (0 to 8); corrections: "auto",
     "on" or "off" (leading correction to scaling); threads: 0 uses all cores.
 
     Returns a dict with the fields of ``jamscale fit --json``: phi_J and every
