@@ -1052,23 +1052,22 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
   const BootstrapStage boot = bootstrap_stage(c, windows, spec, best_h.size());
   const std::vector<double> sys2 = systematic_variance(best_h, windows, window_h, boot, cov.err, n);
   // The model choice's own uncertainty (model_choice.h).
-  const double c_hat = overdispersion(considered, n);
   std::vector<bool> corrected_only(best_h.size(), false);
   for (std::size_t o = 0; o < c.data.size(); ++o) corrected_only[slot(o, kCorr)] = true;
   corrected_only[w_slot(c.data.size())] = true;
   const std::vector<double> model2 =
-      considered.size() > 1 ? model_choice_variance(considered, best_h, corrected, corrected_only, n, c_hat)
+      considered.size() > 1 ? model_choice_variance(considered, best_h, corrected, corrected_only, n)
                             : std::vector<double>(best_h.size(), 0.0);
   if (considered.size() > 1) {
-    const std::vector<double> weight = akaike_weights(considered, n, c_hat);
+    const std::vector<double> weight = akaike_weights(considered, n);
     double chosen_weight = 0;
     for (std::size_t i = 0; i < considered.size(); ++i)
       if (considered[i].values == best_h) chosen_weight = std::max(chosen_weight, weight[i]);
     char buf[240];
     std::snprintf(buf, sizeof buf,
-                  "model choice: %zu candidate master curves, the chosen one's Akaike weight %.2f (QAICc, c_hat = "
-                  "%.3g); each error bar includes the weighted spread over them (err_model; phi_J: %.2g)",
-                  considered.size(), chosen_weight, c_hat, std::sqrt(model2[kPhiJSlot]));
+                  "model choice: %zu candidate master curves, the chosen one's Akaike weight %.2f; each error bar "
+                  "includes the weighted spread over them (err_model; phi_J: %.2g)",
+                  considered.size(), chosen_weight, std::sqrt(model2[kPhiJSlot]));
     res.notes.push_back(buf);
   }
 
