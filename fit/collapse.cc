@@ -647,7 +647,7 @@ BootstrapStage bootstrap_stage(const Core& c, const std::vector<Mask>& windows, 
 // expectation under the statistical errors alone counts, averaged over windows.
 std::vector<double> systematic_variance(const std::vector<double>& best, const std::vector<Mask>& windows,
                                         const std::vector<std::vector<double>>& window_h, const BootstrapStage& boot,
-                                        const std::vector<double>& err_cov, std::size_t n) {
+                                        double boot_scale, const std::vector<double>& err_cov, std::size_t n) {
   std::vector<double> sys2(best.size(), 0.0);
   int used = 0;
   for (std::size_t w = 0; w < windows.size(); ++w) {
@@ -657,7 +657,7 @@ std::vector<double> systematic_variance(const std::vector<double>& best, const s
       const double diff2 = (window_h[w][k] - best[k]) * (window_h[w][k] - best[k]);
       // Expected statistical part: from the bootstrap when there is one,
       // else the full fit's variance scaled by the fraction of points removed.
-      const double expect = boot.window_diff[w][k].size() >= 10 ? std::pow(sd(boot.window_diff[w][k]), 2)
+      const double expect = boot.window_diff[w][k].size() >= 10 ? std::pow(boot_scale * sd(boot.window_diff[w][k]), 2)
                                                                 : err_cov[k] * err_cov[k] * (frac - 1.0);
       sys2[k] += std::max(0.0, diff2 - expect);
     }
@@ -720,7 +720,7 @@ std::vector<BandPoint> master_curve_band(const Core& c, std::size_t o, const std
 // One parameter's value and error parts from the stages; jac converts a
 // log-scale slot (lnA, lnr) to the reported amplitude.
 FitParam make_param(const std::string& name, double value, double jac, bool fixed_flag, bool ident, double err_cov,
-                    const std::vector<double>& boot, double sys2, double model2) {
+                    const std::vector<double>& boot, double boot_scale, double sys2, double model2) {
   FitParam p;
   p.name = name;
   p.value = value;
@@ -728,7 +728,7 @@ FitParam make_param(const std::string& name, double value, double jac, bool fixe
   p.identifiable = fixed_flag || ident;
   if (fixed_flag) return p;
   p.err_cov = std::abs(jac) * err_cov;
-  p.err_boot = std::abs(jac) * sd(boot);
+  p.err_boot = std::abs(jac) * boot_scale * sd(boot);
   p.err_sys = std::abs(jac) * std::sqrt(sys2);
   p.err_model = std::abs(jac) * std::sqrt(model2);
   // Two estimates of the same statistical variance: their mean; but when
@@ -1050,7 +1050,12 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
   const std::vector<Mask> windows = spec.windows ? systematic_windows(c, n_free) : std::vector<Mask>{};
   const auto window_h = refit_windows(c.data, c, windows);
   const BootstrapStage boot = bootstrap_stage(c, windows, spec, best_h.size());
-  const std::vector<double> sys2 = systematic_variance(best_h, windows, window_h, boot, cov.err, n);
+  // The bootstrap resamples from the table's error bars; where the residuals
+  // are larger than those (chi2/dof > 1) its spreads are scaled as the
+  // covariance's is (else the mean of the two errors would undo that scaling
+  // by half, and the windows' expected statistical moves would be too small).
+  const double boot_scale = std::sqrt(std::max(1.0, res.chi2_per_dof));
+  const std::vector<double> sys2 = systematic_variance(best_h, windows, window_h, boot, boot_scale, cov.err, n);
   // The model choice's own uncertainty (model_choice.h).
   std::vector<bool> corrected_only(best_h.size(), false);
   for (std::size_t o = 0; o < c.data.size(); ++o) corrected_only[slot(o, kCorr)] = true;
@@ -1073,7 +1078,8 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
 
   // --- assemble ------------------------------------------------------------
   auto make = [&](std::size_t h, const std::string& name, double value, double jac, bool fixed_flag) {
-    return make_param(name, value, jac, fixed_flag, ident[h], cov.err[h], boot.headline[h], sys2[h], model2[h]);
+    return make_param(name, value, jac, fixed_flag, ident[h], cov.err[h], boot.headline[h], boot_scale, sys2[h],
+                      model2[h]);
   };
   res.phi_J = make(kPhiJSlot, "phi_J", c.best.phi_J, 1.0, c.fixed.phi_J);
   if (c.fixed.shared_ratio) {
@@ -1086,7 +1092,7 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
     const auto& ba = boot.headline[slot(0, kA)];
     const auto& bb = boot.headline[slot(0, kB)];
     for (std::size_t k = 0; k < ba.size(); ++k) alphas.push_back(ba[k] / bb[k]);
-    al.err_boot = sd(alphas);
+    al.err_boot = boot_scale * sd(alphas);
     const double stat = al.err_boot > 0 ? std::sqrt(0.5 * (al.err_cov * al.err_cov + al.err_boot * al.err_boot)) : al.err_cov;
     al.err = stat;
     al.identifiable = std::isfinite(al.err) && ident[slot(0, kB)];
@@ -1155,7 +1161,8 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
   }
   if (res.chi2_per_dof > 1) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "covariance errors scaled by sqrt(chi2/dof) = %.3g", std::sqrt(res.chi2_per_dof));
+    std::snprintf(buf, sizeof buf, "covariance and bootstrap errors scaled by sqrt(chi2/dof) = %.3g",
+                  std::sqrt(res.chi2_per_dof));
     res.notes.push_back(buf);
   }
   // Do the observables share the joint phi_J? Each alone (a lighter
