@@ -219,7 +219,7 @@ nlohmann::json result_json(const FitResult& r, double delta) {
                       {"birge_ratio", c.birge},   {"p_value", c.p_value},
                       {"tension", c.tension},     {"weighted_mean", c.weighted_mean},
                       {"weighted_err", c.weighted_err}, {"joint_err_before", finite_or_null(c.err_before)},
-                      {"widened", c.widened}};
+                      {"widened", c.widened}, {"max_pair_z", c.max_pair_z}, {"max_pair", c.max_pair}};
     for (const auto& s : c.single)
       cj["single"][to_string(s.observable)] =
           s.identifiable ? nlohmann::json{{"phi_J", s.phi_J}, {"err", s.err}}

@@ -125,6 +125,11 @@ struct PhiJConsistency {
   bool tension = false;       // p_value < 0.01
   bool widened = false;       // the joint error bar was widened for it (not where the joint phi_J is undetermined)
   double err_before = 0;      // the joint phi_J's error before the tension
+  // The two observables farthest apart, in combined standard errors; beyond 2
+  // the joint error bar covers each observable's phi_J even when chi2 does not
+  // call it a tension.
+  double max_pair_z = 0;
+  std::string max_pair;       // "T-S"
 };
 
 // The check above from the single fits; widens joint.phi_J in place.

@@ -42,6 +42,17 @@ PhiJConsistency include_tension(FitResult& joint, const std::vector<PhiJConsiste
   c.birge = std::sqrt(c.chi2 / c.dof);
   c.p_value = gsl_cdf_chisq_Q(c.chi2, c.dof);
   c.tension = c.p_value < 0.01;
+  for (std::size_t a = 0; a < single.size(); ++a)
+    for (std::size_t b = a + 1; b < single.size(); ++b) {
+      const auto &x = single[a], &y = single[b];
+      if (!x.identifiable || !y.identifiable || !(x.err > 0) || !(y.err > 0)) continue;
+      const double z = std::abs(x.phi_J - y.phi_J) / std::hypot(x.err, y.err);
+      if (z > c.max_pair_z) c.max_pair_z = z, c.max_pair = to_string(x.observable) + "-" + to_string(y.observable);
+    }
+  // Two observables more than 2 combined errors apart: the joint +- covers
+  // each, tension or not (a chi2 over three observables can pass while two
+  // of them disagree).
+  const bool apart = c.max_pair_z > 2;
   char buf[320];
   if (!joint.phi_J.identifiable) {
     // Nothing to widen, but the disagreement is still said: a joint fit that
@@ -54,7 +65,7 @@ PhiJConsistency include_tension(FitResult& joint, const std::vector<PhiJConsiste
     return c;
   }
   FitParam& p = joint.phi_J;
-  const double widened = std::max({p.err, p.err * c.birge, c.tension ? far : 0.0});
+  const double widened = std::max({p.err, p.err * c.birge, c.tension || apart ? far : 0.0});
   p.err_tension = std::sqrt(std::max(0.0, widened * widened - p.err * p.err));
   c.widened = true;
   p.err = widened;
@@ -63,6 +74,12 @@ PhiJConsistency include_tension(FitResult& joint, const std::vector<PhiJConsiste
                   "the observables disagree on phi_J: chi2 = %.3g for %d dof (p = %.2g, Birge ratio %.3g) about "
                   "their weighted mean %.6g; the joint error bar includes the tension (%.2g, was %.2g)",
                   c.chi2, c.dof, c.p_value, c.birge, c.weighted_mean, p.err, c.err_before);
+  else if (apart)
+    std::snprintf(buf, sizeof buf,
+                  "the observables agree on phi_J as a whole (chi2 = %.3g for %d dof, p = %.2g, about their weighted "
+                  "mean %.6g), but %s are %.2g combined standard errors apart: the joint error bar covers each (%.2g, "
+                  "was %.2g)",
+                  c.chi2, c.dof, c.p_value, c.weighted_mean, c.max_pair.c_str(), c.max_pair_z, p.err, c.err_before);
   else
     std::snprintf(buf, sizeof buf,
                   "the observables agree on phi_J: chi2 = %.3g for %d dof (p = %.2g) about their weighted mean %.6g",

@@ -317,6 +317,33 @@ TEST(Collapse, JointFitReportsTheTensionOfObservablesThatDisagreeOnPhiJ) {
   for (const auto& one : k.consistency->single) EXPECT_LE(k.phi_J.err, 1.5 * one.err);
 }
 
+// Three observables whose chi2 passes (p > 0.01) while two of them are more
+// than 2 combined errors apart (the decisive table's seed window, 2026-12-17):
+// the joint error bar still covers each, and the note names the pair.
+TEST(Consistency, TwoObservablesApartAreCoveredWhenChi2Passes) {
+  FitResult joint;
+  joint.phi_J.value = 0.8421046;
+  joint.phi_J.err = 0.0001225;
+  const std::vector<PhiJConsistency::Single> single{
+      {Observable::T, 0.842357, 0.000093}, {Observable::S, 0.841948, 0.000155}, {Observable::P, 0.842135, 0.000178}};
+  const PhiJConsistency c = include_tension(joint, single);
+  EXPECT_FALSE(c.tension);
+  EXPECT_GT(c.p_value, 0.01);
+  EXPECT_EQ(c.max_pair, "T-S");
+  EXPECT_NEAR(c.max_pair_z, (0.842357 - 0.841948) / std::hypot(0.000093, 0.000155), 1e-9);
+  for (const auto& one : single) EXPECT_LE(std::abs(one.phi_J - joint.phi_J.value), joint.phi_J.err * (1 + 1e-12));
+  ASSERT_FALSE(joint.notes.empty());
+  EXPECT_NE(joint.notes.back().find("T-S are 2.3 combined standard errors apart"), std::string::npos) << joint.notes.back();
+  // Within 2 of each other: Birge's scaling only.
+  FitResult close;
+  close.phi_J.value = 0.8421;
+  close.phi_J.err = 0.0001;
+  const PhiJConsistency d =
+      include_tension(close, {{Observable::T, 0.84215, 0.0001}, {Observable::S, 0.84205, 0.0001}});
+  EXPECT_LT(d.max_pair_z, 2.0);
+  EXPECT_NEAR(close.phi_J.err, 0.0001 * std::max(1.0, d.birge), 1e-15);
+}
+
 // The same two observables without the correction: the joint fit fails to
 // determine phi_J (the two branches cannot share it), and it still says that
 // the observables disagree, rather than nothing.
