@@ -685,8 +685,11 @@ double scaled_curve(const Block& b, const Prepared& d, const std::vector<double>
 }
 
 // The 16-84 % band of the master curve over the bootstrap replicas, on 60
-// points spanning the data's x on one branch (x from the best fit).
-std::vector<BandPoint> master_curve_band(const Core& c, std::size_t o, const std::vector<State>& replicas, int branch) {
+// points spanning the data's x on one branch (x from the best fit); its
+// distances from the best fit's curve, in ln X, scaled by boot_scale as the
+// bootstrap's errors are (sqrt(chi2/dof) where above 1).
+std::vector<BandPoint> master_curve_band(const Core& c, std::size_t o, const std::vector<State>& replicas, int branch,
+                                         double boot_scale) {
   std::vector<BandPoint> band;
   if (replicas.size() < 10) return band;
   const Prepared& d = c.data[o];
@@ -702,8 +705,11 @@ std::vector<BandPoint> master_curve_band(const Core& c, std::size_t o, const std
   const Asymptotes as = asymptotes(d.obs);
   std::vector<std::vector<double>> ys;
   for (const State& s : replicas) ys.push_back(knot_values(s.blocks[o], d));
+  const std::vector<double> y_best = knot_values(best, d);
   for (int k = 0; k < 60; ++k) {
     const double x = lo * std::pow(hi / lo, k / 59.0);
+    const double centre = scaled_curve(best, d, y_best, as, branch, x);
+    if (!(centre > 0)) continue;
     std::vector<double> v;
     for (std::size_t r = 0; r < replicas.size(); ++r) {
       const double y = scaled_curve(replicas[r].blocks[o], d, ys[r], as, branch, x);
@@ -711,7 +717,10 @@ std::vector<BandPoint> master_curve_band(const Core& c, std::size_t o, const std
     }
     if (v.size() < 10) continue;
     std::sort(v.begin(), v.end());
-    auto pct = [&](double q) { return v[static_cast<std::size_t>(std::lround(q * (v.size() - 1)))]; };
+    auto pct = [&](double q) {
+      const double y = v[static_cast<std::size_t>(std::lround(q * (v.size() - 1)))];
+      return centre * std::pow(y / centre, boot_scale);
+    };
     band.push_back({x, pct(0.16), pct(0.84)});
   }
   return band;
@@ -1130,8 +1139,8 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
     for (const auto& p : f.params) res.identifiable = res.identifiable && p.identifiable;
     f.knots = c.data[o].spline->knots();
     f.spline = knot_values(b, c.data[o]);
-    f.band_jammed = master_curve_band(c, o, boot.states, 1);
-    f.band_unjammed = master_curve_band(c, o, boot.states, -1);
+    f.band_jammed = master_curve_band(c, o, boot.states, 1, boot_scale);
+    f.band_unjammed = master_curve_band(c, o, boot.states, -1, boot_scale);
     f.n_points = c.data[o].phi.size();
     f.used = c.data[o].index;
     const Asymptotes as = asymptotes(f.observable);

@@ -115,11 +115,11 @@ TEST(Collapse, TheMasterCurveBandHoldsTheTrueCurveAndNarrowsWithTheErrors) {
     const double rx = t.r * x;
     return t.A * std::pow(rx, t.b) * std::exp(true_log_H(t, branch * std::pow(rx, -t.b / t.a)));
   };
-  auto mean_log_width = [&](double rel, unsigned seed, double* inside) {
+  auto mean_log_width = [&](double rel, unsigned seed, double* inside, double claimed = 0) {
     FitSpec s = quick();
     s.bootstrap = 60;
     s.threads = 2;
-    const FitResult r = fit_collapse({make_table(t, rel, rel, seed)}, s);
+    const FitResult r = fit_collapse({make_table(t, rel, claimed > 0 ? claimed : rel, seed)}, s);
     const ObservableFit& f = r.fits[0];
     double width = 0, held = 0, n = 0;
     for (const auto& [band, branch] : {std::pair{&f.band_jammed, 1}, std::pair{&f.band_unjammed, -1}}) {
@@ -145,6 +145,13 @@ TEST(Collapse, TheMasterCurveBandHoldsTheTrueCurveAndNarrowsWithTheErrors) {
   EXPECT_GT(narrow, 0);
   // Four times smaller error bars: a band about four times narrower.
   EXPECT_NEAR(wide / narrow, 4.0, 1.5);
+  // Error bars that claim half the scatter (chi2/dof about 4): the band is
+  // scaled by sqrt(chi2/dof), as the bootstrap's errors are, so it keeps the
+  // width the scatter gives (unscaled it would be half of it).
+  double inside_claimed = 0;
+  const double claimed = mean_log_width(0.02, 3, &inside_claimed, 0.01);
+  EXPECT_NEAR(claimed / wide, 1.0, 0.3);
+  EXPECT_GT(inside_claimed, 0.9);
 }
 
 TEST(Collapse, KnotsChosenByTheDataGiveChi2PerDofNearOne) {
