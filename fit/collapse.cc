@@ -108,6 +108,10 @@ struct Fixed {
 constexpr double kCorrectionExponentMin = 0.15, kCorrectionExponentMax = 2.0;
 // |c| at most this: beyond, the term would be the model, not a correction.
 constexpr double kCorrectionAmplitudeMax = 50.0;
+// A fit whose amplitude reaches that bound is refitted with the bound this
+// many times wider; how far the parameters move goes into their systematic
+// errors (bound_sensitivity).
+constexpr double kBoundRelaxation = 10.0;
 
 struct Solved {
   State st;
@@ -117,7 +121,8 @@ struct Solved {
 
 // Builds and solves the problem from a start; the knots are fixed.
 Solved solve(const std::vector<Prepared>& data, const State& start, const Fixed& fixed, double phi_lo,
-             double phi_hi, ceres::Problem** keep = nullptr, State* keep_state = nullptr) {
+             double phi_hi, ceres::Problem** keep = nullptr, State* keep_state = nullptr,
+             double c_max = kCorrectionAmplitudeMax) {
   Solved out;
   out.st = start;
   auto problem = std::make_unique<ceres::Problem>();
@@ -137,8 +142,8 @@ Solved solve(const std::vector<Prepared>& data, const State& start, const Fixed&
       b.corr = 0.0;
       problem->SetParameterBlockConstant(&b.corr);
     } else {
-      problem->SetParameterLowerBound(&b.corr, 0, -kCorrectionAmplitudeMax);
-      problem->SetParameterUpperBound(&b.corr, 0, kCorrectionAmplitudeMax);
+      problem->SetParameterLowerBound(&b.corr, 0, -c_max);
+      problem->SetParameterUpperBound(&b.corr, 0, c_max);
     }
     problem->SetParameterLowerBound(&b.a, 0, 0.2);
     problem->SetParameterUpperBound(&b.a, 0, 20.0);
@@ -668,6 +673,36 @@ std::vector<double> systematic_variance(const std::vector<double>& best, const s
   return sys2;
 }
 
+// The observables whose correction amplitude ran to its bound.
+std::vector<std::size_t> amplitudes_at_bound(const Core& c) {
+  std::vector<std::size_t> out;
+  if (c.fixed.no_correction) return out;
+  for (std::size_t o = 0; o < c.best.blocks.size(); ++o)
+    if (std::abs(c.best.blocks[o].corr) >= kCorrectionAmplitudeMax * (1 - 1e-6)) out.push_back(o);
+  return out;
+}
+
+// With an amplitude of the correction at its bound the optimum is the
+// bound's, not the data's: neither the covariance there nor a bootstrap of
+// refits under the same bound measures how far the data would let the
+// parameters go. So the chosen model is refitted on its knots, from its
+// optimum, with the bound kBoundRelaxation times wider, and each headline
+// parameter's move is returned, to be added in quadrature to its systematic
+// error: wide where the correction is nearly degenerate with the exponents,
+// as issue "the decisive answer" asks, not falsely precise. Empty when no
+// amplitude is at the bound or the refit fails.
+std::vector<double> bound_sensitivity(const Core& c, double* cost_relaxed) {
+  if (amplitudes_at_bound(c).empty()) return {};
+  const Solved r = solve(c.data, c.best, c.fixed, c.phi_lo, c.phi_hi, nullptr, nullptr,
+                         kBoundRelaxation * kCorrectionAmplitudeMax);
+  if (!r.ok) return {};
+  if (cost_relaxed) *cost_relaxed = r.cost;
+  const std::vector<double> best = headline(c.best), relaxed = headline(r.st);
+  std::vector<double> move(best.size());
+  for (std::size_t h = 0; h < best.size(); ++h) move[h] = relaxed[h] - best[h];
+  return move;
+}
+
 // The spline values of block b at every knot (zero at the knot u = 0).
 std::vector<double> knot_values(const Block& b, const Prepared& d) {
   std::vector<double> y(d.spline->knots().size());
@@ -1064,7 +1099,10 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
   // covariance's is (else the mean of the two errors would undo that scaling
   // by half, and the windows' expected statistical moves would be too small).
   const double boot_scale = std::sqrt(std::max(1.0, res.chi2_per_dof));
-  const std::vector<double> sys2 = systematic_variance(best_h, windows, window_h, boot, boot_scale, cov.err, n);
+  std::vector<double> sys2 = systematic_variance(best_h, windows, window_h, boot, boot_scale, cov.err, n);
+  double cost_relaxed = NAN;
+  const std::vector<double> bound_move = bound_sensitivity(c, &cost_relaxed);
+  for (std::size_t h = 0; h < bound_move.size(); ++h) sys2[h] += bound_move[h] * bound_move[h];
   // The model choice's own uncertainty (model_choice.h).
   std::vector<bool> corrected_only(best_h.size(), false);
   for (std::size_t o = 0; o < c.data.size(); ++o) corrected_only[slot(o, kCorr)] = true;
@@ -1160,13 +1198,33 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
       res.notes.push_back("the correction's exponent ran to the edge of its range (0.15 to 2): not identifiable");
     }
     // An amplitude at its bound: the covariance there does not measure its
-    // error (nor, through it, the exponents'); the bootstrap and the windows
-    // still do.
-    for (std::size_t o = 0; o < c.best.blocks.size(); ++o)
-      if (std::abs(c.best.blocks[o].corr) >= kCorrectionAmplitudeMax * (1 - 1e-6))
-        res.notes.push_back("the correction's amplitude for " + to_string(c.data[o].obs) +
-                            " ran to its bound (|c| = 50): the correction is poorly determined, and the covariance "
-                            "error bars understate it");
+    // error, nor, through it, the exponents'; the refit with a wider bound
+    // (bound_sensitivity) does, and says how far they moved.
+    const std::vector<std::size_t> at_bound = amplitudes_at_bound(c);
+    if (!at_bound.empty()) {
+      std::string who;
+      for (std::size_t o : at_bound) who += (who.empty() ? "" : ", ") + to_string(c.data[o].obs);
+      std::string note = "the correction's amplitude for " + who + " ran to its bound (|c| = 50): ";
+      if (bound_move.empty()) {
+        note += "the refit with a wider bound failed, and the error bars understate how poorly the correction is "
+                "determined";
+      } else {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "refitted with |c| <= %g (chi2 %.4g instead of %.4g), ",
+                      kBoundRelaxation * kCorrectionAmplitudeMax, 2 * cost_relaxed, res.chi2);
+        note += buf;
+        std::snprintf(buf, sizeof buf, "phi_J moved by %+.2g", bound_move[kPhiJSlot]);
+        note += buf;
+        for (std::size_t o = 0; o < c.data.size(); ++o) {
+          const ExponentNames nm = exponent_names(c.data[o].obs);
+          std::snprintf(buf, sizeof buf, ", %s by %+.2g, %s by %+.2g", nm.phi, bound_move[slot(o, kA)], nm.gamma,
+                        bound_move[slot(o, kB)]);
+          note += buf;
+        }
+        note += "; each move is in its parameter's systematic error";
+      }
+      res.notes.push_back(note);
+    }
   }
   if (res.chi2_per_dof > 1) {
     char buf[160];

@@ -419,6 +419,34 @@ TEST(Collapse, CorrectionToScalingRemovesTheBiasItCauses) {
   EXPECT_TRUE(std::isfinite(plain.aicc_with_correction));
 }
 
+// A correction stronger than the amplitude's bound allows (c = 150 in the
+// truth's own rate scale, w = 0.3; the fit's |c| <= 50): the bounded optimum
+// is biased far beyond its covariance errors (y_phi 2.2 against the truth's
+// 1, y_gamma 0.88 against 0.4, chi2/dof about 1800). The refit with a wider
+// bound moves them back, and its moves in the error bars make them cover the
+// truth: wide, not falsely precise. Without those moves (kBoundRelaxation =
+// 1) y_phi's error is 0.39 (the covariance's, scaled by sqrt(chi2/dof) = 42)
+// and the truth 3 of them away; y_gamma's 0.15, the truth 3.2 away.
+TEST(Collapse, AnAmplitudeAtItsBoundWidensTheErrorBarsToCoverWhatTheDataAllow) {
+  Truth t;
+  t.corr = 150.0;
+  t.w = 0.3;
+  const FitResult r = fit_collapse({make_table(t, 0.005, 0.005, 1)}, quick());
+  ASSERT_TRUE(r.correction_exponent);
+  ASSERT_EQ(r.fits[0].params[4].name, "correction");
+  EXPECT_DOUBLE_EQ(std::abs(r.fits[0].params[4].value), 50.0);
+  bool noted = false;
+  for (const auto& note : r.notes) noted = noted || note.find("ran to its bound (|c| = 50): refitted") != std::string::npos;
+  EXPECT_TRUE(noted);
+  for (const char* name : {"y_phi", "y_gamma"}) {
+    const FitParam* p = r.find(name);
+    EXPECT_GT(p->err_sys, 2 * p->err_cov) << name << ": the move dominates the error";
+  }
+  EXPECT_NEAR(r.find("y_phi")->value, t.a, 2 * r.find("y_phi")->err);
+  EXPECT_NEAR(r.find("y_gamma")->value, t.b, 2 * r.find("y_gamma")->err);
+  EXPECT_NEAR(r.phi_J.value, t.phi_J, 2 * r.phi_J.err);
+}
+
 TEST(Collapse, JointFitWithASharedAlphaRecoversIt) {
   // Mean-field exponents share alpha = (Delta + 4)/2 = 2.5, Eq. (alpha).
   Truth s;  // S: y_phi = 1, y_gamma = 0.4
@@ -563,3 +591,4 @@ TEST(FitCli, FitsASyntheticCsvAndWritesTheDocumentedJson) {
 
 }  // namespace
 }  // namespace jamscale
+
