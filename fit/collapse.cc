@@ -366,11 +366,17 @@ enum Slot { kA = 0, kB = 1, kLnA = 2, kLnR = 3, kCorr = 4, kSlotsPerObservable =
 constexpr std::size_t kPhiJSlot = 0;
 constexpr std::size_t slot(std::size_t o, Slot k) { return 1 + kSlotsPerObservable * o + k; }
 constexpr std::size_t w_slot(std::size_t observables) { return 1 + kSlotsPerObservable * observables; }
+// A derived slot after w: alpha = a / b of the first observable, the shared
+// alpha of --shared-alpha (where every observable's a / b is the same), so
+// that the windows, the bootstrap, the model choice and the bound's refit
+// give alpha its systematic and model errors as they give every parameter.
+constexpr std::size_t alpha_slot(std::size_t observables) { return w_slot(observables) + 1; }
 
 std::vector<double> headline(const State& s) {
   std::vector<double> v{s.phi_J};
   for (const auto& b : s.blocks) v.insert(v.end(), {b.a, b.b, b.lnA, b.lnr, b.corr});
   v.push_back(s.w);
+  v.push_back(s.blocks.empty() ? NAN : s.blocks[0].a / s.blocks[0].b);
   return v;
 }
 
@@ -535,6 +541,10 @@ CovarianceStage covariance_stage(const Core& c, double chi2_per_dof) {
   out.err.resize(nh);
   for (std::size_t h = 0; h < nh; ++h) out.err[h] = std::sqrt(std::max(0.0, var[h]) * inflate);
   out.var_ratio *= inflate;
+  // The derived alpha slot (alpha_slot): with a shared ratio q, alpha = 1 / q
+  // and err(alpha) = err(q) / q^2; without one it is not reported.
+  out.err.push_back(c.fixed.shared_ratio ? std::sqrt(std::max(0.0, out.var_ratio)) / (st.ratio * st.ratio) : 0.0);
+  out.ident.push_back(out.ident[slot(0, kB)]);
   return out;
 }
 
@@ -1130,20 +1140,9 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
   };
   res.phi_J = make(kPhiJSlot, "phi_J", c.best.phi_J, 1.0, c.fixed.phi_J);
   if (c.fixed.shared_ratio) {
-    FitParam al;
-    al.name = "alpha";
-    al.value = 1.0 / c.best.ratio;
-    // err of 1/q from var(q); the bootstrap's spread of the alphas implied by the first observable.
-    al.err_cov = std::sqrt(std::max(0.0, cov.var_ratio)) / (c.best.ratio * c.best.ratio);
-    std::vector<double> alphas;
-    const auto& ba = boot.headline[slot(0, kA)];
-    const auto& bb = boot.headline[slot(0, kB)];
-    for (std::size_t k = 0; k < ba.size(); ++k) alphas.push_back(ba[k] / bb[k]);
-    al.err_boot = boot_scale * sd(alphas);
-    const double stat = al.err_boot > 0 ? std::sqrt(0.5 * (al.err_cov * al.err_cov + al.err_boot * al.err_boot)) : al.err_cov;
-    al.err = stat;
-    al.identifiable = std::isfinite(al.err) && ident[slot(0, kB)];
-    res.alpha = al;
+    // Its covariance error from var(1/alpha), its bootstrap, windows, model
+    // choice and bound parts from the derived slot, as for any parameter.
+    res.alpha = make(alpha_slot(c.data.size()), "alpha", 1.0 / c.best.ratio, 1.0, false);
   }
   res.identifiable = res.phi_J.identifiable;
   for (std::size_t o = 0; o < c.data.size(); ++o) {

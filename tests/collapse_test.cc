@@ -468,6 +468,33 @@ TEST(Collapse, JointFitWithASharedAlphaRecoversIt) {
   EXPECT_THROW(fit_collapse({make_table(s, 0.01, 0.01, 21)}, spec), FitError);  // one observable: nothing to share
 }
 
+// alpha is a parameter like the others: when the observables do not share it
+// (S mean-field, a / b = 2.5; T with Hatano's x_phi = 2.5, x_gamma = 1.3,
+// a / b = 1.92), the shared fit's alpha moves with the window, and that
+// spread is in its error bar as in every exponent's (it used to carry the
+// statistical error only).
+TEST(Collapse, ASharedAlphaCarriesTheWindowsSpreadAsEveryParameterDoes) {
+  Truth s;
+  Truth t = s;
+  t.obs = Observable::T;
+  t.a = 2.5;
+  t.b = 1.3;
+  t.A = 20.0;
+  FitSpec spec = quick();
+  spec.shared_alpha = true;
+  spec.windows = true;
+  spec.knots = 10;
+  const FitResult r = fit_collapse({make_table(s, 0.01, 0.01, 21), make_table(t, 0.01, 0.01, 22)}, spec);
+  ASSERT_TRUE(r.alpha.has_value());
+  const FitParam& al = *r.alpha;
+  EXPECT_GT(al.err_sys, 0.0);
+  EXPECT_GT(al.err, al.err_cov);
+  EXPECT_NEAR(al.err, std::sqrt(al.err_cov * al.err_cov + al.err_sys * al.err_sys + al.err_model * al.err_model),
+              1e-12 * al.err);
+  // The same windows move the exponents whose ratio it is.
+  EXPECT_GT(r.find("y_gamma")->err_sys, 0.0);
+}
+
 TEST(LocalExponents, PaperPairsOnAPowerLaw) {
   // At phi_J, S = c gdot^0.4 exactly: every pair gives 0.4, spread 0.
   CollapseData d;
