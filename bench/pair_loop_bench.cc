@@ -93,6 +93,15 @@ struct Pair2 {
   }
 };
 
+// f += s d, fused where the CPU fuses, as in the production loop (pair_loop.h).
+__attribute__((always_inline)) inline double add_scaled(double s, double d, double f) {
+#if defined(__FMA__) || defined(__ARM_FEATURE_FMA)
+  return std::fma(s, d, f);
+#else
+  return f + s * d;
+#endif
+}
+
 long mismatches(const std::vector<double>& fx, const std::vector<double>& fy) {
   const LiveState& st = state();
   long bad = 0;
@@ -123,7 +132,8 @@ void BM_production(benchmark::State& bm) {
 
 // Array of structures for the pair loop only: x, y, v_x, v_y of each grain in
 // one 32-byte record, packed from the arrays at every call (the packing is
-// timed too), so that a neighbour's data is one cache line, not four.
+// timed too), so that a neighbour's positions and velocities are one cache
+// line, not four (its sigma stays in its own array).
 void BM_packed_records(benchmark::State& bm) {
   const LiveState& st = state();
   struct alignas(32) Rec {
@@ -149,10 +159,10 @@ void BM_packed_records(benchmark::State& bm) {
         const double dx = ri.x - rj.x, dy = ri.y - rj.y;
         double f_over_r;
         if (!pair(dx, dy, ri.vx - rj.vx, ri.vy - rj.vy, 0.5 * (sigma[i] + sigma[j]), f_over_r)) continue;
-        fxi = std::fma(f_over_r, dx, fxi);
-        fyi = std::fma(f_over_r, dy, fyi);
-        fx[j] = std::fma(-f_over_r, dx, fx[j]);
-        fy[j] = std::fma(-f_over_r, dy, fy[j]);
+        fxi = add_scaled(f_over_r, dx, fxi);
+        fyi = add_scaled(f_over_r, dy, fyi);
+        fx[j] = add_scaled(-f_over_r, dx, fx[j]);
+        fy[j] = add_scaled(-f_over_r, dy, fy[j]);
       }
       fx[i] += fxi;
       fy[i] += fyi;
@@ -191,10 +201,10 @@ void BM_flat_owner(benchmark::State& bm) {
       const double dx = x[i] - x[j], dy = y[i] - y[j];
       double f_over_r;
       if (!pair(dx, dy, vx[i] - vx[j], vy[i] - vy[j], 0.5 * (sigma[i] + sigma[j]), f_over_r)) continue;
-      fxi = std::fma(f_over_r, dx, fxi);
-      fyi = std::fma(f_over_r, dy, fyi);
-      fx[j] = std::fma(-f_over_r, dx, fx[j]);
-      fy[j] = std::fma(-f_over_r, dy, fy[j]);
+      fxi = add_scaled(f_over_r, dx, fxi);
+      fyi = add_scaled(f_over_r, dy, fyi);
+      fx[j] = add_scaled(-f_over_r, dx, fx[j]);
+      fy[j] = add_scaled(-f_over_r, dy, fy[j]);
     }
     if (m) {
       fx[i] += fxi;
@@ -206,9 +216,10 @@ void BM_flat_owner(benchmark::State& bm) {
 }
 
 // Single precision for the distance test only: float copies of x and y (made
-// at every call, timed), a test widened by a relative 1e-5 that no float
-// rounding at these coordinates (|x| < 64) can cross, and then the production
-// pair body in double, so the contacts and forces are the same.
+// at every call, timed), a test widened by a relative 1e-4 in r^2 (5e-5 in r,
+// 3.5e-5 for the smallest pairs, against float errors of r below 6e-6 at
+// these coordinates, |x| < 40), then the production pair body in double, so
+// the contacts and forces are the same (`mismatches` checks it here).
 void BM_float_test(benchmark::State& bm) {
   const LiveState& st = state();
   const std::size_t n = st.p.size();
@@ -233,14 +244,14 @@ void BM_float_test(benchmark::State& bm) {
         const std::uint32_t j = nbr[k];
         const float dxf = xif - xf[j], dyf = yif - yf[j];
         const float sf = 0.5f * static_cast<float>(sigma[i] + sigma[j]);
-        if (dxf * dxf + dyf * dyf >= sf * sf * 1.00001f) continue;
+        if (dxf * dxf + dyf * dyf >= sf * sf * 1.0001f) continue;
         const double dx = x[i] - x[j], dy = y[i] - y[j];
         double f_over_r;
         if (!pair(dx, dy, vx[i] - vx[j], vy[i] - vy[j], 0.5 * (sigma[i] + sigma[j]), f_over_r)) continue;
-        fxi = std::fma(f_over_r, dx, fxi);
-        fyi = std::fma(f_over_r, dy, fyi);
-        fx[j] = std::fma(-f_over_r, dx, fx[j]);
-        fy[j] = std::fma(-f_over_r, dy, fy[j]);
+        fxi = add_scaled(f_over_r, dx, fxi);
+        fyi = add_scaled(f_over_r, dy, fyi);
+        fx[j] = add_scaled(-f_over_r, dx, fx[j]);
+        fy[j] = add_scaled(-f_over_r, dy, fy[j]);
       }
       fx[i] += fxi;
       fy[i] += fyi;

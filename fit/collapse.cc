@@ -701,12 +701,16 @@ std::vector<std::size_t> amplitudes_at_bound(const Core& c) {
 // error: wide where the correction is nearly degenerate with the exponents,
 // as issue "the decisive answer" asks, not falsely precise. Empty when no
 // amplitude is at the bound or the refit fails.
-std::vector<double> bound_sensitivity(const Core& c, double* cost_relaxed) {
+std::vector<double> bound_sensitivity(const Core& c, double* cost_relaxed, bool* still_at_bound) {
   if (amplitudes_at_bound(c).empty()) return {};
-  const Solved r = solve(c.data, c.best, c.fixed, c.phi_lo, c.phi_hi, nullptr, nullptr,
-                         kBoundRelaxation * kCorrectionAmplitudeMax);
+  const double wider = kBoundRelaxation * kCorrectionAmplitudeMax;
+  const Solved r = solve(c.data, c.best, c.fixed, c.phi_lo, c.phi_hi, nullptr, nullptr, wider);
   if (!r.ok) return {};
   if (cost_relaxed) *cost_relaxed = r.cost;
+  if (still_at_bound) {
+    *still_at_bound = false;
+    for (const auto& b : r.st.blocks) *still_at_bound = *still_at_bound || std::abs(b.corr) >= wider * (1 - 1e-6);
+  }
   const std::vector<double> best = headline(c.best), relaxed = headline(r.st);
   std::vector<double> move(best.size());
   for (std::size_t h = 0; h < best.size(); ++h) move[h] = relaxed[h] - best[h];
@@ -1111,7 +1115,8 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
   const double boot_scale = std::sqrt(std::max(1.0, res.chi2_per_dof));
   std::vector<double> sys2 = systematic_variance(best_h, windows, window_h, boot, boot_scale, cov.err, n);
   double cost_relaxed = NAN;
-  const std::vector<double> bound_move = bound_sensitivity(c, &cost_relaxed);
+  bool still_at_bound = false;
+  const std::vector<double> bound_move = bound_sensitivity(c, &cost_relaxed, &still_at_bound);
   for (std::size_t h = 0; h < bound_move.size(); ++h) sys2[h] += bound_move[h] * bound_move[h];
   // The model choice's own uncertainty (model_choice.h).
   std::vector<bool> corrected_only(best_h.size(), false);
@@ -1203,7 +1208,7 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
     if (!at_bound.empty()) {
       std::string who;
       for (std::size_t o : at_bound) who += (who.empty() ? "" : ", ") + to_string(c.data[o].obs);
-      std::string note = "the correction's amplitude for " + who + " ran to its bound (|c| = 50): ";
+      std::string note = "the correction's amplitude for " + who + (at_bound.size() > 1 ? " ran to their bound" : " ran to its bound") + " (|c| = 50): ";
       if (bound_move.empty()) {
         note += "the refit with a wider bound failed, and the error bars understate how poorly the correction is "
                 "determined";
@@ -1220,7 +1225,13 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
                         bound_move[slot(o, kB)]);
           note += buf;
         }
+        if (c.fixed.shared_ratio) {
+          std::snprintf(buf, sizeof buf, ", alpha by %+.2g", bound_move[alpha_slot(c.data.size())]);
+          note += buf;
+        }
         note += "; each move is in its parameter's systematic error";
+        if (still_at_bound)
+          note += " (the wider bound is reached too: the moves are a lower bound of what the data allow)";
       }
       res.notes.push_back(note);
     }

@@ -487,8 +487,9 @@ TEST(Collapse, ASharedAlphaCarriesTheWindowsSpreadAsEveryParameterDoes) {
   const FitResult r = fit_collapse({make_table(s, 0.01, 0.01, 21), make_table(t, 0.01, 0.01, 22)}, spec);
   ASSERT_TRUE(r.alpha.has_value());
   const FitParam& al = *r.alpha;
-  EXPECT_GT(al.err_sys, 0.0);
-  EXPECT_GT(al.err, al.err_cov);
+  // The windows' spread of a shared alpha the data do not share exceeds its
+  // statistical error (0.058 against 0.035 here).
+  EXPECT_GT(al.err_sys, al.err_cov);
   EXPECT_NEAR(al.err, std::sqrt(al.err_cov * al.err_cov + al.err_sys * al.err_sys + al.err_model * al.err_model),
               1e-12 * al.err);
   // The same windows move the exponents whose ratio it is.
