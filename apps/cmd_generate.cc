@@ -267,8 +267,9 @@ void pack(const PackOptions& o) {
   const PackSummary s = pack_points(o.dir, o.dest, scene, static_cast<std::size_t>(o.rows), o.checkpoints);
   const MergeSummary m = merge_directory(o.dest, scene, provenance_map());
   std::printf("jamscale pack: %zu new of %zu finished points packed into %s/points, %zu checkpoint%s; "
-              "table of %zu of %zu points\n",
-              s.packed, s.points, o.dest.c_str(), s.checkpoints, s.checkpoints == 1 ? "" : "s", m.present, m.total);
+              "table of %zu of %zu points, %.4g CPU hours in them\n",
+              s.packed, s.points, o.dest.c_str(), s.checkpoints, s.checkpoints == 1 ? "" : "s", m.present, m.total,
+              m.point_seconds / 3600);
 }
 
 void merge(const std::string& dir) {
@@ -283,8 +284,8 @@ void merge(const std::string& dir) {
   }
   remove_stale_temporaries(dir);
   const MergeSummary m = merge_directory(dir, scene, provenance_map());
-  std::printf("jamscale merge: %s/table.h5 and %s/table.csv, %zu of %zu points\n", dir.c_str(), dir.c_str(),
-              m.present, m.total);
+  std::printf("jamscale merge: %s/table.h5 and %s/table.csv, %zu of %zu points, %.4g CPU hours in them\n",
+              dir.c_str(), dir.c_str(), m.present, m.total, m.point_seconds / 3600);
   for (const auto& p : m.problems) std::printf("  %s\n", p.c_str());
   if (m.present < m.total)
     throw InvalidValue("table incomplete: " + std::to_string(m.total - m.present) + " of " + std::to_string(m.total) +

@@ -28,6 +28,7 @@ MergeSummary merge_directory(const std::string& dir, const Scene& scene, const P
     }
   }
   s.present = recs.size();
+  for (const auto& r : recs) s.point_seconds += r.result.wall_seconds;
   std::stable_sort(recs.begin(), recs.end(), [](const PointRecord& a, const PointRecord& b) {
     return a.params.phi != b.params.phi ? a.params.phi < b.params.phi : a.params.gdot < b.params.gdot;
   });

@@ -11,6 +11,10 @@ namespace jamscale::cli {
 
 struct MergeSummary {
   std::size_t present = 0, total = 0;
+  // The points' own wall seconds, summed: each point runs on one core, so
+  // this is the CPU time the table cost (an upper bound where cores were
+  // shared), over all the sittings a resumed point took.
+  double point_seconds = 0;
   std::vector<std::string> problems;  // corrupt or missing point files
 };
 

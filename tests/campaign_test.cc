@@ -39,6 +39,18 @@ TEST(Campaign, PackThenGenerateFromResumesWithoutRecomputing) {
   ASSERT_EQ(p.status, 0) << p.out;
   EXPECT_NE(p.out.find("2 new of 2 finished points"), std::string::npos) << p.out;
   EXPECT_NE(p.out.find("1 checkpoint;"), std::string::npos) << p.out;
+  {
+    // The cost it reports is the finished points' own wall seconds, summed
+    // (each ran on one core), read here from the scan's files.
+    double seconds = 0;
+    for (std::size_t k = 0; k < sc.points(); ++k)
+      if (fs::exists(point_path(a, k))) seconds += read_point_file(point_path(a, k)).result.wall_seconds;
+    ASSERT_GT(seconds, 0.0);
+    const auto at = p.out.find(" CPU hours in them");
+    ASSERT_NE(at, std::string::npos) << p.out;
+    const auto from = p.out.rfind(' ', at - 1) + 1;
+    EXPECT_NEAR(std::stod(p.out.substr(from, at - from)), seconds / 3600, 1e-3 * seconds / 3600) << p.out;
+  }
   // A packed file copied over another point's is packed again from DIR, not kept.
   fs::copy_file(point_path(packed, 3), point_path(packed, 0), fs::copy_options::overwrite_existing);
   const Outcome again = sh(std::string(JAMSCALE_BINARY) + " pack " + a + " " + packed + " --rows 32");
