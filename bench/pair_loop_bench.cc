@@ -72,27 +72,6 @@ const LiveState& state() {
   return st;
 }
 
-// The production pair body for an interior pair, written out for D = 2 in
-// the production loop's order of operations (pair_loop.h).
-struct Pair2 {
-  Linear law;
-  __attribute__((always_inline)) bool operator()(double dx, double dy, double vdx, double vdy, double sij,
-                                                  double& f_over_r) const {
-    double r2 = 0.0;
-    r2 += dx * dx;
-    r2 += dy * dy;
-    if (r2 >= sij * sij) return false;
-    const double r = std::sqrt(r2);
-    const double inv_r = r * (1.0 / r2);
-    const double xi = sij - r;
-    double v_n = (vdx - 0.0) * dx;
-    v_n += vdy * dy;
-    v_n *= inv_r;
-    f_over_r = law(xi, sij, v_n).total() * inv_r;
-    return true;
-  }
-};
-
 // f += s d, fused where the CPU fuses, as in the production loop (pair_loop.h).
 __attribute__((always_inline)) inline double add_scaled(double s, double d, double f) {
 #if defined(__FMA__) || defined(__ARM_FEATURE_FMA)
@@ -101,6 +80,32 @@ __attribute__((always_inline)) inline double add_scaled(double s, double d, doub
   return f + s * d;
 #endif
 }
+
+// The production pair body for an interior pair (i, j), written out for D = 2
+// in the production loop's order of operations (pair_loop.h): adds the force
+// on i to (fxi, fyi) and its opposite to (fx[j], fy[j]).
+struct Pair2 {
+  Linear law;
+  __attribute__((always_inline)) void operator()(std::uint32_t j, double dx, double dy, double vdx, double vdy,
+                                                  double sij, double& fxi, double& fyi, double* fx,
+                                                  double* fy) const {
+    double r2 = 0.0;
+    r2 += dx * dx;
+    r2 += dy * dy;
+    if (r2 >= sij * sij) return;
+    const double r = std::sqrt(r2);
+    const double inv_r = r * (1.0 / r2);
+    const double xi = sij - r;
+    double v_n = (vdx - 0.0) * dx;
+    v_n += vdy * dy;
+    v_n *= inv_r;
+    const double f_over_r = law(xi, sij, v_n).total() * inv_r;
+    fxi = add_scaled(f_over_r, dx, fxi);
+    fyi = add_scaled(f_over_r, dy, fyi);
+    fx[j] = add_scaled(-f_over_r, dx, fx[j]);
+    fy[j] = add_scaled(-f_over_r, dy, fy[j]);
+  }
+};
 
 long mismatches(const std::vector<double>& fx, const std::vector<double>& fy) {
   const LiveState& st = state();
@@ -156,13 +161,8 @@ void BM_packed_records(benchmark::State& bm) {
       for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
         const std::uint32_t j = nbr[k];
         const Rec& rj = rec[j];
-        const double dx = ri.x - rj.x, dy = ri.y - rj.y;
-        double f_over_r;
-        if (!pair(dx, dy, ri.vx - rj.vx, ri.vy - rj.vy, 0.5 * (sigma[i] + sigma[j]), f_over_r)) continue;
-        fxi = add_scaled(f_over_r, dx, fxi);
-        fyi = add_scaled(f_over_r, dy, fyi);
-        fx[j] = add_scaled(-f_over_r, dx, fx[j]);
-        fy[j] = add_scaled(-f_over_r, dy, fy[j]);
+        pair(j, ri.x - rj.x, ri.y - rj.y, ri.vx - rj.vx, ri.vy - rj.vy, 0.5 * (sigma[i] + sigma[j]), fxi, fyi,
+             fx.data(), fy.data());
       }
       fx[i] += fxi;
       fy[i] += fyi;
@@ -198,13 +198,8 @@ void BM_flat_owner(benchmark::State& bm) {
         i = owner[k];
       }
       const std::uint32_t j = nbr[k];
-      const double dx = x[i] - x[j], dy = y[i] - y[j];
-      double f_over_r;
-      if (!pair(dx, dy, vx[i] - vx[j], vy[i] - vy[j], 0.5 * (sigma[i] + sigma[j]), f_over_r)) continue;
-      fxi = add_scaled(f_over_r, dx, fxi);
-      fyi = add_scaled(f_over_r, dy, fyi);
-      fx[j] = add_scaled(-f_over_r, dx, fx[j]);
-      fy[j] = add_scaled(-f_over_r, dy, fy[j]);
+      pair(j, x[i] - x[j], y[i] - y[j], vx[i] - vx[j], vy[i] - vy[j], 0.5 * (sigma[i] + sigma[j]), fxi, fyi,
+           fx.data(), fy.data());
     }
     if (m) {
       fx[i] += fxi;
@@ -245,13 +240,8 @@ void BM_float_test(benchmark::State& bm) {
         const float dxf = xif - xf[j], dyf = yif - yf[j];
         const float sf = 0.5f * static_cast<float>(sigma[i] + sigma[j]);
         if (dxf * dxf + dyf * dyf >= sf * sf * 1.0001f) continue;
-        const double dx = x[i] - x[j], dy = y[i] - y[j];
-        double f_over_r;
-        if (!pair(dx, dy, vx[i] - vx[j], vy[i] - vy[j], 0.5 * (sigma[i] + sigma[j]), f_over_r)) continue;
-        fxi = add_scaled(f_over_r, dx, fxi);
-        fyi = add_scaled(f_over_r, dy, fyi);
-        fx[j] = add_scaled(-f_over_r, dx, fx[j]);
-        fy[j] = add_scaled(-f_over_r, dy, fy[j]);
+        pair(j, x[i] - x[j], y[i] - y[j], vx[i] - vx[j], vy[i] - vy[j], 0.5 * (sigma[i] + sigma[j]), fxi, fyi,
+             fx.data(), fy.data());
       }
       fx[i] += fxi;
       fy[i] += fyi;
