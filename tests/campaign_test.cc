@@ -2,14 +2,18 @@
 // fresh directory from the packed points with generate --from.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <map>
 #include <string>
+#include <utility>
 
 #include "scan_helpers.h"
 #include "grid.h"
 #include "point_file.h"
 #include "run.h"
 #include "scene.h"
+#include "table.h"
 
 namespace jamscale {
 namespace {
@@ -71,6 +75,44 @@ TEST(Campaign, PackThenGenerateFromResumesWithoutRecomputing) {
   const Outcome bad = sh(gen(scene, tmpdir("camp_bad"), "--from " + tmpdir("camp_none")));
   EXPECT_NE(bad.status, 0);
   EXPECT_NE(bad.out.find("--from"), std::string::npos) << bad.out;
+}
+
+
+// Do the decisive table's error bars mean what they say? Its replica
+// (data/tables/poly2d_delta1_n2000_replica: the same 45 points at gdot >=
+// 1e-5, other seeds) is an independent run of each point, so z = (x_1 -
+// x_2) / sqrt(err_1^2 + err_2^2) is standard normal where both errors are
+// honest: its rms over 45 points is 1 +- 0.11. Errors half as large as they
+// should be would give 2. scripts/replica-check, which docs/results.md
+// quotes, prints the same rms.
+TEST(Replica, TheDecisiveTablesErrorBarsMatchAnIndependentRun) {
+  const std::string dir = JAMSCALE_SOURCE_DIR "/data/tables/";
+  const Table a = read_table(dir + "poly2d_delta1_n2000/table.csv");
+  const Table b = read_table(dir + "poly2d_delta1_n2000_replica/table.csv");
+  std::map<std::pair<double, double>, std::size_t> row_of;
+  for (std::size_t r = 0; r < a.rows(); ++r) row_of[{a.column("phi")[r], a.column("gdot")[r]}] = r;
+  const Outcome script = sh(std::string(JAMSCALE_SOURCE_DIR "/scripts/replica-check ") + dir +
+                            "poly2d_delta1_n2000/table.csv " + dir + "poly2d_delta1_n2000_replica/table.csv");
+  ASSERT_EQ(script.status, 0) << script.out;
+  for (const std::string o : {"T", "S", "P", "omega"}) {
+    double sum = 0;
+    int n = 0;
+    for (std::size_t r = 0; r < b.rows(); ++r) {
+      const auto it = row_of.find({b.column("phi")[r], b.column("gdot")[r]});
+      ASSERT_NE(it, row_of.end()) << "a replica point the table lacks";
+      const std::size_t k = it->second;
+      const double z = (a.column(o)[k] - b.column(o)[r]) / std::hypot(a.column(o + "_err")[k], b.column(o + "_err")[r]);
+      sum += z * z;
+      ++n;
+    }
+    ASSERT_EQ(n, 45);
+    const double rms = std::sqrt(sum / n);
+    EXPECT_GT(rms, 0.7) << o << ": errors larger than the runs' scatter";
+    EXPECT_LT(rms, 1.4) << o << ": errors smaller than the runs' scatter";
+    char want[64];
+    std::snprintf(want, sizeof want, "| %s | all | 45 | **%.2f**", o.c_str(), rms);
+    EXPECT_NE(script.out.find(want), std::string::npos) << want << "\n" << script.out;
+  }
 }
 
 }  // namespace
