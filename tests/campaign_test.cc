@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -91,8 +92,8 @@ TEST(Replica, TheDecisiveTablesErrorBarsMatchAnIndependentRun) {
   const Table b = read_table(dir + "poly2d_delta1_n2000_replica/table.csv");
   std::map<std::pair<double, double>, std::size_t> row_of;
   for (std::size_t r = 0; r < a.rows(); ++r) row_of[{a.column("phi")[r], a.column("gdot")[r]}] = r;
-  const Outcome script = sh(std::string(JAMSCALE_SOURCE_DIR "/scripts/replica-check ") + dir +
-                            "poly2d_delta1_n2000/table.csv " + dir + "poly2d_delta1_n2000_replica/table.csv");
+  const Outcome script = sh("'" JAMSCALE_SOURCE_DIR "/scripts/replica-check' '" + dir + "poly2d_delta1_n2000/table.csv' '" +
+                            dir + "poly2d_delta1_n2000_replica/table.csv'");
   ASSERT_EQ(script.status, 0) << script.out;
   for (const std::string o : {"T", "S", "P", "omega"}) {
     double sum = 0;
