@@ -452,7 +452,6 @@ Setup configure(const std::vector<CollapseData>& in, const FitSpec& spec) {
 struct CovarianceStage {
   std::vector<double> err;  // per headline slot, scaled by sqrt(chi2/dof) when above 1
   std::vector<bool> ident;
-  double var_ratio = NAN;   // var of 1/alpha (shared ratio)
   std::vector<std::string> notes;
 };
 
@@ -530,20 +529,20 @@ CovarianceStage covariance_stage(const Core& c, double chi2_per_dof) {
   }
   // With a shared ratio the b slots hold var(1/alpha): turn them into var(b),
   // b = a / alpha, by the delta method.
+  double var_ratio = NAN;  // var of 1/alpha
   if (c.fixed.shared_ratio) {
-    out.var_ratio = var[slot(0, kB)];
+    var_ratio = var[slot(0, kB)];
     for (std::size_t o = 0; o < st.blocks.size(); ++o) {
       const double a = st.blocks[o].a, q = st.ratio;
-      var[slot(o, kB)] = q * q * var[slot(o, kA)] + a * a * out.var_ratio + 2 * a * q * cov_a_ratio[o];
+      var[slot(o, kB)] = q * q * var[slot(o, kA)] + a * a * var_ratio + 2 * a * q * cov_a_ratio[o];
     }
   }
   const double inflate = std::max(1.0, chi2_per_dof);
   out.err.resize(nh);
   for (std::size_t h = 0; h < nh; ++h) out.err[h] = std::sqrt(std::max(0.0, var[h]) * inflate);
-  out.var_ratio *= inflate;
   // The derived alpha slot (alpha_slot): with a shared ratio q, alpha = 1 / q
   // and err(alpha) = err(q) / q^2; without one it is not reported.
-  out.err.push_back(c.fixed.shared_ratio ? std::sqrt(std::max(0.0, out.var_ratio)) / (st.ratio * st.ratio) : 0.0);
+  out.err.push_back(c.fixed.shared_ratio ? std::sqrt(std::max(0.0, var_ratio) * inflate) / (st.ratio * st.ratio) : 0.0);
   out.ident.push_back(out.ident[slot(0, kB)]);
   return out;
 }
@@ -683,14 +682,24 @@ std::vector<double> systematic_variance(const std::vector<double>& best, const s
   return sys2;
 }
 
-// The observables whose correction amplitude ran to its bound.
-std::vector<std::size_t> amplitudes_at_bound(const Core& c) {
+// The observables of s whose correction amplitude ran to the bound |c| = c_max.
+std::vector<std::size_t> amplitudes_at_bound(const State& s, const Fixed& fixed,
+                                             double c_max = kCorrectionAmplitudeMax) {
   std::vector<std::size_t> out;
-  if (c.fixed.no_correction) return out;
-  for (std::size_t o = 0; o < c.best.blocks.size(); ++o)
-    if (std::abs(c.best.blocks[o].corr) >= kCorrectionAmplitudeMax * (1 - 1e-6)) out.push_back(o);
+  if (fixed.no_correction) return out;
+  for (std::size_t o = 0; o < s.blocks.size(); ++o)
+    if (std::abs(s.blocks[o].corr) >= c_max * (1 - 1e-6)) out.push_back(o);
   return out;
 }
+
+// The refit of bound_sensitivity: each headline slot's move (empty when no
+// amplitude is at the bound or the refit fails), the refit's cost, and
+// whether it reached the wider bound too.
+struct BoundRefit {
+  std::vector<double> move;
+  double cost = NAN;
+  bool still_at_bound = false;
+};
 
 // With an amplitude of the correction at its bound the optimum is the
 // bound's, not the data's: neither the covariance there nor a bootstrap of
@@ -701,20 +710,17 @@ std::vector<std::size_t> amplitudes_at_bound(const Core& c) {
 // error: wide where the correction is nearly degenerate with the exponents,
 // as issue "the decisive answer" asks, not falsely precise. Empty when no
 // amplitude is at the bound or the refit fails.
-std::vector<double> bound_sensitivity(const Core& c, double* cost_relaxed, bool* still_at_bound) {
-  if (amplitudes_at_bound(c).empty()) return {};
+BoundRefit bound_sensitivity(const Core& c) {
+  BoundRefit out;
+  if (amplitudes_at_bound(c.best, c.fixed).empty()) return out;
   const double wider = kBoundRelaxation * kCorrectionAmplitudeMax;
   const Solved r = solve(c.data, c.best, c.fixed, c.phi_lo, c.phi_hi, nullptr, nullptr, wider);
-  if (!r.ok) return {};
-  if (cost_relaxed) *cost_relaxed = r.cost;
-  if (still_at_bound) {
-    *still_at_bound = false;
-    for (const auto& b : r.st.blocks) *still_at_bound = *still_at_bound || std::abs(b.corr) >= wider * (1 - 1e-6);
-  }
+  if (!r.ok) return out;
+  out.cost = r.cost;
+  out.still_at_bound = !amplitudes_at_bound(r.st, c.fixed, wider).empty();
   const std::vector<double> best = headline(c.best), relaxed = headline(r.st);
-  std::vector<double> move(best.size());
-  for (std::size_t h = 0; h < best.size(); ++h) move[h] = relaxed[h] - best[h];
-  return move;
+  for (std::size_t h = 0; h < best.size(); ++h) out.move.push_back(relaxed[h] - best[h]);
+  return out;
 }
 
 // The spline values of block b at every knot (zero at the knot u = 0).
@@ -1114,9 +1120,8 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
   // by half, and the windows' expected statistical moves would be too small).
   const double boot_scale = std::sqrt(std::max(1.0, res.chi2_per_dof));
   std::vector<double> sys2 = systematic_variance(best_h, windows, window_h, boot, boot_scale, cov.err, n);
-  double cost_relaxed = NAN;
-  bool still_at_bound = false;
-  const std::vector<double> bound_move = bound_sensitivity(c, &cost_relaxed, &still_at_bound);
+  const BoundRefit bound = bound_sensitivity(c);
+  const std::vector<double>& bound_move = bound.move;
   for (std::size_t h = 0; h < bound_move.size(); ++h) sys2[h] += bound_move[h] * bound_move[h];
   // The model choice's own uncertainty (model_choice.h).
   std::vector<bool> corrected_only(best_h.size(), false);
@@ -1204,7 +1209,7 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
     // An amplitude at its bound: the covariance there does not measure its
     // error, nor, through it, the exponents'; the refit with a wider bound
     // (bound_sensitivity) does, and says how far they moved.
-    const std::vector<std::size_t> at_bound = amplitudes_at_bound(c);
+    const std::vector<std::size_t> at_bound = amplitudes_at_bound(c.best, c.fixed);
     if (!at_bound.empty()) {
       std::string who;
       for (std::size_t o : at_bound) who += (who.empty() ? "" : ", ") + to_string(c.data[o].obs);
@@ -1215,7 +1220,7 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
       } else {
         char buf[96];
         std::snprintf(buf, sizeof buf, "refitted with |c| <= %g (chi2 %.4g instead of %.4g), ",
-                      kBoundRelaxation * kCorrectionAmplitudeMax, 2 * cost_relaxed, res.chi2);
+                      kBoundRelaxation * kCorrectionAmplitudeMax, 2 * bound.cost, res.chi2);
         note += buf;
         std::snprintf(buf, sizeof buf, "phi_J moved by %+.2g", bound_move[kPhiJSlot]);
         note += buf;
@@ -1230,7 +1235,7 @@ FitResult fit_collapse(const std::vector<CollapseData>& in, const FitSpec& spec)
           note += buf;
         }
         note += "; each move is in its parameter's systematic error";
-        if (still_at_bound)
+        if (bound.still_at_bound)
           note += " (the wider bound is reached too: the moves are a lower bound of what the data allow)";
       }
       res.notes.push_back(note);
