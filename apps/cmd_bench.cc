@@ -47,6 +47,7 @@ struct BenchOptions {
   long cost_warm_steps = 200000;
   bool skip_cost = false;
   int sample_every = 0;
+  bool scalar_pairs = false;
 };
 
 // The user's figure: what a unit of strain costs at the rates where the
@@ -83,6 +84,7 @@ void strain_costs(const BenchOptions& o, nlohmann::json& j) {
   for (const auto& c : strain_cost_cases()) {
     BenchCase cc = c;
     cc.params.sample_every = o.sample_every;
+    cc.params.simd = !o.scalar_pairs;
     const long warm = std::min<long>(o.cost_warm_steps, static_cast<long>(1.0 / (c.params.gdot * c.params.dt)));
     const StrainCost s = measure_strain_cost(cc.params, warm, o.cost_steps);
     std::printf("  %-26s %7.0e %6d %12.1f %9.1f %7ld %7.1f%% %9.1f%% %8.1f%% %6.1f%% %5.1f%%\n", c.name, c.params.gdot,
@@ -132,14 +134,16 @@ void run(const BenchOptions& o) {
   if (o.cost_warm_steps < 0) reject("--cost-warm-steps", std::to_string(o.cost_warm_steps), ">= 0");
   nlohmann::json j;
   j["command"] = "bench";
+  j["pair_loop"] = o.scalar_pairs ? "scalar" : "vector";
   j["provenance"] = provenance();
   j["cases"] = nlohmann::json::array();
   std::printf("jamscale bench: one thread (then --threads on the N = 20000 case), Delta = 1, linear damping, eta = 1, dt = 0.2, skin 0.3,\n"
-              "measuring every 10 steps (the automatic cadence at this rate); %ld timed steps after %.3g strain of shear, in 20 chunks\n"
+              "the %s pair loop, measuring every 10 steps (the automatic cadence at this rate); %ld timed steps after %.3g strain of shear, in 20 chunks\n"
               "(the figure is the median chunk)\n",
-              o.steps, o.warm_strain);
-  const auto cases = standard_cases();
-  for (const auto& c : cases) {
+              o.scalar_pairs ? "scalar" : "vector", o.steps, o.warm_strain);
+  auto cases = standard_cases();
+  for (auto& c : cases) {
+    c.params.simd = !o.scalar_pairs;
     const Throughput t = measure_throughput(c.params, o.warm_strain, o.steps);
     std::printf("  %-36s %7.1f ns/particle-step (best chunk %.1f; %.2f listed pairs/particle, %ld list builds)\n",
                 c.name, t.ns_per_particle_step, t.ns_best, t.mean_pairs_per_particle, t.list_builds);
@@ -188,6 +192,9 @@ void add_bench(CLI::App& root) {
   sub->add_option("--sample-every", o->sample_every,
                   "Cadence of the per-strain cases (0: the automatic one; 10: every 10 steps, as before it)")
       ->capture_default_str();
+  sub->add_flag("--scalar-pairs", o->scalar_pairs,
+                "Time the scalar pair loop, the slow twin of the vector kernel (sim/core/simd_pair_loop.h) that "
+                "production runs use where the law allows");
   sub->callback([o] { run(*o); });
 }
 

@@ -1,24 +1,30 @@
-// The plain step's pair loop against candidate layouts, timed on one live
-// state held fixed (2D poly, N = 2000, phi = 0.84, gdot = 1e-4, dt = 0.2,
-// skin 0.3, after 20000 steps of shear), so that the variants alternate in one
-// process and the host's level, which moves from minute to minute, cancels.
-// Every variant takes the list's interior pairs only (97 % of them; the
-// production loop gets a copy of the list without its pairs across a
-// boundary) and does the production loop's arithmetic in its order, so its
-// forces equal the production loop's to the bit: the counter
-// `mismatches` (forces that differ) says so, and a variant that differs is
-// not a candidate. docs/benchmarks.md holds the readings.
+// The pair loop's variants, timed on one live state held fixed (2D poly,
+// N = 2000, phi = 0.84, gdot = 1e-4, dt = 0.2, skin 0.3, after 20000 steps of
+// shear), so that they alternate in one process and the host's level, which
+// moves from minute to minute, cancels. Every variant takes the list's
+// interior pairs only (97 % of them; the list gets copied without its pairs
+// across a boundary). The scalar loop (sim/core/pair_loop.h) is the
+// reference; the layouts tried against it (packed records, a flat owner
+// loop, a float distance test) do its arithmetic in its order, so their
+// forces equal its forces to the bit. The vector kernel
+// (sim/core/simd_pair_loop.h), which production runs use, sums in another
+// order and agrees to round-off. The counter `mismatches` counts forces that
+// differ (to the bit for the layouts, beyond 1e-13 of the largest for the
+// kernel): a variant that differs is not a candidate. docs/benchmarks.md
+// holds the readings.
 //
 // Run: build/bench/pair_loop_bench --benchmark_repetitions=9
-//      --benchmark_report_aggregates_only=true
+//      --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
 #include "contact.h"
 #include "dispersion.h"
+#include "simd_pair_loop.h"
 #include "simulation.h"
 
 namespace jamscale {
@@ -72,7 +78,7 @@ const LiveState& state() {
   return st;
 }
 
-// f += s d, fused where the CPU fuses, as in the production loop (pair_loop.h).
+// f += s d, fused where the CPU fuses, as in the scalar loop (pair_loop.h).
 __attribute__((always_inline)) inline double add_scaled(double s, double d, double f) {
 #if defined(__FMA__) || defined(__ARM_FEATURE_FMA)
   return std::fma(s, d, f);
@@ -81,8 +87,8 @@ __attribute__((always_inline)) inline double add_scaled(double s, double d, doub
 #endif
 }
 
-// The production pair body for an interior pair (i, j), written out for D = 2
-// in the production loop's order of operations (pair_loop.h): adds the force
+// The scalar pair body for an interior pair (i, j), written out for D = 2
+// in the scalar loop's order of operations (pair_loop.h): adds the force
 // on i to (fxi, fyi) and its opposite to (fx[j], fy[j]).
 struct Pair2 {
   Linear law;
@@ -122,9 +128,9 @@ void report(benchmark::State& bm, long bad) {
   bm.counters["mismatches"] = static_cast<double>(bad);
 }
 
-// The production loop (pair_loop.h), plain and measuring.
+// The scalar loop (pair_loop.h), plain and measuring: the kernel's twin.
 template <bool Measure>
-void BM_production(benchmark::State& bm) {
+void BM_scalar(benchmark::State& bm) {
   const LiveState& st = state();
   Particles<2> q = st.p;
   ContactSums<2> sums;
@@ -173,7 +179,7 @@ void BM_packed_records(benchmark::State& bm) {
 }
 
 // One flat loop over the interior pairs, each pair's i from an owner array;
-// i's sums are flushed when the owner changes (in the production order, so
+// i's sums are flushed when the owner changes (in the scalar loop's order, so
 // the forces are the same to the bit). No inner loop exit to mispredict, but
 // a change of owner as often.
 void BM_flat_owner(benchmark::State& bm) {
@@ -213,7 +219,7 @@ void BM_flat_owner(benchmark::State& bm) {
 // Single precision for the distance test only: float copies of x and y (made
 // at every call, timed), a test widened by a relative 1e-4 in r^2 (5e-5 in r,
 // 3.5e-5 for the smallest pairs, against float errors of r below 6e-6 at
-// these coordinates, |x| < 40), then the production pair body in double, so
+// these coordinates, |x| < 40), then the scalar pair body in double, so
 // the contacts and forces are the same (`mismatches` checks it here).
 void BM_float_test(benchmark::State& bm) {
   const LiveState& st = state();
@@ -251,11 +257,36 @@ void BM_float_test(benchmark::State& bm) {
   report(bm, mismatches(fx, fy));
 }
 
-BENCHMARK(BM_production<false>)->Name("production_plain");
-BENCHMARK(BM_production<true>)->Name("production_measuring");
+// The vector kernel (sim/core/simd_pair_loop.h) that production runs use, on
+// the same pairs: its forces agree with the scalar loop's to round-off, not
+// to the bit (other order of the sums), so `mismatches` counts forces that
+// differ by more than 1e-13 of the largest.
+template <bool Measure>
+void BM_simd_kernel(benchmark::State& bm) {
+  const LiveState& st = state();
+  Particles<2> q = st.p;
+  ContactSums<2> sums;
+  SimdPairLoop<2> simd;
+  simd.prepare(st.interior, q);
+  for (auto _ : bm) {
+    simd.template compute<Measure>(q, st.box, st.interior, st.law, Measure ? &sums : nullptr);
+    benchmark::DoNotOptimize(q.f[0].data());
+  }
+  double fmax = 0.0;
+  for (std::size_t i = 0; i < q.size(); ++i) fmax = std::max({fmax, std::abs(st.fx_ref[i]), std::abs(st.fy_ref[i])});
+  long bad = 0;
+  for (std::size_t i = 0; i < q.size(); ++i)
+    bad += (std::abs(q.f[0][i] - st.fx_ref[i]) > 1e-13 * fmax) + (std::abs(q.f[1][i] - st.fy_ref[i]) > 1e-13 * fmax);
+  report(bm, bad);
+}
+
+BENCHMARK(BM_scalar<false>)->Name("scalar_plain");
+BENCHMARK(BM_scalar<true>)->Name("scalar_measuring");
 BENCHMARK(BM_packed_records)->Name("packed_records");
 BENCHMARK(BM_flat_owner)->Name("flat_owner");
 BENCHMARK(BM_float_test)->Name("float_test");
+BENCHMARK(BM_simd_kernel<false>)->Name("simd_kernel_plain");
+BENCHMARK(BM_simd_kernel<true>)->Name("simd_kernel_measuring");
 
 }  // namespace
 }  // namespace jamscale

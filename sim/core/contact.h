@@ -11,11 +11,16 @@
 
 namespace jamscale {
 
-struct ContactForce {
-  double elastic;  // f_el
-  double viscous;  // f_vis
-  double total() const { return elastic + viscous; }
+// The normal force magnitudes of a contact, in double or, for the vector pair
+// kernel, four contacts at once (simd.h): every law below is a template on
+// its number type T, with the same expressions for both.
+template <class T>
+struct ContactForceOf {
+  T elastic;  // f_el
+  T viscous;  // f_vis
+  T total() const { return elastic + viscous; }
 };
+using ContactForce = ContactForceOf<double>;
 
 // --- traits --------------------------------------------------------------
 // Each law also carries what the run needs to know of it:
@@ -56,8 +61,10 @@ struct PowerLaw {
 struct LinearSpring {
   static constexpr std::string_view name = "power";
   double k = 1.0;
-  double force(double xi, double /*sigma*/) const { return k * xi; }
-  double energy(double xi, double /*sigma*/) const { return 0.5 * k * xi * xi; }
+  template <class T>
+  T force(T xi, T /*sigma*/) const { return k * xi; }
+  template <class T>
+  T energy(T xi, T /*sigma*/) const { return 0.5 * k * xi * xi; }
   double stiffness(double /*xi*/) const { return k; }
   double reference_stiffness() const { return k; }
   static double soft_start_overlap() { return kSoftStartOverlap; }
@@ -68,8 +75,16 @@ struct LinearSpring {
 struct HertzSpring {
   static constexpr std::string_view name = "power";
   double k = 1.0;
-  double force(double xi, double /*sigma*/) const { return k * xi * std::sqrt(xi); }
-  double energy(double xi, double /*sigma*/) const { return 0.4 * k * xi * xi * std::sqrt(xi); }
+  template <class T>
+  T force(T xi, T /*sigma*/) const {
+    using std::sqrt;
+    return k * xi * sqrt(xi);
+  }
+  template <class T>
+  T energy(T xi, T /*sigma*/) const {
+    using std::sqrt;
+    return 0.4 * k * xi * xi * sqrt(xi);
+  }
   double stiffness(double xi) const { return 1.5 * k * std::sqrt(xi); }
   double reference_stiffness() const { return stiffness(kReferenceOverlap); }
   static double soft_start_overlap() { return kSoftStartOverlap; }
@@ -85,13 +100,16 @@ struct HalfIntegerPowerLaw {
   double k = 1.0;
   int two_delta = 2;
   double delta() const { return 0.5 * two_delta; }
-  double force(double xi, double /*sigma*/) const {
-    double f = k;
-    for (int i = 0; i < two_delta / 2; ++i) f *= xi;
-    if (two_delta % 2) f *= std::sqrt(xi);
+  template <class T>
+  T force(T xi, T /*sigma*/) const {
+    using std::sqrt;
+    T f = k;
+    for (int i = 0; i < two_delta / 2; ++i) f = f * xi;
+    if (two_delta % 2) f = f * sqrt(xi);
     return f;
   }
-  double energy(double xi, double sigma) const { return force(xi, sigma) * xi / (delta() + 1.0); }
+  template <class T>
+  T energy(T xi, T sigma) const { return force(xi, sigma) * xi / (delta() + 1.0); }
   double stiffness(double xi) const {  // k Delta xi^(Delta - 1), also at contact
     if (xi == 0.0) return delta() > 1.0 ? 0.0 : (two_delta == 2 ? k : INFINITY);
     return delta() * force(xi, 1.0) / xi;
@@ -112,14 +130,16 @@ inline int half_integer_delta(double delta) {
 struct RepulsiveLJ {
   static constexpr std::string_view name = "lj";
   double epsilon = 1.0;
-  double force(double xi, double sigma) const {
-    const double s = sigma / (sigma - xi);
-    const double s6 = s * s * s * s * s * s;
+  template <class T>
+  T force(T xi, T sigma) const {
+    const T s = sigma / (sigma - xi);
+    const T s6 = s * s * s * s * s * s;
     return 12.0 * epsilon / sigma * (s6 * s6 * s - s6 * s);
   }
-  double energy(double xi, double sigma) const {
-    const double s = sigma / (sigma - xi);
-    const double s6 = s * s * s * s * s * s;
+  template <class T>
+  T energy(T xi, T sigma) const {
+    const T s = sigma / (sigma - xi);
+    const T s6 = s * s * s * s * s * s;
     return epsilon * (s6 * s6 - 2.0 * s6 + 1.0);
   }
   // At contact: dF/dxi = F'(sigma) expansion coefficient = 72 eps / sigma^2,
@@ -136,7 +156,8 @@ struct RepulsiveLJ {
 struct LinearDashpot {
   static constexpr std::string_view name = "linear";
   double eta = 1.0;
-  double force(double /*xi*/, double v_n) const { return -eta * v_n; }
+  template <class T>
+  T force(T /*xi*/, T v_n) const { return -eta * v_n; }
   double reference_damping() const { return eta; }
 };
 
@@ -144,14 +165,19 @@ struct LinearDashpot {
 struct HertzDashpot {
   static constexpr std::string_view name = "hertz";
   double eta = 1.0;
-  double force(double xi, double v_n) const { return -eta * std::sqrt(xi) * v_n; }
+  template <class T>
+  T force(T xi, T v_n) const {
+    using std::sqrt;
+    return -eta * sqrt(xi) * v_n;
+  }
   double reference_damping() const { return eta * std::sqrt(kReferenceOverlap); }
 };
 
 // No dissipation: used by the energy-minimising soft start.
 struct NoDashpot {
   static constexpr std::string_view name = "none";
-  double force(double /*xi*/, double /*v_n*/) const { return 0.0; }
+  template <class T>
+  T force(T /*xi*/, T /*v_n*/) const { return T(0.0); }
   double reference_damping() const { return 0.0; }
 };
 
@@ -162,10 +188,19 @@ struct Contact {
   using elastic_type = Elastic;
   Elastic elastic;
   Dashpot dashpot;
-  ContactForce operator()(double xi, double sigma, double v_n) const {
+  // For the number types both parts take (the general power law's pow() takes
+  // only double), so that SimdLaw (simd_pair_loop.h) asks the parts.
+  template <class T>
+    requires requires(const Elastic& e, const Dashpot& d, T a) {
+      e.force(a, a);
+      d.force(a, a);
+    }
+  ContactForceOf<T> operator()(T xi, T sigma, T v_n) const {
     return {elastic.force(xi, sigma), dashpot.force(xi, v_n)};
   }
-  double energy(double xi, double sigma) const { return elastic.energy(xi, sigma); }
+  template <class T>
+    requires requires(const Elastic& e, T a) { e.energy(a, a); }
+  T energy(T xi, T sigma) const { return elastic.energy(xi, sigma); }
 };
 
 // --- runtime description, validated at the edge --------------------------

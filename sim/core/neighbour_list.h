@@ -375,6 +375,9 @@ class VerletList {
   const NeighbourList& outer() const { return outer_; }
   long builds() const { return state_.builds; }
   long filterings() const { return filterings_; }
+  // Counts the times list() was made anew (a filtering, a build, a restore):
+  // what a consumer of the list compares to know it must take it again.
+  long version() const { return version_; }
   const State& state() const { return state_; }
 
   // Wraps every particle into the primary box, optionally reorders the
@@ -432,6 +435,7 @@ class VerletList {
     box.set_time(s.time0);
     make_inner(at, box);
     sigma_max_ = *std::max_element(p.sigma.begin(), p.sigma.end());
+    ++version_;
   }
 
   // The shear strain since the last inner filtering, at time_now (the box's
@@ -491,6 +495,7 @@ class VerletList {
     for (int d = 0; d < D; ++d) state_.x0[d] = p.x[d];
     state_.time0 = time_now;
     ++filterings_;
+    ++version_;
   }
 
   static long displaced_from(const std::array<std::vector<double>, D>& r0, const Particles<D>& p, std::size_t lo,
@@ -522,6 +527,7 @@ class VerletList {
   NeighbourList outer_, list_;
   State state_;
   long filterings_ = 0;
+  long version_ = 0;
   double sigma_max_ = 1.0;
 };
 

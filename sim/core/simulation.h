@@ -25,6 +25,7 @@
 #include "pair_loop.h"
 #include "parallel_forces.h"
 #include "particles.h"
+#include "simd_pair_loop.h"
 #include "state.h"
 
 namespace jamscale {
@@ -35,6 +36,10 @@ struct SimOptions {
   int threads = 1;            // OpenMP threads for the pair loop and the update
   bool spatial_sort = false;  // reorder the particles in space at list builds
   bool time_parts = false;    // clock each part of the step (StepParts; jamscale bench)
+  // The vector pair kernel (simd_pair_loop.h) where it serves: one thread and
+  // a law it takes. Off: the scalar loop, its twin (the same physics to
+  // round-off).
+  bool simd = true;
 };
 
 // Wall seconds spent in each part of the step, with SimOptions::time_parts
@@ -143,6 +148,22 @@ class Simulation {
     return inner_skin_for(skin, box_.gdot(), dt_, *std::max_element(p_.sigma.begin(), p_.sigma.end()));
   }
 
+  // The forces by the vector kernel, if it serves this law and is on.
+  template <bool Measure>
+  bool simd_forces() {
+    if constexpr (SimdLaw<Law>) {
+      if (!options_.simd) return false;
+      if (simd_version_ != list_.version()) {
+        simd_.prepare(list_.list(), p_);
+        simd_version_ = list_.version();
+      }
+      simd_.template compute<Measure>(p_, box_, list_.list(), law_, &csum_);
+      return true;
+    } else {
+      return false;
+    }
+  }
+
   void rebuild() {
     const std::size_t n = p_.size();
     for (int d = 0; d < D; ++d)
@@ -206,10 +227,11 @@ class Simulation {
     if (due) rebuild();
     laps.lap(parts_.lists);
     if constexpr (Measure) csum_ = ContactSums<D>{};
-    if (parallel_.threads() > 1)
+    if (parallel_.threads() > 1) {
       parallel_.template compute<Measure>(p_, box_, list_.list(), law_, &csum_);
-    else
+    } else if (!simd_forces<Measure>()) {
       compute_forces<Measure>(p_, box_, list_.list(), law_, &csum_);
+    }
     laps.lap(Measure ? parts_.measured_forces : parts_.forces);
 
     const std::size_t n = p_.size();
@@ -271,6 +293,8 @@ class Simulation {
   VerletList<D> list_;
   SimOptions options_;
   ParallelForces<D> parallel_;
+  SimdPairLoop<D> simd_;
+  long simd_version_ = -1;  // the list version simd_ took
   bool rebuild_due_ = false;  // the rebuild test at the current positions, if known
   bool due_known_ = false;
   std::vector<double> u2_;    // scratch for the rebuild test

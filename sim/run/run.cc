@@ -29,7 +29,11 @@ Estimate omega_estimate(double gdot, double number_density, const std::vector<do
 namespace {
 
 // Production runs reorder the particles in space (cache locality).
-SimOptions production_options(const RunParams& p) { return {p.threads, true}; }
+SimOptions production_options(const RunParams& p) {
+  SimOptions o{p.threads, true};
+  o.simd = p.simd;
+  return o;
+}
 
 // The point's system before the soft start: N grains of the point's sizes at
 // uniform random positions (seeded by p.seed) in the cubic box of packing

@@ -35,6 +35,10 @@ struct RunParams {
   double skin = 0.3;             // Verlet skin, units of sigma_0
   // How, not what: not part of a scene, same physics to round-off.
   int threads = 1;               // OpenMP threads per state point
+  // The vector pair kernel where it serves (sim/core/simd_pair_loop.h); off:
+  // its slow twin, the scalar loop (jamscale bench --scalar-pairs). Not in a
+  // scene or a point file: the same physics to round-off.
+  bool simd = true;
   // Rows of the stored series at most; beyond, rows are means of 2, 4, ...
   // measurements (series_blocks.h). Not in a scene: storage, not physics.
   std::size_t series_rows = kDefaultSeriesRows;

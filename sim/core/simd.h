@@ -1,0 +1,122 @@
+// Four doubles as one value: the lane type of the vector pair kernel
+// (simd_pair_loop.h). With AVX2 (chosen at build time: -march=native on a CPU
+// that has it) each operation is one instruction on a 256-bit register; the
+// portable fallback does the same arithmetic lane by lane, so a build for any
+// CPU gives the same numbers up to the contraction of multiply-adds.
+//
+// The contact laws (contact.h) are templates on their number type, so the one
+// law serves the scalar loop (double) and this kernel (Simd4) alike. The
+// operations are what the laws need: + - * /, sqrt, fused multiply-add, a
+// comparison to a mask and a select; and what the kernel needs: loads,
+// stores, rounding to an integer (the minimum image), a 4 x 4 transpose and
+// horizontal sums.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#if defined(__AVX2__) && defined(__FMA__)
+#include <immintrin.h>
+#define JAMSCALE_SIMD_AVX2 1
+#else
+#define JAMSCALE_SIMD_AVX2 0
+#endif
+
+namespace jamscale {
+
+#if JAMSCALE_SIMD_AVX2
+
+struct Simd4 {
+  __m256d v;
+  Simd4() = default;
+  Simd4(double a) : v(_mm256_set1_pd(a)) {}  // NOLINT: a scalar broadcasts, as in the laws' k * xi
+  Simd4(double a, double b, double c, double d) : v(_mm256_setr_pd(a, b, c, d)) {}
+  explicit Simd4(__m256d a) : v(a) {}
+  static Simd4 load(const double* p) { return Simd4(_mm256_loadu_pd(p)); }
+  void store(double* p) const { _mm256_storeu_pd(p, v); }
+};
+// The lanes where a comparison held.
+struct Mask4 {
+  __m256d m;
+  int bits() const { return _mm256_movemask_pd(m); }
+};
+
+inline Simd4 operator+(Simd4 a, Simd4 b) { return Simd4(_mm256_add_pd(a.v, b.v)); }
+inline Simd4 operator-(Simd4 a, Simd4 b) { return Simd4(_mm256_sub_pd(a.v, b.v)); }
+inline Simd4 operator*(Simd4 a, Simd4 b) { return Simd4(_mm256_mul_pd(a.v, b.v)); }
+inline Simd4 operator/(Simd4 a, Simd4 b) { return Simd4(_mm256_div_pd(a.v, b.v)); }
+inline Simd4 operator-(Simd4 a) { return Simd4(_mm256_xor_pd(a.v, _mm256_set1_pd(-0.0))); }
+inline Simd4 sqrt(Simd4 a) { return Simd4(_mm256_sqrt_pd(a.v)); }
+inline Simd4 mul_add(Simd4 a, Simd4 b, Simd4 c) { return Simd4(_mm256_fmadd_pd(a.v, b.v, c.v)); }
+// std::nearbyint lane by lane (the default rounding: to nearest, ties to even).
+inline Simd4 nearbyint(Simd4 a) { return Simd4(_mm256_round_pd(a.v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)); }
+inline Mask4 operator<(Simd4 a, Simd4 b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_LT_OQ)}; }
+inline Mask4 operator>(Simd4 a, Simd4 b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_GT_OQ)}; }
+// a where m holds, else 0 (+0.0: whatever a is there, NaN included).
+inline Simd4 select_or_zero(Mask4 m, Simd4 a) { return Simd4(_mm256_and_pd(m.m, a.v)); }
+// a where m holds, else b.
+inline Simd4 select(Mask4 m, Simd4 a, Simd4 b) { return Simd4(_mm256_blendv_pd(b.v, a.v, m.m)); }
+inline double lane(Simd4 a, int l) {
+  alignas(32) double t[4];
+  _mm256_store_pd(t, a.v);
+  return t[l];
+}
+inline double sum_lanes(Simd4 a) {
+  const __m128d lo = _mm256_castpd256_pd128(a.v), hi = _mm256_extractf128_pd(a.v, 1);
+  const __m128d s = _mm_add_pd(lo, hi);
+  return _mm_cvtsd_f64(_mm_add_sd(s, _mm_unpackhi_pd(s, s)));
+}
+// Rows r[0..3] (four values each) to columns: r[k] becomes lane k of c[0..3].
+inline void transpose(const Simd4 (&r)[4], Simd4 (&c)[4]) {
+  const __m256d t0 = _mm256_unpacklo_pd(r[0].v, r[1].v), t1 = _mm256_unpackhi_pd(r[0].v, r[1].v);
+  const __m256d t2 = _mm256_unpacklo_pd(r[2].v, r[3].v), t3 = _mm256_unpackhi_pd(r[2].v, r[3].v);
+  c[0] = Simd4(_mm256_permute2f128_pd(t0, t2, 0x20));
+  c[1] = Simd4(_mm256_permute2f128_pd(t1, t3, 0x20));
+  c[2] = Simd4(_mm256_permute2f128_pd(t0, t2, 0x31));
+  c[3] = Simd4(_mm256_permute2f128_pd(t1, t3, 0x31));
+}
+
+#else  // the portable fallback: the same operations lane by lane
+
+struct Simd4 {
+  double v[4];
+  Simd4() = default;
+  Simd4(double a) : v{a, a, a, a} {}  // NOLINT: as above
+  Simd4(double a, double b, double c, double d) : v{a, b, c, d} {}
+  static Simd4 load(const double* p) { return {p[0], p[1], p[2], p[3]}; }
+  void store(double* p) const {
+    for (int l = 0; l < 4; ++l) p[l] = v[l];
+  }
+  template <class F>
+  static Simd4 map(F f) {
+    return {f(0), f(1), f(2), f(3)};
+  }
+};
+struct Mask4 {
+  bool m[4];
+  int bits() const { return m[0] | m[1] << 1 | m[2] << 2 | m[3] << 3; }
+};
+inline Simd4 operator+(Simd4 a, Simd4 b) { return Simd4::map([&](int l) { return a.v[l] + b.v[l]; }); }
+inline Simd4 operator-(Simd4 a, Simd4 b) { return Simd4::map([&](int l) { return a.v[l] - b.v[l]; }); }
+inline Simd4 operator*(Simd4 a, Simd4 b) { return Simd4::map([&](int l) { return a.v[l] * b.v[l]; }); }
+inline Simd4 operator/(Simd4 a, Simd4 b) { return Simd4::map([&](int l) { return a.v[l] / b.v[l]; }); }
+inline Simd4 operator-(Simd4 a) { return Simd4::map([&](int l) { return -a.v[l]; }); }
+inline Simd4 sqrt(Simd4 a) { return Simd4::map([&](int l) { return std::sqrt(a.v[l]); }); }
+// Unfused without FMA hardware, where std::fma would be a slow library call.
+inline Simd4 mul_add(Simd4 a, Simd4 b, Simd4 c) {
+  return Simd4::map([&](int l) { return a.v[l] * b.v[l] + c.v[l]; });
+}
+inline Simd4 nearbyint(Simd4 a) { return Simd4::map([&](int l) { return std::nearbyint(a.v[l]); }); }
+inline Mask4 operator<(Simd4 a, Simd4 b) { return {{a.v[0] < b.v[0], a.v[1] < b.v[1], a.v[2] < b.v[2], a.v[3] < b.v[3]}}; }
+inline Mask4 operator>(Simd4 a, Simd4 b) { return b < a; }
+inline Simd4 select_or_zero(Mask4 m, Simd4 a) { return Simd4::map([&](int l) { return m.m[l] ? a.v[l] : 0.0; }); }
+inline Simd4 select(Mask4 m, Simd4 a, Simd4 b) { return Simd4::map([&](int l) { return m.m[l] ? a.v[l] : b.v[l]; }); }
+inline double lane(Simd4 a, int l) { return a.v[l]; }
+inline double sum_lanes(Simd4 a) { return (a.v[0] + a.v[2]) + (a.v[1] + a.v[3]); }
+inline void transpose(const Simd4 (&r)[4], Simd4 (&c)[4]) {
+  for (int k = 0; k < 4; ++k) c[k] = Simd4::map([&](int l) { return r[l].v[k]; });
+}
+
+#endif
+
+}  // namespace jamscale

@@ -1,0 +1,285 @@
+// The vector pair kernel: the fast twin of the one generic pair loop
+// (pair_loop.h), held to it by tests/simd_pair_loop_test.cc.
+//
+// Why it is faster (docs/benchmarks.md, twelfth session). On this project's
+// Zen 3 host the scalar loop spends about 70 % of its time in the divider
+// (one sqrt and one divide per contact, 13 cycles a contact) and most of the
+// rest in adding the force on j into f[j] through memory: every such
+// read-modify-write may alias a store still in flight, and the core waits.
+// So the kernel works in two passes:
+//   1. four listed pairs at a time, in 256-bit registers: r_i - r_j and
+//      v_i - v_j from one record per grain (x, v, padding: one or two loads
+//      and a 4 x 4 transpose for four pairs), the sheared minimum image for
+//      the pairs across a boundary (kept apart, as in the scalar loop), the
+//      law (contact.h, the same code as the scalar loop's, on Simd4), and F/r
+//      (r_i - r_j) stored per pair, zero out of contact (the divider's work is
+//      then a quarter per pair);
+//   2. for each grain, the sum of its pairs' entries, + for the pairs it owns
+//      and - for those where it is j: a gather, one store per grain, and no
+//      read-modify-write of f at all.
+// The sums run in another order than the scalar loop's, so forces and
+// measured sums agree with it to round-off, not to the bit; a plain and a
+// measuring step share pass 1's arithmetic, so a measurement moves the grains
+// exactly as a plain step does (tests/cadence_test.cc).
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cassert>
+#include <cstdint>
+#include <vector>
+
+#include "box.h"
+#include "neighbour_list.h"
+#include "pair_loop.h"
+#include "particles.h"
+#include "simd.h"
+
+namespace jamscale {
+
+// Whether the kernel serves a law: every law whose code takes Simd4, that is
+// all but the general power law's pow() (contact.h).
+template <class Law>
+concept SimdLaw = requires(const Law& law, Simd4 x) {
+  law(x, x, x);
+  law.energy(x, x);
+};
+
+// The contact sums of a measuring step, lane by lane, in pass 1 of the
+// kernel below (nothing to sum without Measure).
+template <int D, bool Measure>
+struct SimdContactSums {};
+
+template <int D>
+struct SimdContactSums<D, true> {
+  Simd4 virial[D * D], virial_elastic[D * D], energy = Simd4(0.0), worst = Simd4(0.0), worst_k = Simd4(-1.0);
+  long contacts = 0;
+  SimdContactSums() {
+    for (int a = 0; a < D * D; ++a) virial[a] = virial_elastic[a] = Simd4(0.0);
+  }
+  // The four pairs from k on: their separations dr, forces fd (zero out of
+  // contact), elastic F/r (zero out of contact), energies and overlap ratios.
+  void add(std::size_t k, Mask4 touch, const Simd4* dr, const Simd4* fd, Simd4 fel_over_r, Simd4 u, Simd4 ratio) {
+    for (int a = 0; a < D; ++a)
+      for (int b = 0; b < D; ++b) {
+        virial[a * D + b] = mul_add(dr[a], fd[b], virial[a * D + b]);
+        virial_elastic[a * D + b] = mul_add(dr[a], fel_over_r * dr[b], virial_elastic[a * D + b]);
+      }
+    energy = energy + select_or_zero(touch, u);
+    contacts += std::popcount(static_cast<unsigned>(touch.bits()));
+    ratio = select_or_zero(touch, ratio);
+    const Mask4 worse = ratio > worst;
+    worst = select(worse, ratio, worst);
+    worst_k = select(worse, Simd4(static_cast<double>(k)) + Simd4(0.0, 1.0, 2.0, 3.0), worst_k);
+  }
+  void add_to(ContactSums<D>& sums, const std::vector<std::uint32_t>& pi, const std::vector<std::uint32_t>& pj) const {
+    for (int a = 0; a < D * D; ++a) {
+      sums.virial[a] += sum_lanes(virial[a]);
+      sums.virial_elastic[a] += sum_lanes(virial_elastic[a]);
+    }
+    sums.potential_energy += sum_lanes(energy);
+    sums.contacts += contacts;
+    // The first pair with the worst ratio, as the scalar loop keeps it
+    // (interior pairs before those across a boundary, each in list order).
+    double best = sums.worst_overlap_ratio, best_k = -1.0;
+    for (int l = 0; l < 4; ++l) {
+      const double w = lane(worst, l), wk = lane(worst_k, l);
+      if (w > best || (w == best && best_k >= 0.0 && wk < best_k)) {
+        best = w;
+        best_k = wk;
+      }
+    }
+    if (best_k >= 0.0) {
+      const auto kk = static_cast<std::size_t>(best_k);
+      sums.worst_overlap_ratio = best;
+      sums.worst_i = pi[kk];
+      sums.worst_j = pj[kk];
+    }
+  }
+};
+
+template <int D>
+class SimdPairLoop {
+ public:
+  // Takes the pairs of nl for the particles of p (their order and
+  // diameters): call again whenever the list is made anew.
+  void prepare(const NeighbourList& nl, const Particles<D>& p) {
+    n_ = p.size();
+    const std::size_t m_in = nl.nbr.size(), m_across = nl.across_i.size();
+    interior_ = round_up(m_in);
+    padded_ = interior_ + round_up(m_across);
+    pi_.resize(padded_);
+    pj_.resize(padded_);
+    sij_.resize(padded_);
+    smin_.resize(padded_);
+    const auto set = [&](std::size_t k, std::uint32_t i, std::uint32_t j) {
+      pi_[k] = i;
+      pj_[k] = j;
+      sij_[k] = 0.5 * (p.sigma[i] + p.sigma[j]);
+      smin_[k] = std::min(p.sigma[i], p.sigma[j]);
+    };
+    // Padding pairs (0, 0) have sigma_ij = 0: never in contact, so F/r = 0.
+    const auto pad = [&](std::size_t from, std::size_t to) {
+      for (std::size_t k = from; k < to; ++k) {
+        pi_[k] = pj_[k] = 0;
+        sij_[k] = 0.0;
+        smin_[k] = 1.0;
+      }
+    };
+    for (std::size_t i = 0; i < nl.rows(); ++i)
+      for (std::uint32_t k = nl.start[i]; k < nl.start[i + 1]; ++k) set(k, static_cast<std::uint32_t>(i), nl.nbr[k]);
+    pad(m_in, interior_);
+    for (std::size_t q = 0; q < m_across; ++q) set(interior_ + q, nl.across_i[q], nl.across_j[q]);
+    pad(interior_ + m_across, padded_);
+
+    // Each grain's entries: the slots of the pairs it owns (F/r dr at k),
+    // then of those where it is j (-F/r dr at padded_ + k).
+    entry_start_.assign(n_ + 1, 0);
+    const auto real = [&](std::size_t k) { return k < m_in || (k >= interior_ && k < interior_ + m_across); };
+    for (std::size_t k = 0; k < padded_; ++k)
+      if (real(k)) {
+        ++entry_start_[pi_[k] + 1];
+        ++entry_start_[pj_[k] + 1];
+      }
+    for (std::size_t g = 0; g < n_; ++g) entry_start_[g + 1] += entry_start_[g];
+    entry_.resize(entry_start_[n_]);
+    next_.assign(entry_start_.begin(), entry_start_.end() - 1);
+    for (std::size_t k = 0; k < padded_; ++k)
+      if (real(k)) entry_[next_[pi_[k]]++] = static_cast<std::uint32_t>(k);
+    for (std::size_t k = 0; k < padded_; ++k)
+      if (real(k)) entry_[next_[pj_[k]]++] = static_cast<std::uint32_t>(padded_ + k);
+    for (int d = 0; d < D; ++d) q_[d].resize(2 * padded_);  // pass 1 writes every slot
+    rec_.resize(n_ * kChunks);
+  }
+
+  // Same contract as compute_forces (pair_loop.h): F(t) on every particle
+  // into p.f, and with Measure the contact sums added to *sums; nl must be
+  // the list prepare() took.
+  template <bool Measure, class Law>
+  void compute(Particles<D>& p, const LeesEdwardsBox<D>& box, const NeighbourList& nl, const Law& law,
+               ContactSums<D>* sums) {
+    assert(p.size() == n_ && nl.nbr.size() <= interior_ && interior_ < nl.nbr.size() + 4);
+    (void)nl;
+    pack(p);
+    SimdContactSums<D, Measure> t;
+    forces_of_pairs<false>(law, box, 0, interior_, t);
+    forces_of_pairs<true>(law, box, interior_, padded_, t);
+    if constexpr (Measure) t.add_to(*sums, pi_, pj_);
+    sum_per_grain(p);
+  }
+
+ private:
+  // A grain's record: x_0 .. x_{D-1}, v_0 .. v_{D-1}, zeros, in chunks of four.
+  static constexpr int kChunks = (2 * D + 3) / 4;
+  struct alignas(32) Chunk {
+    double c[4];
+  };
+  static std::size_t round_up(std::size_t m) { return (m + 3) / 4 * 4; }
+
+  // The records from the particle arrays, four grains at a time (a transpose).
+  void pack(const Particles<D>& p) {
+    std::array<const double*, 2 * D> comp;
+    for (int d = 0; d < D; ++d) {
+      comp[d] = p.x[d].data();
+      comp[D + d] = p.v[d].data();
+    }
+    std::size_t i = 0;
+    for (; i + 4 <= n_; i += 4)
+      for (int c = 0; c < kChunks; ++c) {
+        Simd4 rows[4], cols[4];
+        for (int r = 0; r < 4; ++r) rows[r] = 4 * c + r < 2 * D ? Simd4::load(comp[4 * c + r] + i) : Simd4(0.0);
+        transpose(rows, cols);
+        for (int l = 0; l < 4; ++l) cols[l].store(rec_[(i + l) * kChunks + c].c);
+      }
+    for (; i < n_; ++i)
+      for (int c = 0; c < kChunks; ++c)
+        for (int r = 0; r < 4; ++r) rec_[i * kChunks + c].c[r] = 4 * c + r < 2 * D ? comp[4 * c + r][i] : 0.0;
+  }
+
+  // Pass 1 over the pairs [k_begin, k_end) (whole blocks of four): F/r dr of
+  // each into q_ at k, and its opposite at padded_ + k; the contact sums into
+  // t. Across: the pairs across a boundary, with the box's sheared minimum
+  // image (LeesEdwardsBox::separation, the same arithmetic lane by lane) and
+  // the image's velocity; the interior pairs take r_i - r_j as it stands
+  // (neighbour_list.h).
+  template <bool Across, bool Measure, class Law>
+  void forces_of_pairs(const Law& law, const LeesEdwardsBox<D>& box, std::size_t k_begin, std::size_t k_end,
+                       SimdContactSums<D, Measure>& t) {
+    std::array<double*, D> q;
+    for (int d = 0; d < D; ++d) q[d] = q_[d].data();
+    for (std::size_t k = k_begin; k < k_end; k += 4) {
+      Simd4 comp[4 * kChunks];
+      for (int c = 0; c < kChunks; ++c) {
+        Simd4 rows[4], cols[4];
+        for (int l = 0; l < 4; ++l)
+          rows[l] = Simd4::load(rec_[pi_[k + l] * kChunks + c].c) - Simd4::load(rec_[pj_[k + l] * kChunks + c].c);
+        transpose(rows, cols);
+        for (int r = 0; r < 4; ++r) comp[4 * c + r] = cols[r];
+      }
+      Simd4* dr = comp;      // r_i - r_j
+      Simd4* dv = comp + D;  // v_i - v_j
+      if constexpr (Across) {
+        const Simd4 ny = nearbyint(dr[1] * Simd4(1.0 / box.length(1)));
+        dr[1] = dr[1] - ny * Simd4(box.length(1));
+        dr[0] = dr[0] - ny * Simd4(box.offset());
+        dv[0] = dv[0] - ny * Simd4(box.image_velocity());
+        dr[0] = dr[0] - nearbyint(dr[0] * Simd4(1.0 / box.length(0))) * Simd4(box.length(0));
+        for (int d = 2; d < D; ++d) dr[d] = dr[d] - nearbyint(dr[d] * Simd4(1.0 / box.length(d))) * Simd4(box.length(d));
+      }
+      Simd4 r2 = dr[0] * dr[0];
+      for (int d = 1; d < D; ++d) r2 = mul_add(dr[d], dr[d], r2);
+      const Simd4 sij = Simd4::load(&sij_[k]);
+      const Mask4 touch = r2 < sij * sij;
+      // As in the scalar loop: 1 / r as r / r^2, the divide beside the sqrt.
+      const Simd4 r = sqrt(r2);
+      const Simd4 inv_r = r * (Simd4(1.0) / r2);
+      const Simd4 xi = sij - r;
+      Simd4 v_n = dv[0] * dr[0];
+      for (int d = 1; d < D; ++d) v_n = mul_add(dv[d], dr[d], v_n);
+      v_n = v_n * inv_r;
+      const ContactForceOf<Simd4> fc = law(xi, sij, v_n);
+      const Simd4 f_over_r = select_or_zero(touch, fc.total() * inv_r);
+      Simd4 fd[D];
+      for (int d = 0; d < D; ++d) {
+        fd[d] = f_over_r * dr[d];
+        fd[d].store(q[d] + k);
+        (-fd[d]).store(q[d] + padded_ + k);
+      }
+      if constexpr (Measure) t.add(k, touch, dr, fd, select_or_zero(touch, fc.elastic * inv_r), law.energy(xi, sij),
+                                   xi / Simd4::load(&smin_[k]));
+    }
+  }
+
+  // Pass 2: each grain's force, the sum of its entries (assigned, so p.f
+  // need not be cleared).
+  void sum_per_grain(Particles<D>& p) const {
+    const std::uint32_t* start = entry_start_.data();
+    const std::uint32_t* entry = entry_.data();
+    std::array<const double*, D> q;
+    std::array<double*, D> f;
+    for (int d = 0; d < D; ++d) {
+      q[d] = q_[d].data();
+      f[d] = p.f[d].data();
+    }
+    for (std::size_t g = 0; g < n_; ++g) {
+      std::array<double, D> s{};
+      for (std::uint32_t e = start[g]; e < start[g + 1]; ++e) {
+        const std::uint32_t slot = entry[e];
+        for (int d = 0; d < D; ++d) s[d] += q[d][slot];
+      }
+      for (int d = 0; d < D; ++d) f[d][g] = s[d];
+    }
+  }
+
+  std::size_t n_ = 0, interior_ = 0, padded_ = 0;
+  std::vector<Chunk> rec_;                   // the grains' records, kChunks each
+  // The pairs: interior ones in [0, interior_), those across a boundary in
+  // [interior_, padded_), each part padded to a multiple of 4.
+  std::vector<std::uint32_t> pi_, pj_;
+  std::vector<double> sij_, smin_;           // sigma_ij and min(sigma_i, sigma_j) of each
+  std::array<std::vector<double>, D> q_;     // F/r dr at k, its opposite at padded_ + k
+  std::vector<std::uint32_t> entry_start_, entry_, next_;  // each grain's slots in q_
+};
+
+}  // namespace jamscale

@@ -1,0 +1,119 @@
+// The vector pair kernel (sim/core/simd_pair_loop.h) against its slow twin,
+// the one generic scalar loop on the brute-force list: forces and every
+// contact sum to round-off for each law it serves, in 2D and 3D, with a
+// Lees-Edwards offset (pairs across a boundary), grain counts that leave a
+// partial block of four, and a worst contact that is the same pair. Then a
+// run with the kernel follows a run with the scalar loop step by step through
+// list builds and a wrap of the offset.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "contact.h"
+#include "helpers.h"
+#include "neighbour_list.h"
+#include "pair_loop.h"
+#include "simd_pair_loop.h"
+#include "simulation.h"
+
+namespace jamscale {
+namespace {
+
+using Linear = Contact<LinearSpring, LinearDashpot>;
+using HertzLaw = Contact<HertzSpring, HertzDashpot>;
+
+static_assert(SimdLaw<Linear> && SimdLaw<HertzLaw> && SimdLaw<Contact<RepulsiveLJ, LinearDashpot>> &&
+              SimdLaw<Contact<HalfIntegerPowerLaw, HertzDashpot>>);
+static_assert(!SimdLaw<Contact<PowerLaw, LinearDashpot>>, "pow() has no vector form: the scalar loop serves it");
+
+template <int D, class Law>
+void check_against_reference(int n, double phi, const Law& law, Dispersion disp = Dispersion::poly,
+                             double v_scale = 0.1) {
+  auto box = testing::cubic_box<D>(n, phi, 1e-2, disp);
+  box.set_time(37.3);  // a non-trivial Lees-Edwards offset
+  Particles<D> ref = testing::random_particles<D>(n, box, 11, v_scale, disp);
+  ASSERT_EQ(ref.size(), static_cast<std::size_t>(n));
+  Particles<D> fast = ref;
+  ContactSums<D> s_ref, s_fast;
+  const NeighbourList nl = build_cell_list(fast, box, 0.3);
+  ASSERT_GT(nl.across_i.size(), 0u);  // the boundary pairs take the scalar loop's path
+  compute_forces<true>(ref, box, build_all_pairs(ref, box, 0.3), law, &s_ref);
+  SimdPairLoop<D> simd;
+  simd.prepare(nl, fast);
+  for (int d = 0; d < D; ++d) std::fill(fast.f[d].begin(), fast.f[d].end(), 1e300);  // assigned, not added to
+  simd.template compute<true>(fast, box, nl, law, &s_fast);
+
+  double fmax = 0.0;
+  for (int d = 0; d < D; ++d)
+    for (int i = 0; i < n; ++i) fmax = std::max(fmax, std::abs(ref.f[d][i]));
+  ASSERT_GT(fmax, 0.01);  // the configuration is dense: real forces
+  for (int d = 0; d < D; ++d)
+    for (int i = 0; i < n; ++i) ASSERT_NEAR(fast.f[d][i], ref.f[d][i], 1e-13 * fmax) << "particle " << i;
+  EXPECT_EQ(s_fast.contacts, s_ref.contacts);
+  EXPECT_GT(s_ref.contacts, n);
+  EXPECT_NEAR(s_fast.potential_energy, s_ref.potential_energy, 1e-12 * s_ref.potential_energy);
+  for (int k = 0; k < D * D; ++k) {
+    EXPECT_NEAR(s_fast.virial[k], s_ref.virial[k], 1e-12 * std::abs(s_ref.virial[0]));
+    EXPECT_NEAR(s_fast.virial_elastic[k], s_ref.virial_elastic[k], 1e-12 * std::abs(s_ref.virial[0]));
+  }
+  EXPECT_EQ(s_fast.worst_overlap_ratio, s_ref.worst_overlap_ratio);
+  EXPECT_EQ(s_fast.worst_i, s_ref.worst_i);
+  EXPECT_EQ(s_fast.worst_j, s_ref.worst_j);
+
+  // A plain step's forces are the measuring step's to the bit.
+  Particles<D> plain = fast;
+  simd.template compute<false>(plain, box, nl, law, nullptr);
+  for (int d = 0; d < D; ++d) EXPECT_EQ(plain.f[d], fast.f[d]);
+}
+
+TEST(SimdPairLoop, LinearForcesAndSumsAreTheScalarLoops2D) {
+  check_against_reference<2>(2000, 0.84, Linear{{1.0}, {1.0}});
+}
+TEST(SimdPairLoop, APartialBlockAndAPartialPackAddUp2D) {
+  // n, and the pair count, not multiples of 4.
+  check_against_reference<2>(1998, 0.86, Linear{{2.0}, {0.5}}, Dispersion::bi);
+}
+TEST(SimdPairLoop, HertzForcesAndSumsAreTheScalarLoops3D) {
+  check_against_reference<3>(1500, 0.64, HertzLaw{{1.0}, {1.0}});
+}
+TEST(SimdPairLoop, HalfIntegerAndLennardJonesLawsAreTheScalarLoops) {
+  check_against_reference<2>(1002, 0.84, Contact<HalfIntegerPowerLaw, LinearDashpot>{{1.0, 5}, {1.0}},
+                             Dispersion::bi);
+  check_against_reference<3>(999, 0.64, Contact<RepulsiveLJ, HertzDashpot>{{1.0}, {0.7}}, Dispersion::mono, 0.01);
+}
+
+// A run with the kernel against one with the scalar loop, from one state:
+// every measured step's T, S, P and contact count agree to round-off while
+// the lists are built again and the offset wraps past L_x.
+TEST(SimdPairLoop, ARunFollowsTheScalarRunThroughBuildsAndAnOffsetWrap) {
+  const int n = 2000;
+  auto box = testing::cubic_box<2>(n, 0.85, 2e-3);
+  Particles<2> p = testing::random_particles<2>(n, box, 3, 0.0);
+  SimOptions scalar_options;
+  scalar_options.simd = false;
+  Simulation<2, Linear> scalar(p, box, Linear{{1.0}, {1.0}}, 0.2, 0.3, scalar_options);
+  scalar.relax(20000, 0.1, 0.2, 0.02);
+  for (int s = 0; s < 200; ++s) scalar.step();
+  // Start just before the offset gdot L_y t passes L_x.
+  auto st = scalar.state();
+  const double wrap_time = box.length(0) / (box.gdot() * box.length(1));
+  st.time = wrap_time - 30 * 0.2;
+  scalar.restore(st);
+  Simulation<2, Linear> simd(st.particles, box, Linear{{1.0}, {1.0}}, 0.2, 0.3);
+  simd.restore(st);
+  const long builds = simd.verlet().builds(), filterings = simd.verlet().filterings();
+  for (int s = 0; s < 80; ++s) {
+    const Sample a = scalar.step_measured();
+    const Sample b = simd.step_measured();
+    ASSERT_NEAR(b.S, a.S, 1e-9 * std::abs(a.P)) << "step " << s;
+    ASSERT_NEAR(b.P, a.P, 1e-9 * std::abs(a.P)) << "step " << s;
+    ASSERT_NEAR(b.T, a.T, 1e-9 * a.T) << "step " << s;
+    ASSERT_EQ(b.Z, a.Z) << "step " << s;
+  }
+  EXPECT_GT(simd.time(), wrap_time);
+  EXPECT_GT(simd.verlet().filterings() + simd.verlet().builds(), filterings + builds);
+}
+
+}  // namespace
+}  // namespace jamscale
