@@ -56,6 +56,11 @@ inline Mask4 operator>(Simd4 a, Simd4 b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_
 inline Simd4 select_or_zero(Mask4 m, Simd4 a) { return Simd4(_mm256_and_pd(m.m, a.v)); }
 // a where m holds, else b.
 inline Simd4 select(Mask4 m, Simd4 a, Simd4 b) { return Simd4(_mm256_blendv_pd(b.v, a.v, m.m)); }
+// Makes a value opaque to the compiler, so that the multiply that made it is
+// not fused into an add that uses it (contraction): where a value has more
+// uses in one caller than in another (a measuring step's sums), the fusing
+// would otherwise differ between them, and with it the rounding.
+inline void opaque(Simd4& a) { asm("" : "+x"(a.v)); }
 inline double lane(Simd4 a, int l) {
   alignas(32) double t[4];
   _mm256_store_pd(t, a.v);
@@ -111,6 +116,9 @@ inline Mask4 operator<(Simd4 a, Simd4 b) { return {{a.v[0] < b.v[0], a.v[1] < b.
 inline Mask4 operator>(Simd4 a, Simd4 b) { return b < a; }
 inline Simd4 select_or_zero(Mask4 m, Simd4 a) { return Simd4::map([&](int l) { return m.m[l] ? a.v[l] : 0.0; }); }
 inline Simd4 select(Mask4 m, Simd4 a, Simd4 b) { return Simd4::map([&](int l) { return m.m[l] ? a.v[l] : b.v[l]; }); }
+inline void opaque(Simd4& a) {
+  for (double& x : a.v) asm("" : "+x"(x));
+}
 inline double lane(Simd4 a, int l) { return a.v[l]; }
 inline double sum_lanes(Simd4 a) { return (a.v[0] + a.v[2]) + (a.v[1] + a.v[3]); }
 inline void transpose(const Simd4 (&r)[4], Simd4 (&c)[4]) {

@@ -238,7 +238,12 @@ class SimdPairLoop {
       Simd4 v_n = dv[0] * dr[0];
       for (int d = 1; d < D; ++d) v_n = mul_add(dv[d], dr[d], v_n);
       v_n = v_n * inv_r;
-      const ContactForceOf<Simd4> fc = law(xi, sij, v_n);
+      ContactForceOf<Simd4> fc = law(xi, sij, v_n);
+      // The measuring step also reads f_el: without this, F = f_el + f_vis
+      // could fuse the multiply of f_el in a plain step only, and a
+      // measurement would move the grains by a rounding.
+      opaque(fc.elastic);
+      opaque(fc.viscous);
       const Simd4 f_over_r = select_or_zero(touch, fc.total() * inv_r);
       Simd4 fd[D];
       for (int d = 0; d < D; ++d) {
