@@ -134,21 +134,36 @@ class SimdPairLoop {
     pad(interior_ + m_across, padded_);
 
     // Each grain's entries: the slots of the pairs it owns (F/r dr at k),
-    // then of those where it is j (-F/r dr at padded_ + k).
-    entry_start_.assign(n_ + 1, 0);
-    const auto real = [&](std::size_t k) { return k < m_in || (k >= interior_ && k < interior_ + m_across); };
-    for (std::size_t k = 0; k < padded_; ++k)
-      if (real(k)) {
-        ++entry_start_[pi_[k] + 1];
-        ++entry_start_[pj_[k] + 1];
-      }
-    for (std::size_t g = 0; g < n_; ++g) entry_start_[g + 1] += entry_start_[g];
-    entry_.resize(entry_start_[n_]);
-    next_.assign(entry_start_.begin(), entry_start_.end() - 1);
-    for (std::size_t k = 0; k < padded_; ++k)
-      if (real(k)) entry_[next_[pi_[k]]++] = static_cast<std::uint32_t>(k);
-    for (std::size_t k = 0; k < padded_; ++k)
-      if (real(k)) entry_[next_[pj_[k]]++] = static_cast<std::uint32_t>(padded_ + k);
+    // then of those where it is j (-F/r dr at padded_ + k). Its own interior
+    // pairs are its row, contiguous; the rest are counted first.
+    // rank_[k]: pair k's place among the pairs where its j is j, taken while
+    // counting, so that the filling below is a plain scatter (a second
+    // read-modify-write of the counters made this pass twice as slow).
+    next_.assign(n_, 0);
+    rank_.resize(m_in + 2 * m_across);
+    for (std::size_t k = 0; k < m_in; ++k) rank_[k] = next_[nl.nbr[k]]++;
+    for (std::size_t q = 0; q < m_across; ++q) {
+      rank_[m_in + q] = next_[nl.across_i[q]]++;
+      rank_[m_in + m_across + q] = next_[nl.across_j[q]]++;
+    }
+    entry_start_.resize(n_ + 1);
+    entry_start_[0] = 0;
+    entry_.resize(2 * (m_in + m_across));
+    for (std::size_t g = 0; g < n_; ++g) {
+      std::uint32_t e = entry_start_[g];
+      if (g < nl.rows())
+        for (std::uint32_t k = nl.start[g]; k < nl.start[g + 1]; ++k) entry_[e++] = k;
+      entry_start_[g + 1] = e + next_[g];
+      next_[g] = e;  // where g's other entries begin
+    }
+    // Pairs across a boundary own entries of both their grains; the counts
+    // above interleave them, so their ranks order them.
+    for (std::size_t k = 0; k < m_in; ++k) entry_[next_[nl.nbr[k]] + rank_[k]] = static_cast<std::uint32_t>(padded_ + k);
+    for (std::size_t q = 0; q < m_across; ++q) {
+      entry_[next_[nl.across_i[q]] + rank_[m_in + q]] = static_cast<std::uint32_t>(interior_ + q);
+      entry_[next_[nl.across_j[q]] + rank_[m_in + m_across + q]] = static_cast<std::uint32_t>(padded_ + interior_ + q);
+    }
+    assert(entry_start_[n_] == entry_.size());
     for (int d = 0; d < D; ++d) q_[d].resize(2 * padded_);  // pass 1 writes every slot
     rec_.resize(n_ * kChunks);
   }
@@ -284,7 +299,8 @@ class SimdPairLoop {
   std::vector<std::uint32_t> pi_, pj_;
   std::vector<double> sij_, smin_;           // sigma_ij and min(sigma_i, sigma_j) of each
   std::array<std::vector<double>, D> q_;     // F/r dr at k, its opposite at padded_ + k
-  std::vector<std::uint32_t> entry_start_, entry_, next_;  // each grain's slots in q_
+  std::vector<std::uint32_t> entry_start_, entry_;  // each grain's slots in q_
+  std::vector<std::uint32_t> next_, rank_;          // scratch of prepare()
 };
 
 }  // namespace jamscale
