@@ -16,6 +16,7 @@
 #include "pair_loop.h"
 #include "simd_pair_loop.h"
 #include "simulation.h"
+#include "update.h"
 
 namespace jamscale {
 namespace {
@@ -81,6 +82,51 @@ TEST(SimdPairLoop, HalfIntegerAndLennardJonesLawsAreTheScalarLoops) {
   check_against_reference<2>(1002, 0.84, Contact<HalfIntegerPowerLaw, LinearDashpot>{{1.0, 5}, {1.0}},
                              Dispersion::bi);
   check_against_reference<3>(999, 0.64, Contact<RepulsiveLJ, HertzDashpot>{{1.0}, {0.7}}, Dispersion::mono, 0.01);
+}
+
+// The fused update (update.h) against its twin, to the bit: positions,
+// velocities and the count of grains past the rebuild bound; and the records
+// it writes give the forces that the kernel's own packing gives.
+template <int D>
+void check_fused_update(int n, double phi, Dispersion disp) {
+  auto box = testing::cubic_box<D>(n, phi, 1e-2, disp);
+  box.set_time(5.0);
+  Particles<D> p = testing::random_particles<D>(n, box, 17, 0.1, disp);
+  VerletList<D> list(0.3, 0.05);
+  list.build(p, box, 5.0);
+  const Linear law{{1.0}, {1.0}};
+  SimdPairLoop<D> simd;
+  simd.prepare(list.list(), p);
+  simd.template compute<false>(p, box, list.list(), law, nullptr);
+  Particles<D> a = p, b = p;
+  std::vector<double> u2(n);
+  KickDrift<D> kd{0.2, 0.2, 0.004, 0.0, &list.state().x0};
+  kick_drift_reference(a, 0, n, kd, list, u2.data());
+  std::vector<double> sorted = u2;
+  std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+  kd.u2_rebuild = sorted[n / 2];  // about half the grains past it
+  a = p;
+  const long count_a = kick_drift_reference(a, 0, n, kd, list, u2.data());
+  const long count_b = kick_drift_fused(b, 0, n, kd, &simd);
+  simd.records_written();
+  EXPECT_EQ(count_b, count_a);
+  EXPECT_GT(count_a, n / 3);
+  EXPECT_LT(count_a, 2 * n / 3);
+  for (int d = 0; d < D; ++d) {
+    EXPECT_EQ(b.x[d], a.x[d]);
+    EXPECT_EQ(b.v[d], a.v[d]);
+  }
+  Particles<D> c = b;
+  simd.template compute<false>(b, box, list.list(), law, nullptr);  // from the written records
+  SimdPairLoop<D> packing;
+  packing.prepare(list.list(), c);
+  packing.template compute<false>(c, box, list.list(), law, nullptr);  // packs them itself
+  for (int d = 0; d < D; ++d) EXPECT_EQ(b.f[d], c.f[d]);
+}
+
+TEST(SimdPairLoop, TheFusedUpdateIsItsTwinAndWritesTheRecords) {
+  check_fused_update<2>(1998, 0.84, Dispersion::bi);  // a partial block of four grains
+  check_fused_update<3>(999, 0.64, Dispersion::mono);
 }
 
 // A run with the kernel against one with the scalar loop, from one state:

@@ -52,6 +52,7 @@ inline Simd4 mul_add(Simd4 a, Simd4 b, Simd4 c) { return Simd4(_mm256_fmadd_pd(a
 inline Simd4 nearbyint(Simd4 a) { return Simd4(_mm256_round_pd(a.v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)); }
 inline Mask4 operator<(Simd4 a, Simd4 b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_LT_OQ)}; }
 inline Mask4 operator>(Simd4 a, Simd4 b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_GT_OQ)}; }
+inline Mask4 operator>=(Simd4 a, Simd4 b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_GE_OQ)}; }
 // a where m holds, else 0 (+0.0: whatever a is there, NaN included).
 inline Simd4 select_or_zero(Mask4 m, Simd4 a) { return Simd4(_mm256_and_pd(m.m, a.v)); }
 // a where m holds, else b.
@@ -114,6 +115,9 @@ inline Simd4 mul_add(Simd4 a, Simd4 b, Simd4 c) {
 inline Simd4 nearbyint(Simd4 a) { return Simd4::map([&](int l) { return std::nearbyint(a.v[l]); }); }
 inline Mask4 operator<(Simd4 a, Simd4 b) { return {{a.v[0] < b.v[0], a.v[1] < b.v[1], a.v[2] < b.v[2], a.v[3] < b.v[3]}}; }
 inline Mask4 operator>(Simd4 a, Simd4 b) { return b < a; }
+inline Mask4 operator>=(Simd4 a, Simd4 b) {
+  return {{a.v[0] >= b.v[0], a.v[1] >= b.v[1], a.v[2] >= b.v[2], a.v[3] >= b.v[3]}};
+}
 inline Simd4 select_or_zero(Mask4 m, Simd4 a) { return Simd4::map([&](int l) { return m.m[l] ? a.v[l] : 0.0; }); }
 inline Simd4 select(Mask4 m, Simd4 a, Simd4 b) { return Simd4::map([&](int l) { return m.m[l] ? a.v[l] : b.v[l]; }); }
 inline void opaque(Simd4& a) {
@@ -126,5 +130,15 @@ inline void transpose(const Simd4 (&r)[4], Simd4 (&c)[4]) {
 }
 
 #endif
+
+// The scalar twin of mul_add: fused where the CPU fuses (as the compiler
+// contracts a * b + c there), so that a scalar tail rounds as the lanes do.
+inline double mul_add_scalar(double a, double b, double c) {
+#if defined(__FMA__)
+  return std::fma(a, b, c);
+#else
+  return a * b + c;
+#endif
+}
 
 }  // namespace jamscale

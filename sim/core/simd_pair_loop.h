@@ -166,7 +166,29 @@ class SimdPairLoop {
     assert(entry_start_[n_] == entry_.size());
     for (int d = 0; d < D; ++d) q_[d].resize(2 * padded_);  // pass 1 writes every slot
     rec_.resize(n_ * kChunks);
+    records_fresh_ = false;
   }
+
+  // The grains' records (positions and velocities as the pair passes read
+  // them) are packed from p at every compute(), unless the caller wrote them
+  // since the particles last changed: the fused update (update.h) has the
+  // four grains i .. i+3 in registers, xv[c] their component c of x_0 ..
+  // x_{D-1}, v_0 .. v_{D-1}, and writes them so, then calls records_written().
+  void write_records(std::size_t i, const Simd4 (&xv)[2 * D]) {
+    for (int c = 0; c < kChunks; ++c) {
+      Simd4 rows[4], cols[4];
+      for (int r = 0; r < 4; ++r) rows[r] = 4 * c + r < 2 * D ? xv[4 * c + r] : Simd4(0.0);
+      transpose(rows, cols);
+      for (int l = 0; l < 4; ++l) cols[l].store(rec_[(i + l) * kChunks + c].c);
+    }
+  }
+  void write_record(std::size_t i, const double (&xv)[2 * D]) {
+    for (int c = 0; c < kChunks; ++c)
+      for (int r = 0; r < 4; ++r) rec_[i * kChunks + c].c[r] = 4 * c + r < 2 * D ? xv[4 * c + r] : 0.0;
+  }
+  void records_written() { records_fresh_ = true; }
+  void records_stale() { records_fresh_ = false; }
+  bool takes_records(std::size_t n) const { return rec_.size() == n * kChunks; }
 
   // Same contract as compute_forces (pair_loop.h): F(t) on every particle
   // into p.f, and with Measure the contact sums added to *sums; nl must be
@@ -176,7 +198,8 @@ class SimdPairLoop {
                ContactSums<D>* sums) {
     assert(p.size() == n_ && nl.nbr.size() <= interior_ && interior_ < nl.nbr.size() + 4);
     (void)nl;
-    pack(p);
+    if (!records_fresh_) pack(p);
+    records_fresh_ = false;
     SimdContactSums<D, Measure> t;
     forces_of_pairs<false>(law, box, 0, interior_, t);
     forces_of_pairs<true>(law, box, interior_, padded_, t);
@@ -294,6 +317,7 @@ class SimdPairLoop {
 
   std::size_t n_ = 0, interior_ = 0, padded_ = 0;
   std::vector<Chunk> rec_;                   // the grains' records, kChunks each
+  bool records_fresh_ = false;               // written by the caller since the particles last changed
   // The pairs: interior ones in [0, interior_), those across a boundary in
   // [interior_, padded_), each part padded to a multiple of 4.
   std::vector<std::uint32_t> pi_, pj_;

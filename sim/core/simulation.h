@@ -27,6 +27,7 @@
 #include "particles.h"
 #include "simd_pair_loop.h"
 #include "state.h"
+#include "update.h"
 
 namespace jamscale {
 
@@ -76,7 +77,10 @@ class Simulation {
   }
 
   const Particles<D>& particles() const { return p_; }
-  Particles<D>& particles() { return p_; }
+  Particles<D>& particles() {
+    simd_.records_stale();  // the caller may move the grains
+    return p_;
+  }
   const LeesEdwardsBox<D>& box() const { return box_; }
   const Law& law() const { return law_; }
   const VerletList<D>& verlet() const { return list_; }
@@ -121,6 +125,7 @@ class Simulation {
         for (int d = 0; d < D; ++d) p_.x[d][i] += scale * p_.f[d][i];
       }
     }
+    simd_.records_stale();
     due_known_ = false;
     // Velocities back on the shear profile at the relaxed positions.
     for (std::size_t i = 0; i < n; ++i) {
@@ -139,6 +144,7 @@ class Simulation {
     steps_ = s.steps;
     box_.set_time(time_);
     list_.restore(s.list, p_, box_);
+    simd_.records_stale();
     due_known_ = false;
   }
 
@@ -158,6 +164,7 @@ class Simulation {
         simd_version_ = list_.version();
       }
       simd_.template compute<Measure>(p_, box_, list_.list(), law_, &csum_);
+      simd_in_use_ = true;
       return true;
     } else {
       return false;
@@ -227,6 +234,7 @@ class Simulation {
     if (due) rebuild();
     laps.lap(parts_.lists);
     if constexpr (Measure) csum_ = ContactSums<D>{};
+    simd_in_use_ = false;
     if (parallel_.threads() > 1) {
       parallel_.template compute<Measure>(p_, box_, list_.list(), law_, &csum_);
     } else if (!simd_forces<Measure>()) {
@@ -250,32 +258,23 @@ class Simulation {
       laps.lap(parts_.measure);
       ++parts_.measured_steps;
     }
-    // Kick and drift, then the rebuild test of the next step, slice by slice
-    // (one slice per thread): plain loops over the arrays, which GCC
-    // vectorises (a fused scalar loop took a tenth of the step).
+    // Kick and drift, then the rebuild test of the next step (update.h): one
+    // fused pass that also writes the vector kernel's records where the
+    // kernel runs, else plain loops over the arrays slice by slice (one slice
+    // per thread), which GCC vectorises.
     const double t_new = time_ + dt_;
-    const double dgamma = list_.dgamma(box_, t_new);
-    const double u2_rebuild = list_.rebuild_u2(box_, t_new);
-    u2_.resize(n);
-    const auto kick_drift = [&](std::size_t lo, std::size_t hi) {
-      for (int d = 0; d < D; ++d) {
-        double* __restrict x = p_.x[d].data();
-        double* __restrict v = p_.v[d].data();
-        const double* __restrict f = p_.f[d].data();
-        for (std::size_t i = lo; i < hi; ++i) {
-          v[i] += h * f[i];
-          x[i] += dt_ * v[i];
-        }
-      }
-      return list_.displaced(p_, lo, hi, dgamma, u2_rebuild, u2_.data());
-    };
+    const KickDrift<D> kd{h, dt_, list_.dgamma(box_, t_new), list_.rebuild_u2(box_, t_new), &list_.state().x0};
     const int T = parallel_.threads();
     long displaced = 0;
+    u2_.resize(n);
     if (T > 1) {  // (one thread: no OpenMP region at every step)
 #pragma omp parallel for num_threads(T) schedule(static, 1) reduction(+ : displaced)
-      for (int t = 0; t < T; ++t) displaced += kick_drift(n * t / T, n * (t + 1) / T);
+      for (int t = 0; t < T; ++t) displaced += kick_drift_reference(p_, n * t / T, n * (t + 1) / T, kd, list_, u2_.data());
+    } else if (simd_in_use_) {
+      displaced = kick_drift_fused(p_, 0, n, kd, &simd_);
+      simd_.records_written();
     } else {
-      displaced = kick_drift(0, n);
+      displaced = kick_drift_reference(p_, 0, n, kd, list_, u2_.data());
     }
     rebuild_due_ = displaced > 0;
     due_known_ = true;
@@ -295,6 +294,7 @@ class Simulation {
   ParallelForces<D> parallel_;
   SimdPairLoop<D> simd_;
   long simd_version_ = -1;  // the list version simd_ took
+  bool simd_in_use_ = false;  // simd_ gave the forces of this step
   bool rebuild_due_ = false;  // the rebuild test at the current positions, if known
   bool due_known_ = false;
   std::vector<double> u2_;    // scratch for the rebuild test
