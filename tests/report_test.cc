@@ -29,12 +29,17 @@ TEST(Pipeline, SmallScanToReportThatABrowserShowsWithTheFitsNumbers) {
   fs::remove_all(dir);
   fs::create_directories(dir + "_scene");
   const std::string scene = dir + "_scene/small.toml";
+  // N = 500 and strain 8: at N = 200 and strain 3 (and at N = 500, strain 4)
+  // the joint fit's phi_J, or a mean-field collapse's master curve, came out
+  // undetermined for some trajectories (a rank-deficient Jacobian), so what
+  // the report showed hung on round-off. At N = 500 and strain 8, seeds 1, 2
+  // and 3 all give every collapse and the joint phi_J.
   std::ofstream(scene) << R"([scene]
 name = "small"
 [system]
-n = 200
+n = 500
 [run]
-strain = 3.0
+strain = 8.0
 discard_strain = 0.5
 [grid]
 phi = [0.80, 0.82, 0.83, 0.84, 0.85, 0.86, 0.88]

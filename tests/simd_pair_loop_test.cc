@@ -58,7 +58,7 @@ void check_against_reference(int n, double phi, const Law& law, Dispersion disp 
     EXPECT_NEAR(s_fast.virial[k], s_ref.virial[k], 1e-12 * std::abs(s_ref.virial[0]));
     EXPECT_NEAR(s_fast.virial_elastic[k], s_ref.virial_elastic[k], 1e-12 * std::abs(s_ref.virial[0]));
   }
-  EXPECT_EQ(s_fast.worst_overlap_ratio, s_ref.worst_overlap_ratio);
+  EXPECT_DOUBLE_EQ(s_fast.worst_overlap_ratio, s_ref.worst_overlap_ratio);  // xi (1 / sigma_min), not xi / sigma_min
   EXPECT_EQ(s_fast.worst_i, s_ref.worst_i);
   EXPECT_EQ(s_fast.worst_j, s_ref.worst_j);
 

@@ -59,13 +59,17 @@ struct NeighbourList {
 
   // Appends the row of i, the next one, from its neighbours j, interior and
   // across a boundary (both reordered).
-  void append_row(std::uint32_t i, std::vector<std::uint32_t>& interior, std::vector<std::uint32_t>& across) {
-    std::sort(interior.begin(), interior.end());
-    std::sort(across.begin(), across.end());
+  void append_row(std::uint32_t i, std::uint32_t* interior, std::size_t n_interior, std::uint32_t* across,
+                  std::size_t n_across) {
+    std::sort(interior, interior + n_interior);
+    std::sort(across, across + n_across);
     start.push_back(static_cast<std::uint32_t>(nbr.size()));
-    nbr.insert(nbr.end(), interior.begin(), interior.end());
-    across_i.insert(across_i.end(), across.size(), i);
-    across_j.insert(across_j.end(), across.begin(), across.end());
+    nbr.insert(nbr.end(), interior, interior + n_interior);
+    across_i.insert(across_i.end(), n_across, i);
+    across_j.insert(across_j.end(), across, across + n_across);
+  }
+  void append_row(std::uint32_t i, std::vector<std::uint32_t>& interior, std::vector<std::uint32_t>& across) {
+    append_row(i, interior.data(), interior.size(), across.data(), across.size());
   }
   // Closes the list after the last row.
   void finish() { start.push_back(static_cast<std::uint32_t>(nbr.size())); }
@@ -259,22 +263,32 @@ NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& bo
     folds[cflat] = fold;
   }
 
+  // The most grains in any cell's stencil: room enough for one row.
+  std::size_t most = 0;
+  for (std::size_t c = 0; c < ncells; ++c) {
+    std::size_t in_reach = 0;
+    for (std::uint32_t s = stencil_start[c]; s < stencil_start[c + 1]; ++s)
+      in_reach += cell_start[stencil[s] + 1] - cell_start[stencil[s]];
+    most = std::max(most, in_reach);
+  }
+
   return build_in_slices(n, threads, [&](std::size_t lo, std::size_t hi, NeighbourList& nl) {
     nl.start.reserve(hi - lo);
     nl.nbr.reserve((hi - lo) * 4);
-    std::vector<std::uint32_t> interior, across;
+    // Every grain in reach is written and the ends move on only for the
+    // neighbours past i: no branch to mispredict (a binary search for the
+    // first member past i in each cell, and a push per neighbour, took half
+    // of the build).
+    std::vector<std::uint32_t> interior(most), across(most);
     for (std::size_t i = lo; i < hi; ++i) {
       const Vec<D> ri = p.position(i);
       const std::uint32_t ci = cell_of[i];
-      interior.clear();
-      across.clear();
       const bool fold = folds[ci];
+      std::size_t n_interior = 0, n_across = 0;
       for (std::uint32_t s = stencil_start[ci]; s < stencil_start[ci + 1]; ++s) {
         const std::uint32_t cj = stencil[s];
-        // A cell's members ascend (a stable sort): only those past i.
-        const std::uint32_t* const last = members.data() + cell_start[cj + 1];
-        for (const std::uint32_t* m = std::upper_bound(members.data() + cell_start[cj], last, i); m < last; ++m) {
-          const std::uint32_t j = *m;
+        for (std::uint32_t m = cell_start[cj]; m < cell_start[cj + 1]; ++m) {
+          const std::uint32_t j = members[m];
           const Vec<D> rj = p.position(j);
           PairSeparation<D> sep;
           if (fold) {
@@ -285,10 +299,15 @@ NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& bo
           double r2 = 0.0;
           for (int d = 0; d < D; ++d) r2 += sep.dr[d] * sep.dr[d];
           const double rcij = 0.5 * (p.sigma[i] + p.sigma[j]) + skin;
-          if (r2 < rcij * rcij) (!fold || is_unfolded(sep, ri, rj) ? interior : across).push_back(j);
+          const bool take = (j > i) & (r2 < rcij * rcij);
+          const bool unfolded = !fold || is_unfolded(sep, ri, rj);
+          interior[n_interior] = j;
+          across[n_across] = j;
+          n_interior += take & unfolded;
+          n_across += take & !unfolded;
         }
       }
-      nl.append_row(static_cast<std::uint32_t>(i), interior, across);
+      nl.append_row(static_cast<std::uint32_t>(i), interior.data(), n_interior, across.data(), n_across);
     }
   });
 }

@@ -112,19 +112,21 @@ class SimdPairLoop {
     pi_.resize(padded_);
     pj_.resize(padded_);
     sij_.resize(padded_);
-    smin_.resize(padded_);
+    inv_smin_.resize(padded_);
+    inv_sigma_.resize(n_);
+    for (std::size_t i = 0; i < n_; ++i) inv_sigma_[i] = 1.0 / p.sigma[i];  // a divide per grain, not per pair
     const auto set = [&](std::size_t k, std::uint32_t i, std::uint32_t j) {
       pi_[k] = i;
       pj_[k] = j;
       sij_[k] = 0.5 * (p.sigma[i] + p.sigma[j]);
-      smin_[k] = std::min(p.sigma[i], p.sigma[j]);
+      inv_smin_[k] = std::max(inv_sigma_[i], inv_sigma_[j]);
     };
     // Padding pairs (0, 0) have sigma_ij = 0: never in contact, so F/r = 0.
     const auto pad = [&](std::size_t from, std::size_t to) {
       for (std::size_t k = from; k < to; ++k) {
         pi_[k] = pj_[k] = 0;
         sij_[k] = 0.0;
-        smin_[k] = 1.0;
+        inv_smin_[k] = 1.0;
       }
     };
     for (std::size_t i = 0; i < nl.rows(); ++i)
@@ -290,7 +292,7 @@ class SimdPairLoop {
         (-fd[d]).store(q[d] + padded_ + k);
       }
       if constexpr (Measure) t.add(k, touch, dr, fd, select_or_zero(touch, fc.elastic * inv_r), law.energy(xi, sij),
-                                   xi / Simd4::load(&smin_[k]));
+                                   xi * Simd4::load(&inv_smin_[k]));
     }
   }
 
@@ -321,7 +323,8 @@ class SimdPairLoop {
   // The pairs: interior ones in [0, interior_), those across a boundary in
   // [interior_, padded_), each part padded to a multiple of 4.
   std::vector<std::uint32_t> pi_, pj_;
-  std::vector<double> sij_, smin_;           // sigma_ij and min(sigma_i, sigma_j) of each
+  std::vector<double> sij_, inv_smin_;       // sigma_ij and 1 / min(sigma_i, sigma_j) of each (a divide less in measuring)
+  std::vector<double> inv_sigma_;            // scratch of prepare()
   std::array<std::vector<double>, D> q_;     // F/r dr at k, its opposite at padded_ + k
   std::vector<std::uint32_t> entry_start_, entry_;  // each grain's slots in q_
   std::vector<std::uint32_t> next_, rank_;          // scratch of prepare()
