@@ -66,6 +66,18 @@ void check_against_reference(int n, double phi, const Law& law, Dispersion disp 
   Particles<D> plain = fast;
   simd.template compute<false>(plain, box, nl, law, nullptr);
   for (int d = 0; d < D; ++d) EXPECT_EQ(plain.f[d], fast.f[d]);
+
+  // On three threads: the same forces to the bit, the sums to round-off.
+  Particles<D> threaded = fast;
+  ContactSums<D> s_threaded;
+  simd.template compute<true>(threaded, box, nl, law, &s_threaded, 3);
+  for (int d = 0; d < D; ++d) EXPECT_EQ(threaded.f[d], fast.f[d]);
+  EXPECT_EQ(s_threaded.contacts, s_fast.contacts);
+  EXPECT_NEAR(s_threaded.potential_energy, s_fast.potential_energy, 1e-12 * s_fast.potential_energy);
+  for (int k = 0; k < D * D; ++k) EXPECT_NEAR(s_threaded.virial[k], s_fast.virial[k], 1e-12 * std::abs(s_fast.virial[0]));
+  EXPECT_EQ(s_threaded.worst_overlap_ratio, s_fast.worst_overlap_ratio);
+  EXPECT_EQ(s_threaded.worst_i, s_fast.worst_i);
+  EXPECT_EQ(s_threaded.worst_j, s_fast.worst_j);
 }
 
 TEST(SimdPairLoop, LinearForcesAndSumsAreTheScalarLoops2D) {

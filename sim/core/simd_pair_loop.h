@@ -27,6 +27,7 @@
 #include <array>
 #include <bit>
 #include <cassert>
+#include <omp.h>
 #include <cstdint>
 #include <vector>
 
@@ -194,19 +195,45 @@ class SimdPairLoop {
 
   // Same contract as compute_forces (pair_loop.h): F(t) on every particle
   // into p.f, and with Measure the contact sums added to *sums; nl must be
-  // the list prepare() took.
+  // the list prepare() took. On `threads` threads (OpenMP) each pass is cut
+  // into contiguous slices, pass 1 by blocks of pairs, pass 2 and the packing
+  // by grains: no two threads write the same slot or force, so the forces are
+  // those of one thread to the bit, and the sums, added in slice order,
+  // differ only by the order of their additions.
   template <bool Measure, class Law>
   void compute(Particles<D>& p, const LeesEdwardsBox<D>& box, const NeighbourList& nl, const Law& law,
-               ContactSums<D>* sums) {
+               ContactSums<D>* sums, int threads = 1) {
     assert(p.size() == n_ && nl.nbr.size() <= interior_ && interior_ < nl.nbr.size() + 4);
     (void)nl;
-    if (!records_fresh_) pack(p);
+    const bool pack_now = !records_fresh_;
     records_fresh_ = false;
-    SimdContactSums<D, Measure> t;
-    forces_of_pairs<false>(law, box, 0, interior_, t);
-    forces_of_pairs<true>(law, box, interior_, padded_, t);
-    if constexpr (Measure) t.add_to(*sums, pi_, pj_);
-    sum_per_grain(p);
+    if (threads <= 1) {  // no OpenMP region at every step
+      if (pack_now) pack(p, 0, n_);
+      SimdContactSums<D, Measure> t;
+      forces_of_pairs<false>(law, box, 0, interior_, t);
+      forces_of_pairs<true>(law, box, interior_, padded_, t);
+      if constexpr (Measure) t.add_to(*sums, pi_, pj_);
+      sum_per_grain(p, 0, n_);
+      return;
+    }
+    const int T = threads;
+    std::vector<SimdContactSums<D, Measure>> part(T);
+    const std::size_t blocks = padded_ / 4, interior_blocks = interior_ / 4;
+#pragma omp parallel num_threads(T)
+    {
+      const int t = omp_get_thread_num();
+      // Grains [g_lo, g_hi), in whole blocks of four but the last.
+      const std::size_t g_lo = n_ * t / T / 4 * 4, g_hi = t + 1 == T ? n_ : n_ * (t + 1) / T / 4 * 4;
+      if (pack_now) pack(p, g_lo, g_hi);
+#pragma omp barrier
+      const std::size_t b_lo = blocks * t / T, b_hi = blocks * (t + 1) / T;
+      forces_of_pairs<false>(law, box, 4 * std::min(b_lo, interior_blocks), 4 * std::min(b_hi, interior_blocks), part[t]);
+      forces_of_pairs<true>(law, box, 4 * std::max(b_lo, interior_blocks), 4 * std::max(b_hi, interior_blocks), part[t]);
+#pragma omp barrier
+      sum_per_grain(p, g_lo, g_hi);
+    }
+    if constexpr (Measure)
+      for (const auto& t : part) t.add_to(*sums, pi_, pj_);
   }
 
  private:
@@ -217,22 +244,22 @@ class SimdPairLoop {
   };
   static std::size_t round_up(std::size_t m) { return (m + 3) / 4 * 4; }
 
-  // The records from the particle arrays, four grains at a time (a transpose).
-  void pack(const Particles<D>& p) {
+  // The records of the grains [i, hi) from the particle arrays, four grains
+  // at a time (a transpose).
+  void pack(const Particles<D>& p, std::size_t i, std::size_t hi) {
     std::array<const double*, 2 * D> comp;
     for (int d = 0; d < D; ++d) {
       comp[d] = p.x[d].data();
       comp[D + d] = p.v[d].data();
     }
-    std::size_t i = 0;
-    for (; i + 4 <= n_; i += 4)
+    for (; i + 4 <= hi; i += 4)
       for (int c = 0; c < kChunks; ++c) {
         Simd4 rows[4], cols[4];
         for (int r = 0; r < 4; ++r) rows[r] = 4 * c + r < 2 * D ? Simd4::load(comp[4 * c + r] + i) : Simd4(0.0);
         transpose(rows, cols);
         for (int l = 0; l < 4; ++l) cols[l].store(rec_[(i + l) * kChunks + c].c);
       }
-    for (; i < n_; ++i)
+    for (; i < hi; ++i)
       for (int c = 0; c < kChunks; ++c)
         for (int r = 0; r < 4; ++r) rec_[i * kChunks + c].c[r] = 4 * c + r < 2 * D ? comp[4 * c + r][i] : 0.0;
   }
@@ -296,9 +323,9 @@ class SimdPairLoop {
     }
   }
 
-  // Pass 2: each grain's force, the sum of its entries (assigned, so p.f
-  // need not be cleared).
-  void sum_per_grain(Particles<D>& p) const {
+  // Pass 2: the force on each grain of [g_lo, g_hi), the sum of its entries
+  // (assigned, so p.f need not be cleared).
+  void sum_per_grain(Particles<D>& p, std::size_t g_lo, std::size_t g_hi) const {
     const std::uint32_t* start = entry_start_.data();
     const std::uint32_t* entry = entry_.data();
     std::array<const double*, D> q;
@@ -307,7 +334,7 @@ class SimdPairLoop {
       q[d] = q_[d].data();
       f[d] = p.f[d].data();
     }
-    for (std::size_t g = 0; g < n_; ++g) {
+    for (std::size_t g = g_lo; g < g_hi; ++g) {
       std::array<double, D> s{};
       for (std::uint32_t e = start[g]; e < start[g + 1]; ++e) {
         const std::uint32_t slot = entry[e];

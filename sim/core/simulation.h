@@ -37,9 +37,9 @@ struct SimOptions {
   int threads = 1;            // OpenMP threads for the pair loop and the update
   bool spatial_sort = false;  // reorder the particles in space at list builds
   bool time_parts = false;    // clock each part of the step (StepParts; jamscale bench)
-  // The vector pair kernel (simd_pair_loop.h) where it serves: one thread and
-  // a law it takes. Off: the scalar loop, its twin (the same physics to
-  // round-off).
+  // The vector pair kernel (simd_pair_loop.h), on `threads` threads, where it
+  // serves: a law it takes. Off: the scalar loop, its twin (the same physics
+  // to round-off), threaded by ParallelForces.
   bool simd = true;
 };
 
@@ -163,7 +163,7 @@ class Simulation {
         simd_.prepare(list_.list(), p_);
         simd_version_ = list_.version();
       }
-      simd_.template compute<Measure>(p_, box_, list_.list(), law_, &csum_);
+      simd_.template compute<Measure>(p_, box_, list_.list(), law_, &csum_, parallel_.threads());
       simd_in_use_ = true;
       return true;
     } else {
@@ -235,10 +235,11 @@ class Simulation {
     laps.lap(parts_.lists);
     if constexpr (Measure) csum_ = ContactSums<D>{};
     simd_in_use_ = false;
-    if (parallel_.threads() > 1) {
-      parallel_.template compute<Measure>(p_, box_, list_.list(), law_, &csum_);
-    } else if (!simd_forces<Measure>()) {
-      compute_forces<Measure>(p_, box_, list_.list(), law_, &csum_);
+    if (!simd_forces<Measure>()) {
+      if (parallel_.threads() > 1)
+        parallel_.template compute<Measure>(p_, box_, list_.list(), law_, &csum_);
+      else
+        compute_forces<Measure>(p_, box_, list_.list(), law_, &csum_);
     }
     laps.lap(Measure ? parts_.measured_forces : parts_.forces);
 
@@ -268,8 +269,12 @@ class Simulation {
     long displaced = 0;
     u2_.resize(n);
     if (T > 1) {  // (one thread: no OpenMP region at every step)
+      const bool fused = simd_in_use_;
 #pragma omp parallel for num_threads(T) schedule(static, 1) reduction(+ : displaced)
-      for (int t = 0; t < T; ++t) displaced += kick_drift_reference(p_, n * t / T, n * (t + 1) / T, kd, list_, u2_.data());
+      for (int t = 0; t < T; ++t)
+        displaced += fused ? kick_drift_fused(p_, n * t / T, n * (t + 1) / T, kd, &simd_)
+                           : kick_drift_reference(p_, n * t / T, n * (t + 1) / T, kd, list_, u2_.data());
+      if (fused) simd_.records_written();
     } else if (simd_in_use_) {
       displaced = kick_drift_fused(p_, 0, n, kd, &simd_);
       simd_.records_written();
