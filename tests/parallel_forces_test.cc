@@ -96,7 +96,9 @@ TEST(Parallel, ThreadedSortedRunFollowsTheSerialRun) {
   plain.relax(20000, 0.1, 0.2, 0.02);
   for (int s = 0; s < 200; ++s) plain.step();  // leave the soft start behind
   const auto st = plain.state();
-  Simulation<2, Linear> fast(st.particles, box, Linear{{1.0}, {1.0}}, 0.2, 0.3, SimOptions{2, true});
+  SimOptions threaded{2, true};
+  threaded.simd = false;  // ParallelForces and the sliced update, not the vector kernel
+  Simulation<2, Linear> fast(st.particles, box, Linear{{1.0}, {1.0}}, 0.2, 0.3, threaded);
   fast.restore(st);
   long builds = fast.verlet().builds();
   for (int s = 0; s < 60; ++s) {

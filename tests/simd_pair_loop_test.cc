@@ -141,6 +141,35 @@ TEST(SimdPairLoop, TheFusedUpdateIsItsTwinAndWritesTheRecords) {
   check_fused_update<3>(999, 0.64, Dispersion::mono);
 }
 
+// With the kernel the thread count changes no trajectory: two runs from one
+// state, on one thread and on two, stay equal to the bit through list builds
+// and reorderings.
+TEST(SimdPairLoop, TwoThreadsRunTheOneThreadTrajectoryToTheBit) {
+  const int n = 2000;
+  auto box = testing::cubic_box<2>(n, 0.85, 1e-3);
+  Particles<2> p = testing::random_particles<2>(n, box, 5, 0.0);
+  Simulation<2, Linear> one(p, box, Linear{{1.0}, {1.0}}, 0.2, 0.3, SimOptions{1, true});
+  one.relax(20000, 0.1, 0.2, 0.02);
+  const auto st = one.state();
+  Simulation<2, Linear> two(st.particles, box, Linear{{1.0}, {1.0}}, 0.2, 0.3, SimOptions{2, true});
+  two.restore(st);
+  for (int s = 0; s < 600; ++s) {
+    if (s % 10 == 0) {
+      const Sample a = one.step_measured(), b = two.step_measured();
+      ASSERT_EQ(a.Z, b.Z) << "step " << s;
+      ASSERT_NEAR(a.S, b.S, 1e-12 * std::abs(a.P)) << "step " << s;
+    } else {
+      one.step();
+      two.step();
+    }
+  }
+  EXPECT_GT(one.verlet().builds(), 1);
+  for (int d = 0; d < 2; ++d) {
+    EXPECT_EQ(one.particles().x[d], two.particles().x[d]);
+    EXPECT_EQ(one.particles().v[d], two.particles().v[d]);
+  }
+}
+
 // A run with the kernel against one with the scalar loop, from one state:
 // every measured step's T, S, P and contact count agree to round-off while
 // the lists are built again and the offset wraps past L_x.

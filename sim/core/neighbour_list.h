@@ -28,6 +28,7 @@
 
 #include "box.h"
 #include "particles.h"
+#include "simd.h"
 #include "state.h"
 
 namespace jamscale {
@@ -524,7 +525,7 @@ class VerletList {
       const double* __restrict x0 = r0[0].data();
       const double* __restrict y0 = r0[1].data();
       for (std::size_t i = lo; i < hi; ++i) {
-        const double ux = x[i] - x0[i] - dgamma * y0[i];
+        const double ux = mul_add_scalar(-dgamma, y0[i], x[i] - x0[i]);
         u2[i] = ux * ux;
       }
     }
@@ -533,7 +534,7 @@ class VerletList {
       const double* __restrict x0 = r0[d].data();
       for (std::size_t i = lo; i < hi; ++i) {
         const double ud = x[i] - x0[i];
-        u2[i] += ud * ud;
+        u2[i] = mul_add_scalar(ud, ud, u2[i]);
       }
     }
     long count = 0;

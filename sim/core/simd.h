@@ -22,7 +22,20 @@
 #define JAMSCALE_SIMD_AVX2 0
 #endif
 
+// Everything built on these types sits in an inline namespace named by the
+// instruction set, so that code compiled for AVX2 and portable code linked
+// into one program (the simulator's library is built for the host's CPU, a
+// test or a user's program may not be) never share a mangled name: Simd4 is
+// passed in a 256-bit register in one and in memory in the other.
+#if JAMSCALE_SIMD_AVX2
+#define JAMSCALE_SIMD_NAMESPACE_BEGIN inline namespace simd_avx2 {
+#else
+#define JAMSCALE_SIMD_NAMESPACE_BEGIN inline namespace simd_portable {
+#endif
+#define JAMSCALE_SIMD_NAMESPACE_END }
+
 namespace jamscale {
+JAMSCALE_SIMD_NAMESPACE_BEGIN
 
 #if JAMSCALE_SIMD_AVX2
 
@@ -53,6 +66,8 @@ inline Simd4 nearbyint(Simd4 a) { return Simd4(_mm256_round_pd(a.v, _MM_FROUND_T
 inline Mask4 operator<(Simd4 a, Simd4 b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_LT_OQ)}; }
 inline Mask4 operator>(Simd4 a, Simd4 b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_GT_OQ)}; }
 inline Mask4 operator>=(Simd4 a, Simd4 b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_GE_OQ)}; }
+// !(a >= b): true where a < b and where either is NaN.
+inline Mask4 not_at_least(Simd4 a, Simd4 b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_NGE_UQ)}; }
 // a where m holds, else 0 (+0.0: whatever a is there, NaN included).
 inline Simd4 select_or_zero(Mask4 m, Simd4 a) { return Simd4(_mm256_and_pd(m.m, a.v)); }
 // a where m holds, else b.
@@ -118,11 +133,12 @@ inline Mask4 operator>(Simd4 a, Simd4 b) { return b < a; }
 inline Mask4 operator>=(Simd4 a, Simd4 b) {
   return {{a.v[0] >= b.v[0], a.v[1] >= b.v[1], a.v[2] >= b.v[2], a.v[3] >= b.v[3]}};
 }
+inline Mask4 not_at_least(Simd4 a, Simd4 b) {
+  return {{!(a.v[0] >= b.v[0]), !(a.v[1] >= b.v[1]), !(a.v[2] >= b.v[2]), !(a.v[3] >= b.v[3])}};
+}
 inline Simd4 select_or_zero(Mask4 m, Simd4 a) { return Simd4::map([&](int l) { return m.m[l] ? a.v[l] : 0.0; }); }
 inline Simd4 select(Mask4 m, Simd4 a, Simd4 b) { return Simd4::map([&](int l) { return m.m[l] ? a.v[l] : b.v[l]; }); }
-inline void opaque(Simd4& a) {
-  for (double& x : a.v) asm("" : "+x"(x));
-}
+inline void opaque(Simd4& a) { asm("" : "+m"(a.v)); }  // through memory: any GNU target
 inline double lane(Simd4 a, int l) { return a.v[l]; }
 inline double sum_lanes(Simd4 a) { return (a.v[0] + a.v[2]) + (a.v[1] + a.v[3]); }
 inline void transpose(const Simd4 (&r)[4], Simd4 (&c)[4]) {
@@ -134,11 +150,12 @@ inline void transpose(const Simd4 (&r)[4], Simd4 (&c)[4]) {
 // The scalar twin of mul_add: fused where the CPU fuses (as the compiler
 // contracts a * b + c there), so that a scalar tail rounds as the lanes do.
 inline double mul_add_scalar(double a, double b, double c) {
-#if defined(__FMA__)
+#if defined(__FMA__) || defined(__ARM_FEATURE_FMA)
   return std::fma(a, b, c);
 #else
   return a * b + c;
 #endif
 }
 
+JAMSCALE_SIMD_NAMESPACE_END
 }  // namespace jamscale

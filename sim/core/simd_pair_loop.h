@@ -12,8 +12,10 @@
 //      and a 4 x 4 transpose for four pairs), the sheared minimum image for
 //      the pairs across a boundary (kept apart, as in the scalar loop), the
 //      law (contact.h, the same code as the scalar loop's, on Simd4), and F/r
-//      (r_i - r_j) stored per pair, zero out of contact (the divider's work is
-//      then a quarter per pair);
+//      (r_i - r_j) stored per pair, zero out of contact (one 256-bit sqrt or
+//      divide costs what a scalar one does, so the divider's work per pair
+//      falls to a quarter, though the fifth of the listed pairs out of
+//      contact now pay it too);
 //   2. for each grain, the sum of its pairs' entries, + for the pairs it owns
 //      and - for those where it is j: a gather, one store per grain, and no
 //      read-modify-write of f at all.
@@ -38,6 +40,7 @@
 #include "simd.h"
 
 namespace jamscale {
+JAMSCALE_SIMD_NAMESPACE_BEGIN
 
 // Whether the kernel serves a law: every law whose code takes Simd4, that is
 // all but the general power law's pow() (contact.h).
@@ -81,7 +84,8 @@ struct SimdContactSums<D, true> {
     }
     sums.potential_energy += sum_lanes(energy);
     sums.contacts += contacts;
-    // The first pair with the worst ratio, as the scalar loop keeps it
+    // The first pair with the worst ratio, as the scalar loop keeps it (to
+    // the ulp by which xi (1 / sigma_min) may differ from xi / sigma_min)
     // (interior pairs before those across a boundary, each in list order).
     double best = sums.worst_overlap_ratio, best_k = -1.0;
     for (int l = 0; l < 4; ++l) {
@@ -191,7 +195,6 @@ class SimdPairLoop {
   }
   void records_written() { records_fresh_ = true; }
   void records_stale() { records_fresh_ = false; }
-  bool takes_records(std::size_t n) const { return rec_.size() == n * kChunks; }
 
   // Same contract as compute_forces (pair_loop.h): F(t) on every particle
   // into p.f, and with Measure the contact sums added to *sums; nl must be
@@ -216,12 +219,15 @@ class SimdPairLoop {
       sum_per_grain(p, 0, n_);
       return;
     }
-    const int T = threads;
-    std::vector<SimdContactSums<D, Measure>> part(T);
+    std::vector<SimdContactSums<D, Measure>> part(threads);
     const std::size_t blocks = padded_ / 4, interior_blocks = interior_ / 4;
-#pragma omp parallel num_threads(T)
+    int slices = threads;  // the threads the runtime gives: slices are cut for those
+#pragma omp parallel num_threads(threads)
     {
+#pragma omp single
+      slices = omp_get_num_threads();  // (the barrier at its end publishes it)
       const int t = omp_get_thread_num();
+      const int T = slices;
       // Grains [g_lo, g_hi), in whole blocks of four but the last.
       const std::size_t g_lo = n_ * t / T / 4 * 4, g_hi = t + 1 == T ? n_ : n_ * (t + 1) / T / 4 * 4;
       if (pack_now) pack(p, g_lo, g_hi);
@@ -271,10 +277,21 @@ class SimdPairLoop {
   // the image's velocity; the interior pairs take r_i - r_j as it stands
   // (neighbour_list.h).
   template <bool Across, bool Measure, class Law>
-  void forces_of_pairs(const Law& law, const LeesEdwardsBox<D>& box, std::size_t k_begin, std::size_t k_end,
-                       SimdContactSums<D, Measure>& t) {
+  void forces_of_pairs(const Law& given_law, const LeesEdwardsBox<D>& box, std::size_t k_begin, std::size_t k_end,
+                       SimdContactSums<D, Measure>& sums_out) {
     std::array<double*, D> q;
     for (int d = 0; d < D; ++d) q[d] = q_[d].data();
+    // Local copies: the stores to q cannot then force reloads of the law's
+    // constants, the box's or the sums (a thread's sums beside another's in
+    // memory would also share its cache lines).
+    const Law law = given_law;
+    SimdContactSums<D, Measure> t = sums_out;
+    std::array<double, D> side, inv_side;
+    for (int d = 0; d < D; ++d) {
+      side[d] = box.length(d);
+      inv_side[d] = 1.0 / box.length(d);
+    }
+    const double offset = box.offset(), image_velocity = box.image_velocity();
     for (std::size_t k = k_begin; k < k_end; k += 4) {
       Simd4 comp[4 * kChunks];
       for (int c = 0; c < kChunks; ++c) {
@@ -287,17 +304,19 @@ class SimdPairLoop {
       Simd4* dr = comp;      // r_i - r_j
       Simd4* dv = comp + D;  // v_i - v_j
       if constexpr (Across) {
-        const Simd4 ny = nearbyint(dr[1] * Simd4(1.0 / box.length(1)));
-        dr[1] = dr[1] - ny * Simd4(box.length(1));
-        dr[0] = dr[0] - ny * Simd4(box.offset());
-        dv[0] = dv[0] - ny * Simd4(box.image_velocity());
-        dr[0] = dr[0] - nearbyint(dr[0] * Simd4(1.0 / box.length(0))) * Simd4(box.length(0));
-        for (int d = 2; d < D; ++d) dr[d] = dr[d] - nearbyint(dr[d] * Simd4(1.0 / box.length(d))) * Simd4(box.length(d));
+        const Simd4 ny = nearbyint(dr[1] * Simd4(inv_side[1]));
+        dr[1] = dr[1] - ny * Simd4(side[1]);
+        dr[0] = dr[0] - ny * Simd4(offset);
+        dv[0] = dv[0] - ny * Simd4(image_velocity);
+        dr[0] = dr[0] - nearbyint(dr[0] * Simd4(inv_side[0])) * Simd4(side[0]);
+        for (int d = 2; d < D; ++d) dr[d] = dr[d] - nearbyint(dr[d] * Simd4(inv_side[d])) * Simd4(side[d]);
       }
       Simd4 r2 = dr[0] * dr[0];
       for (int d = 1; d < D; ++d) r2 = mul_add(dr[d], dr[d], r2);
       const Simd4 sij = Simd4::load(&sij_[k]);
-      const Mask4 touch = r2 < sij * sij;
+      // !(r2 >= sigma_ij^2), as the scalar loop tests it: a NaN separation
+      // counts as a contact, so that a blown-up state shows in the forces.
+      const Mask4 touch = not_at_least(r2, sij * sij);
       // As in the scalar loop: 1 / r as r / r^2, the divide beside the sqrt.
       const Simd4 r = sqrt(r2);
       const Simd4 inv_r = r * (Simd4(1.0) / r2);
@@ -321,6 +340,7 @@ class SimdPairLoop {
       if constexpr (Measure) t.add(k, touch, dr, fd, select_or_zero(touch, fc.elastic * inv_r), law.energy(xi, sij),
                                    xi * Simd4::load(&inv_smin_[k]));
     }
+    sums_out = t;
   }
 
   // Pass 2: the force on each grain of [g_lo, g_hi), the sum of its entries
@@ -357,4 +377,5 @@ class SimdPairLoop {
   std::vector<std::uint32_t> next_, rank_;          // scratch of prepare()
 };
 
+JAMSCALE_SIMD_NAMESPACE_END
 }  // namespace jamscale

@@ -77,8 +77,12 @@ class Simulation {
   }
 
   const Particles<D>& particles() const { return p_; }
+  // The caller may move the grains or change their diameters: the vector
+  // kernel takes them afresh at the next step (read through a const
+  // Simulation where that is not meant: std::as_const).
   Particles<D>& particles() {
-    simd_.records_stale();  // the caller may move the grains
+    simd_version_ = -1;
+    simd_.records_stale();
     return p_;
   }
   const LeesEdwardsBox<D>& box() const { return box_; }
@@ -178,6 +182,7 @@ class Simulation {
         if (!std::isfinite(p_.x[d][i]) || !std::isfinite(p_.v[d][i]))
           fail("a position or velocity is not finite", i, i);
     list_.renew(p_, box_, time_, options_.spatial_sort);
+    simd_.records_stale();  // a build wraps and may reorder the grains
     rebuild_due_ = list_.rebuild_u2(box_, time_) < 0.0;
     due_known_ = true;
   }

@@ -8,8 +8,9 @@
 //   kick_drift_fused: one pass, four grains at a time in registers (simd.h),
 //     which also writes the vector pair kernel's records (simd_pair_loop.h) for
 //     the next step's forces, so that the kernel need not pack them again.
-// Both round alike (the same fused multiply-adds), so they agree to the bit
-// (tests/simd_pair_loop_test.cc). In the 2D bench case the fused pass takes
+// Both round alike (the same fused multiply-adds, written out, as is the
+// list's test: not left to the compiler's contraction, which differs between
+// builds), so they agree to the bit (tests/simd_pair_loop_test.cc). In the 2D bench case the fused pass takes
 // 10.7 % of a step, where the kernel's packing (6.6 %), the rebuild test
 // (5.1 %) and the kick and drift took more: the step went from 12.9 to 12.6 ns
 // per grain (docs/benchmarks.md).
@@ -26,6 +27,7 @@
 #include "simd_pair_loop.h"
 
 namespace jamscale {
+JAMSCALE_SIMD_NAMESPACE_BEGIN
 
 // What the update of one step needs besides the particles.
 template <int D>
@@ -45,8 +47,8 @@ long kick_drift_reference(Particles<D>& p, std::size_t lo, std::size_t hi, const
     double* __restrict v = p.v[d].data();
     const double* __restrict f = p.f[d].data();
     for (std::size_t i = lo; i < hi; ++i) {
-      v[i] += k.h * f[i];
-      x[i] += k.dt * v[i];
+      v[i] = mul_add_scalar(k.h, f[i], v[i]);
+      x[i] = mul_add_scalar(k.dt, v[i], x[i]);
     }
   }
   return list.displaced(p, lo, hi, k.dgamma, k.u2_rebuild, u2);
@@ -100,4 +102,5 @@ long kick_drift_fused(Particles<D>& p, std::size_t lo, std::size_t hi, const Kic
   return count;
 }
 
+JAMSCALE_SIMD_NAMESPACE_END
 }  // namespace jamscale

@@ -1,5 +1,7 @@
 #include "run.h"
 
+#include <utility>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -128,7 +130,7 @@ class PointRunImpl final : public PointRun {
         const Sample m = sim_.step_measured();
         series_.push({strain_now, m.T, m.S, m.P, m.Z, m.S_kinetic, m.P_kinetic}, wall());
         if (gr_ && strain_now >= p_.discard_strain && series_.measurements() % p_.gr_every == 0)
-          gr_->add(sim_.particles(), sim_.box());
+          gr_->add(std::as_const(sim_).particles(), sim_.box());
       } else {
         sim_.step();
       }
@@ -215,7 +217,7 @@ class PointRunImpl final : public PointRun {
  private:
   void restore(const PointCheckpoint& c) {
     const auto* st = std::get_if<SimulationState<D>>(&c.simulation);
-    if (!st || !st->holds(sim_.particles().size()))
+    if (!st || !st->holds(std::as_const(sim_).particles().size()))
       throw std::invalid_argument("checkpoint does not match the state point");
     if (gr_ && !c.pair_correlation)
       throw std::invalid_argument("checkpoint has no g(r) but the state point asks for it");
@@ -294,7 +296,7 @@ Throughput throughput_with(const RunParams& given, const Law& law, double warm_s
     for (long s = done; s < done + steps; ++s) {
       if (s % p.sample_every == 0) {
         sim.step_measured();
-        if (gr && ++measured % p.gr_every == 0) gr->add(sim.particles(), sim.box());
+        if (gr && ++measured % p.gr_every == 0) gr->add(std::as_const(sim).particles(), sim.box());
       } else {
         sim.step();
       }

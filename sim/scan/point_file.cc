@@ -464,7 +464,7 @@ PointCheckpoint read_checkpoint(const std::string& path, const PointIdentity& id
       if (id.params.threads > 0 && inputs.threads != id.params.threads)
         throw ThreadCountMismatch(path + ": run with --threads " + std::to_string(inputs.threads) + ", resumed with " +
                                   std::to_string(id.params.threads) +
-                                  " (the thread count changes the trajectory): resume with --threads " +
+                                  " (the thread count changes the rounding of the measured sums, and with the scalar pair loop the trajectory): resume with --threads " +
                                   std::to_string(inputs.threads) + ", or delete the checkpoint to start afresh");
     }
     c.simulation = read_simulation_state(r, path);
