@@ -9,6 +9,7 @@
 
 #include "contact.h"
 #include "helpers.h"
+#include "twin_checks.h"
 #include "neighbour_list.h"
 #include "parallel_forces.h"
 #include "simulation.h"
@@ -30,20 +31,7 @@ void check_threads_against_reference(int n, double phi, int threads, const Law& 
   ParallelForces<D> parallel(threads);
   parallel.template compute<true>(fast, box, build_cell_list(fast, box, 0.3), law, &s_fast);
 
-  double fmax = 0.0;
-  for (int d = 0; d < D; ++d)
-    for (int i = 0; i < n; ++i) fmax = std::max(fmax, std::abs(ref.f[d][i]));
-  ASSERT_GT(fmax, 0.01);  // the configuration is dense: real forces
-  for (int d = 0; d < D; ++d)
-    for (int i = 0; i < n; ++i) ASSERT_NEAR(fast.f[d][i], ref.f[d][i], 1e-13 * fmax) << "particle " << i;
-  EXPECT_EQ(s_fast.contacts, s_ref.contacts);
-  EXPECT_GT(s_ref.contacts, n);
-  EXPECT_NEAR(s_fast.potential_energy, s_ref.potential_energy, 1e-12 * s_ref.potential_energy);
-  for (int k = 0; k < D * D; ++k) {
-    EXPECT_NEAR(s_fast.virial[k], s_ref.virial[k], 1e-12 * std::abs(s_ref.virial[0]));
-    EXPECT_NEAR(s_fast.virial_elastic[k], s_ref.virial_elastic[k], 1e-12 * std::abs(s_ref.virial[0]));
-  }
-  EXPECT_DOUBLE_EQ(s_fast.worst_overlap_ratio, s_ref.worst_overlap_ratio);
+  testing::expect_twin_output(ref, fast, s_ref, s_fast);
 }
 
 TEST(Parallel, TwoThreadsGiveTheReferenceForces2D) {
@@ -101,14 +89,8 @@ TEST(Parallel, ThreadedSortedRunFollowsTheSerialRun) {
   Simulation<2, Linear> fast(st.particles, box, Linear{{1.0}, {1.0}}, 0.2, 0.3, threaded);
   fast.restore(st);
   long builds = fast.verlet().builds();
-  for (int s = 0; s < 60; ++s) {
-    const Sample a = plain.step_measured();
-    const Sample b = fast.step_measured();
-    ASSERT_NEAR(b.S, a.S, 1e-9 * std::abs(a.P)) << "step " << s;
-    ASSERT_NEAR(b.P, a.P, 1e-9 * std::abs(a.P)) << "step " << s;
-    ASSERT_NEAR(b.T, a.T, 1e-9 * a.T) << "step " << s;
-    ASSERT_EQ(b.Z, a.Z) << "step " << s;
-  }
+  testing::expect_runs_follow(plain, fast, 60);
+  if (HasFatalFailure()) return;
   // The sorted run rebuilt (and reordered) at least once on the way.
   for (int s = 0; s < 400; ++s) fast.step();
   EXPECT_GT(fast.verlet().builds(), builds);

@@ -12,6 +12,7 @@
 
 #include "contact.h"
 #include "helpers.h"
+#include "twin_checks.h"
 #include "neighbour_list.h"
 #include "pair_loop.h"
 #include "simd_pair_loop.h"
@@ -45,20 +46,7 @@ void check_against_reference(int n, double phi, const Law& law, Dispersion disp 
   for (int d = 0; d < D; ++d) std::fill(fast.f[d].begin(), fast.f[d].end(), 1e300);  // assigned, not added to
   simd.template compute<true>(fast, box, nl, law, &s_fast);
 
-  double fmax = 0.0;
-  for (int d = 0; d < D; ++d)
-    for (int i = 0; i < n; ++i) fmax = std::max(fmax, std::abs(ref.f[d][i]));
-  ASSERT_GT(fmax, 0.01);  // the configuration is dense: real forces
-  for (int d = 0; d < D; ++d)
-    for (int i = 0; i < n; ++i) ASSERT_NEAR(fast.f[d][i], ref.f[d][i], 1e-13 * fmax) << "particle " << i;
-  EXPECT_EQ(s_fast.contacts, s_ref.contacts);
-  EXPECT_GT(s_ref.contacts, n);
-  EXPECT_NEAR(s_fast.potential_energy, s_ref.potential_energy, 1e-12 * s_ref.potential_energy);
-  for (int k = 0; k < D * D; ++k) {
-    EXPECT_NEAR(s_fast.virial[k], s_ref.virial[k], 1e-12 * std::abs(s_ref.virial[0]));
-    EXPECT_NEAR(s_fast.virial_elastic[k], s_ref.virial_elastic[k], 1e-12 * std::abs(s_ref.virial[0]));
-  }
-  EXPECT_DOUBLE_EQ(s_fast.worst_overlap_ratio, s_ref.worst_overlap_ratio);  // xi (1 / sigma_min), not xi / sigma_min
+  testing::expect_twin_output(ref, fast, s_ref, s_fast);  // the worst ratio as xi (1 / sigma_min): to ulps
   EXPECT_EQ(s_fast.worst_i, s_ref.worst_i);
   EXPECT_EQ(s_fast.worst_j, s_ref.worst_j);
 
@@ -190,14 +178,8 @@ TEST(SimdPairLoop, ARunFollowsTheScalarRunThroughBuildsAndAnOffsetWrap) {
   Simulation<2, Linear> simd(st.particles, box, Linear{{1.0}, {1.0}}, 0.2, 0.3);
   simd.restore(st);
   const long builds = simd.verlet().builds(), filterings = simd.verlet().filterings();
-  for (int s = 0; s < 80; ++s) {
-    const Sample a = scalar.step_measured();
-    const Sample b = simd.step_measured();
-    ASSERT_NEAR(b.S, a.S, 1e-9 * std::abs(a.P)) << "step " << s;
-    ASSERT_NEAR(b.P, a.P, 1e-9 * std::abs(a.P)) << "step " << s;
-    ASSERT_NEAR(b.T, a.T, 1e-9 * a.T) << "step " << s;
-    ASSERT_EQ(b.Z, a.Z) << "step " << s;
-  }
+  testing::expect_runs_follow(scalar, simd, 80);
+  if (HasFatalFailure()) return;
   EXPECT_GT(simd.time(), wrap_time);
   EXPECT_GT(simd.verlet().filterings() + simd.verlet().builds(), filterings + builds);
 }
