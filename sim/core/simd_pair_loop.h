@@ -279,8 +279,11 @@ class SimdPairLoop {
   template <bool Across, bool Measure, class Law>
   void forces_of_pairs(const Law& given_law, const LeesEdwardsBox<D>& box, std::size_t k_begin, std::size_t k_end,
                        SimdContactSums<D, Measure>& sums_out) {
-    std::array<double*, D> q;
-    for (int d = 0; d < D; ++d) q[d] = q_[d].data();
+    std::array<double*, D> q, q_opposite;
+    for (int d = 0; d < D; ++d) {
+      q[d] = q_[d].data();
+      q_opposite[d] = q[d] + padded_;
+    }
     // Local copies: the stores to q cannot then force reloads of the law's
     // constants, the box's or the sums (a thread's sums beside another's in
     // memory would also share its cache lines).
@@ -292,12 +295,19 @@ class SimdPairLoop {
       inv_side[d] = 1.0 / box.length(d);
     }
     const double offset = box.offset(), image_velocity = box.image_velocity();
+    // And the arrays' addresses: a 256-bit store may alias anything (the
+    // intrinsics' unaligned types), so members would be read again after each.
+    const Chunk* const rec = rec_.data();
+    const std::uint32_t* const pi = pi_.data();
+    const std::uint32_t* const pj = pj_.data();
+    const double* const sij_of = sij_.data();
+    const double* const inv_smin = inv_smin_.data();
     for (std::size_t k = k_begin; k < k_end; k += 4) {
       Simd4 comp[4 * kChunks];
       for (int c = 0; c < kChunks; ++c) {
         Simd4 rows[4], cols[4];
         for (int l = 0; l < 4; ++l)
-          rows[l] = Simd4::load(rec_[pi_[k + l] * kChunks + c].c) - Simd4::load(rec_[pj_[k + l] * kChunks + c].c);
+          rows[l] = Simd4::load(rec[pi[k + l] * kChunks + c].c) - Simd4::load(rec[pj[k + l] * kChunks + c].c);
         transpose(rows, cols);
         for (int r = 0; r < 4; ++r) comp[4 * c + r] = cols[r];
       }
@@ -313,7 +323,7 @@ class SimdPairLoop {
       }
       Simd4 r2 = dr[0] * dr[0];
       for (int d = 1; d < D; ++d) r2 = mul_add(dr[d], dr[d], r2);
-      const Simd4 sij = Simd4::load(&sij_[k]);
+      const Simd4 sij = Simd4::load(sij_of + k);
       // !(r2 >= sigma_ij^2), as the scalar loop tests it: a NaN separation
       // counts as a contact, so that a blown-up state shows in the forces.
       const Mask4 touch = not_at_least(r2, sij * sij);
@@ -335,10 +345,10 @@ class SimdPairLoop {
       for (int d = 0; d < D; ++d) {
         fd[d] = f_over_r * dr[d];
         fd[d].store(q[d] + k);
-        (-fd[d]).store(q[d] + padded_ + k);
+        (-fd[d]).store(q_opposite[d] + k);
       }
       if constexpr (Measure) t.add(k, touch, dr, fd, select_or_zero(touch, fc.elastic * inv_r), law.energy(xi, sij),
-                                   xi * Simd4::load(&inv_smin_[k]));
+                                   xi * Simd4::load(inv_smin + k));
     }
     sums_out = t;
   }
