@@ -78,30 +78,32 @@ struct SimdContactSums<D, true> {
     worst_k = select(worse, Simd4(static_cast<double>(k)) + Simd4(0.0, 1.0, 2.0, 3.0), worst_k);
   }
   void add_to(ContactSums<D>& sums, const std::vector<std::uint32_t>& pi, const std::vector<std::uint32_t>& pj) const {
+    ContactSums<D> mine;
     for (int a = 0; a < D * D; ++a) {
-      sums.virial[a] += sum_lanes(virial[a]);
-      sums.virial_elastic[a] += sum_lanes(virial_elastic[a]);
+      mine.virial[a] = sum_lanes(virial[a]);
+      mine.virial_elastic[a] = sum_lanes(virial_elastic[a]);
     }
-    sums.potential_energy += sum_lanes(energy);
-    sums.contacts += contacts;
+    mine.potential_energy = sum_lanes(energy);
+    mine.contacts = contacts;
     // The first pair with the worst ratio, as the scalar loop keeps it (to
-    // the ulp by which xi (1 / sigma_min) may differ from xi / sigma_min)
-    // (interior pairs before those across a boundary, each in list order).
-    double best = sums.worst_overlap_ratio, best_k = -1.0;
+    // the ulp by which xi (1 / sigma_min) may differ from xi / sigma_min):
+    // the lanes' worst, the lowest k on a tie, then merge()'s rule against
+    // the sums so far (interior pairs before those across a boundary).
+    double best_k = -1.0;
     for (int l = 0; l < 4; ++l) {
       const double w = lane(worst, l), wk = lane(worst_k, l);
-      if (w > best || (w == best && best_k >= 0.0 && wk < best_k)) {
-        best = w;
+      if (w > mine.worst_overlap_ratio || (w == mine.worst_overlap_ratio && best_k >= 0.0 && wk < best_k)) {
+        mine.worst_overlap_ratio = w;
         best_k = wk;
       }
     }
     if (best_k >= 0.0) {
-      const auto kk = static_cast<std::size_t>(best_k);
-      sums.worst_overlap_ratio = best;
-      sums.worst_i = pi[kk];
-      sums.worst_j = pj[kk];
+      mine.worst_i = pi[static_cast<std::size_t>(best_k)];
+      mine.worst_j = pj[static_cast<std::size_t>(best_k)];
     }
+    merge(sums, mine);
   }
+
 };
 
 template <int D>
@@ -253,22 +255,24 @@ class SimdPairLoop {
   // The records of the grains [i, hi) from the particle arrays, four grains
   // at a time (a transpose).
   void pack(const Particles<D>& p, std::size_t i, std::size_t hi) {
-    std::array<const double*, 2 * D> comp;
-    for (int d = 0; d < D; ++d) {
-      comp[d] = p.x[d].data();
-      comp[D + d] = p.v[d].data();
-    }
-    for (; i + 4 <= hi; i += 4)
-      for (int c = 0; c < kChunks; ++c) {
-        Simd4 rows[4], cols[4];
-        for (int r = 0; r < 4; ++r) rows[r] = 4 * c + r < 2 * D ? Simd4::load(comp[4 * c + r] + i) : Simd4(0.0);
-        transpose(rows, cols);
-        for (int l = 0; l < 4; ++l) cols[l].store(rec_[(i + l) * kChunks + c].c);
+    for (; i + 4 <= hi; i += 4) {
+      Simd4 xv[2 * D];
+      for (int d = 0; d < D; ++d) {
+        xv[d] = Simd4::load(p.x[d].data() + i);
+        xv[D + d] = Simd4::load(p.v[d].data() + i);
       }
-    for (; i < hi; ++i)
-      for (int c = 0; c < kChunks; ++c)
-        for (int r = 0; r < 4; ++r) rec_[i * kChunks + c].c[r] = 4 * c + r < 2 * D ? comp[4 * c + r][i] : 0.0;
+      write_records(i, xv);
+    }
+    for (; i < hi; ++i) {
+      double xv[2 * D];
+      for (int d = 0; d < D; ++d) {
+        xv[d] = p.x[d][i];
+        xv[D + d] = p.v[d][i];
+      }
+      write_record(i, xv);
+    }
   }
+
 
   // Pass 1 over the pairs [k_begin, k_end) (whole blocks of four): F/r dr of
   // each into q_ at k, and its opposite at padded_ + k; the contact sums into
