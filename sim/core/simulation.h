@@ -158,17 +158,19 @@ class Simulation {
     return inner_skin_for(skin, box_.gdot(), dt_, *std::max_element(p_.sigma.begin(), p_.sigma.end()));
   }
 
-  // The forces by the vector kernel, if it serves this law and is on.
+  // Whether the vector kernel gives the forces: it serves the law and is on.
+  bool uses_simd() const { return SimdLaw<Law> && options_.simd; }
+
+  // The forces by the vector kernel, where uses_simd().
   template <bool Measure>
   bool simd_forces() {
     if constexpr (SimdLaw<Law>) {
-      if (!options_.simd) return false;
+      if (!uses_simd()) return false;
       if (simd_version_ != list_.version()) {
         simd_.prepare(list_.list(), p_);
         simd_version_ = list_.version();
       }
       simd_.template compute<Measure>(p_, box_, list_.list(), law_, &csum_, parallel_.threads());
-      simd_in_use_ = true;
       return true;
     } else {
       return false;
@@ -239,7 +241,6 @@ class Simulation {
     if (due) rebuild();
     laps.lap(parts_.lists);
     if constexpr (Measure) csum_ = ContactSums<D>{};
-    simd_in_use_ = false;
     if (!simd_forces<Measure>()) {
       if (parallel_.threads() > 1)
         parallel_.template compute<Measure>(p_, box_, list_.list(), law_, &csum_);
@@ -273,19 +274,17 @@ class Simulation {
     const int T = parallel_.threads();
     long displaced = 0;
     u2_.resize(n);
+    const bool fused = uses_simd();
+    const auto slice = [&](std::size_t lo, std::size_t hi) {
+      return fused ? kick_drift_fused(p_, lo, hi, kd, &simd_) : kick_drift_reference(p_, lo, hi, kd, list_, u2_.data());
+    };
     if (T > 1) {  // (one thread: no OpenMP region at every step)
-      const bool fused = simd_in_use_;
 #pragma omp parallel for num_threads(T) schedule(static, 1) reduction(+ : displaced)
-      for (int t = 0; t < T; ++t)
-        displaced += fused ? kick_drift_fused(p_, n * t / T, n * (t + 1) / T, kd, &simd_)
-                           : kick_drift_reference(p_, n * t / T, n * (t + 1) / T, kd, list_, u2_.data());
-      if (fused) simd_.records_written();
-    } else if (simd_in_use_) {
-      displaced = kick_drift_fused(p_, 0, n, kd, &simd_);
-      simd_.records_written();
+      for (int t = 0; t < T; ++t) displaced += slice(n * t / T, n * (t + 1) / T);
     } else {
-      displaced = kick_drift_reference(p_, 0, n, kd, list_, u2_.data());
+      displaced = slice(0, n);
     }
+    if (fused) simd_.records_written();
     rebuild_due_ = displaced > 0;
     due_known_ = true;
     time_ = t_new;
@@ -304,7 +303,6 @@ class Simulation {
   ParallelForces<D> parallel_;
   SimdPairLoop<D> simd_;
   long simd_version_ = -1;  // the list version simd_ took
-  bool simd_in_use_ = false;  // simd_ gave the forces of this step
   bool rebuild_due_ = false;  // the rebuild test at the current positions, if known
   bool due_known_ = false;
   std::vector<double> u2_;    // scratch for the rebuild test
