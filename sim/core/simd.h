@@ -8,8 +8,8 @@
 // law serves the scalar loop (double) and this kernel (Simd4) alike. The
 // operations are what the laws need: + - * /, sqrt, fused multiply-add, a
 // comparison to a mask and a select; and what the kernel needs: loads,
-// stores, rounding to an integer (the minimum image), a 4 x 4 transpose and
-// horizontal sums.
+// stores, rounding to an integer (the minimum image), a 4 x 4 transpose, an
+// interleave and horizontal sums.
 #pragma once
 
 #include <cmath>
@@ -48,6 +48,17 @@ struct Simd4 {
   static Simd4 load(const double* p) { return Simd4(_mm256_loadu_pd(p)); }
   void store(double* p) const { _mm256_storeu_pd(p, v); }
 };
+// Two doubles: a slot of the kernel's 2D forces (x and y), in pass 2.
+struct Simd2 {
+  __m128d v;
+  Simd2() = default;
+  Simd2(double a) : v(_mm_set1_pd(a)) {}  // NOLINT: as above
+  explicit Simd2(__m128d a) : v(a) {}
+  static Simd2 load(const double* p) { return Simd2(_mm_loadu_pd(p)); }
+};
+inline Simd2 operator+(Simd2 a, Simd2 b) { return Simd2(_mm_add_pd(a.v, b.v)); }
+inline double lane(Simd2 a, int l) { return l == 0 ? _mm_cvtsd_f64(a.v) : _mm_cvtsd_f64(_mm_unpackhi_pd(a.v, a.v)); }
+
 // The lanes where a comparison held.
 struct Mask4 {
   __m256d m;
@@ -97,6 +108,14 @@ inline void transpose(const Simd4 (&r)[4], Simd4 (&c)[4]) {
   c[3] = Simd4(_mm256_permute2f128_pd(t1, t3, 0x31));
 }
 
+// Two vectors' lanes in pairs: lo = a0 b0 a1 b1, hi = a2 b2 a3 b3 (the
+// kernel's 2D slots, x and y side by side).
+inline void interleave(Simd4 a, Simd4 b, Simd4& lo, Simd4& hi) {
+  const __m256d t0 = _mm256_unpacklo_pd(a.v, b.v), t1 = _mm256_unpackhi_pd(a.v, b.v);  // a0 b0 a2 b2, a1 b1 a3 b3
+  lo = Simd4(_mm256_permute2f128_pd(t0, t1, 0x20));
+  hi = Simd4(_mm256_permute2f128_pd(t0, t1, 0x31));
+}
+
 #else  // the portable fallback: the same operations lane by lane
 
 struct Simd4 {
@@ -113,6 +132,15 @@ struct Simd4 {
     return {f(0), f(1), f(2), f(3)};
   }
 };
+struct Simd2 {
+  double v[2];
+  Simd2() = default;
+  Simd2(double a) : v{a, a} {}  // NOLINT: as above
+  Simd2(double a, double b) : v{a, b} {}
+  static Simd2 load(const double* p) { return {p[0], p[1]}; }
+};
+inline Simd2 operator+(Simd2 a, Simd2 b) { return {a.v[0] + b.v[0], a.v[1] + b.v[1]}; }
+inline double lane(Simd2 a, int l) { return a.v[l]; }
 struct Mask4 {
   bool m[4];
   int bits() const { return m[0] | m[1] << 1 | m[2] << 2 | m[3] << 3; }
@@ -143,6 +171,10 @@ inline double lane(Simd4 a, int l) { return a.v[l]; }
 inline double sum_lanes(Simd4 a) { return (a.v[0] + a.v[2]) + (a.v[1] + a.v[3]); }
 inline void transpose(const Simd4 (&r)[4], Simd4 (&c)[4]) {
   for (int k = 0; k < 4; ++k) c[k] = Simd4::map([&](int l) { return r[l].v[k]; });
+}
+inline void interleave(Simd4 a, Simd4 b, Simd4& lo, Simd4& hi) {
+  lo = {a.v[0], b.v[0], a.v[1], b.v[1]};
+  hi = {a.v[2], b.v[2], a.v[3], b.v[3]};
 }
 
 #endif

@@ -15,10 +15,17 @@
 //      (r_i - r_j) stored per pair, zero out of contact (one 256-bit sqrt or
 //      divide costs what a scalar one does, so the divider's work per pair
 //      falls to a quarter, though the fifth of the listed pairs out of
-//      contact now pay it too);
+//      contact now pay it too); the next block's sqrt and divide are issued
+//      before this block's law (software pipelining), so the divider is
+//      never idle waiting for the scheduler to drain;
 //   2. for each grain, the sum of its pairs' entries, + for the pairs it owns
-//      and - for those where it is j: a gather, one store per grain, and no
-//      read-modify-write of f at all.
+//      and - for those where it is j: a gather of one 16- or 32-byte slot
+//      per entry, one store per grain, and no read-modify-write of f at all.
+//      Each grain's row has a fixed width of kWidth entries (padded with a
+//      zero slot, the rare entries past it added after), so the loop has no
+//      exit that depends on the grain: a trip count that changed from grain
+//      to grain mispredicted about once a grain and threw the loads in
+//      flight away (docs/benchmarks.md, thirteenth session).
 // The sums run in another order than the scalar loop's, so forces and
 // measured sums agree with it to round-off, not to the bit; a plain and a
 // measuring step share pass 1's arithmetic, so a measurement moves the grains
@@ -142,8 +149,9 @@ class SimdPairLoop {
     for (std::size_t q = 0; q < m_across; ++q) set(interior_ + q, nl.across_i[q], nl.across_j[q]);
     pad(interior_ + m_across, padded_);
 
-    // Each grain's entries: the slots of the pairs it owns (F/r dr at k),
-    // then of those where it is j (-F/r dr at padded_ + k). Its own interior
+    // Each grain's entries: where in q_ its terms are (entry / kSlot: the
+    // slot), those of the pairs it owns (F/r dr at slot k), then of those
+    // where it is j (-F/r dr at slot padded_ + k). Its own interior
     // pairs are its row, contiguous; the rest are counted first.
     // rank_[k]: pair k's place among the pairs where its j is j, taken while
     // counting, so that the filling below is a plain scatter (a second
@@ -161,19 +169,30 @@ class SimdPairLoop {
     for (std::size_t g = 0; g < n_; ++g) {
       std::uint32_t e = entry_start_[g];
       if (g < nl.rows())
-        for (std::uint32_t k = nl.start[g]; k < nl.start[g + 1]; ++k) entry_[e++] = k;
+        for (std::uint32_t k = nl.start[g]; k < nl.start[g + 1]; ++k) entry_[e++] = at(k);
       entry_start_[g + 1] = e + next_[g];
       next_[g] = e;  // where g's other entries begin
     }
     // Pairs across a boundary own entries of both their grains; the counts
     // above interleave them, so their ranks order them.
-    for (std::size_t k = 0; k < m_in; ++k) entry_[next_[nl.nbr[k]] + rank_[k]] = static_cast<std::uint32_t>(padded_ + k);
+    for (std::size_t k = 0; k < m_in; ++k) entry_[next_[nl.nbr[k]] + rank_[k]] = at(padded_ + k);
     for (std::size_t q = 0; q < m_across; ++q) {
-      entry_[next_[nl.across_i[q]] + rank_[m_in + q]] = static_cast<std::uint32_t>(interior_ + q);
-      entry_[next_[nl.across_j[q]] + rank_[m_in + m_across + q]] = static_cast<std::uint32_t>(padded_ + interior_ + q);
+      entry_[next_[nl.across_i[q]] + rank_[m_in + q]] = at(interior_ + q);
+      entry_[next_[nl.across_j[q]] + rank_[m_in + m_across + q]] = at(padded_ + interior_ + q);
     }
     assert(entry_start_[n_] == entry_.size());
-    for (int d = 0; d < D; ++d) q_[d].resize(2 * padded_);  // pass 1 writes every slot
+    // Pass 2's rows: each grain's first kWidth entries, padded with the zero
+    // slot after the others, and the entries past kWidth apart, grain by grain.
+    const std::uint32_t zero = at(2 * padded_);
+    row_.resize(n_ * kWidth);
+    extra_.clear();
+    for (std::size_t g = 0; g < n_; ++g) {
+      const std::uint32_t b = entry_start_[g], c = entry_start_[g + 1] - b;
+      for (std::uint32_t m = 0; m < kWidth; ++m) row_[g * kWidth + m] = m < c ? entry_[b + m] : zero;
+      for (std::uint32_t m = kWidth; m < c; ++m) extra_.push_back({static_cast<std::uint32_t>(g), entry_[b + m]});
+    }
+    q_.resize((2 * padded_ + 1) * kSlot);  // pass 1 writes every slot but the last, the zero slot
+    std::fill(q_.end() - kSlot, q_.end(), 0.0);
     rec_.resize(n_ * kChunks);
     records_fresh_ = false;
   }
@@ -247,6 +266,14 @@ class SimdPairLoop {
  private:
   // A grain's record: x_0 .. x_{D-1}, v_0 .. v_{D-1}, zeros, in chunks of four.
   static constexpr int kChunks = (2 * D + 3) / 4;
+  // A slot of q_: F/r dr of one pair, its D components side by side (16
+  // bytes in 2D; 32 in 3D, with a zero, and in 4D).
+  static_assert(D <= 4, "a slot is one Simd2 or Simd4");
+  static constexpr std::size_t kSlot = D == 2 ? 2 : 4;
+  using Term = std::conditional_t<D == 2, Simd2, Simd4>;  // a slot in registers
+  // An entry: the slot's first double in q_ (the slot times kSlot), so that
+  // pass 2 takes its address in one instruction.
+  static std::uint32_t at(std::size_t slot) { return static_cast<std::uint32_t>(slot * kSlot); }
   struct alignas(32) Chunk {
     double c[4];
   };
@@ -275,7 +302,7 @@ class SimdPairLoop {
 
 
   // Pass 1 over the pairs [k_begin, k_end) (whole blocks of four): F/r dr of
-  // each into q_ at k, and its opposite at padded_ + k; the contact sums into
+  // each into slot k of q_, and its opposite into slot padded_ + k; the contact sums into
   // t. Across: the pairs across a boundary, with the box's sheared minimum
   // image (LeesEdwardsBox::separation, the same arithmetic lane by lane) and
   // the image's velocity; the interior pairs take r_i - r_j as it stands
@@ -283,11 +310,8 @@ class SimdPairLoop {
   template <bool Across, bool Measure, class Law>
   void forces_of_pairs(const Law& given_law, const LeesEdwardsBox<D>& box, std::size_t k_begin, std::size_t k_end,
                        SimdContactSums<D, Measure>& sums_out) {
-    std::array<double*, D> q, q_opposite;
-    for (int d = 0; d < D; ++d) {
-      q[d] = q_[d].data();
-      q_opposite[d] = q[d] + padded_;
-    }
+    double* const q = q_.data();
+    double* const q_opposite = q + padded_ * kSlot;
     // Local copies: the stores to q cannot then force reloads of the law's
     // constants, the box's or the sums (a thread's sums beside another's in
     // memory would also share its cache lines).
@@ -306,17 +330,22 @@ class SimdPairLoop {
     const std::uint32_t* const pj = pj_.data();
     const double* const sij_of = sij_.data();
     const double* const inv_smin = inv_smin_.data();
-    for (std::size_t k = k_begin; k < k_end; k += 4) {
-      Simd4 comp[4 * kChunks];
+    // The geometry of four pairs up to the divider's results: the front half
+    // of a block.
+    struct Front {
+      Simd4 comp[4 * kChunks];  // r_i - r_j, then v_i - v_j
+      Simd4 r2, r, inv_r;
+    };
+    const auto front = [&](std::size_t k, Front& g) __attribute__((always_inline)) {
       for (int c = 0; c < kChunks; ++c) {
         Simd4 rows[4], cols[4];
         for (int l = 0; l < 4; ++l)
           rows[l] = Simd4::load(rec[pi[k + l] * kChunks + c].c) - Simd4::load(rec[pj[k + l] * kChunks + c].c);
         transpose(rows, cols);
-        for (int r = 0; r < 4; ++r) comp[4 * c + r] = cols[r];
+        for (int r = 0; r < 4; ++r) g.comp[4 * c + r] = cols[r];
       }
-      Simd4* dr = comp;      // r_i - r_j
-      Simd4* dv = comp + D;  // v_i - v_j
+      Simd4* dr = g.comp;
+      Simd4* dv = g.comp + D;
       if constexpr (Across) {
         const Simd4 ny = nearbyint(dr[1] * Simd4(inv_side[1]));
         dr[1] = dr[1] - ny * Simd4(side[1]);
@@ -325,34 +354,51 @@ class SimdPairLoop {
         dr[0] = dr[0] - nearbyint(dr[0] * Simd4(inv_side[0])) * Simd4(side[0]);
         for (int d = 2; d < D; ++d) dr[d] = dr[d] - nearbyint(dr[d] * Simd4(inv_side[d])) * Simd4(side[d]);
       }
-      Simd4 r2 = dr[0] * dr[0];
-      for (int d = 1; d < D; ++d) r2 = mul_add(dr[d], dr[d], r2);
+      g.r2 = dr[0] * dr[0];
+      for (int d = 1; d < D; ++d) g.r2 = mul_add(dr[d], dr[d], g.r2);
+      // As in the scalar loop: 1 / r as r / r^2, the divide beside the sqrt.
+      g.r = sqrt(g.r2);
+      g.inv_r = g.r * (Simd4(1.0) / g.r2);
+    };
+    // The law, the stores and the sums: the back half.
+    const auto back = [&](std::size_t k, const Front& g) __attribute__((always_inline)) {
+      const Simd4* dr = g.comp;
+      const Simd4* dv = g.comp + D;
       const Simd4 sij = Simd4::load(sij_of + k);
       // !(r2 >= sigma_ij^2), as the scalar loop tests it: a NaN separation
       // counts as a contact, so that a blown-up state shows in the forces.
-      const Mask4 touch = not_at_least(r2, sij * sij);
-      // As in the scalar loop: 1 / r as r / r^2, the divide beside the sqrt.
-      const Simd4 r = sqrt(r2);
-      const Simd4 inv_r = r * (Simd4(1.0) / r2);
-      const Simd4 xi = sij - r;
+      const Mask4 touch = not_at_least(g.r2, sij * sij);
+      const Simd4 xi = sij - g.r;
       Simd4 v_n = dv[0] * dr[0];
       for (int d = 1; d < D; ++d) v_n = mul_add(dv[d], dr[d], v_n);
-      v_n = v_n * inv_r;
+      v_n = v_n * g.inv_r;
       ContactForceOf<Simd4> fc = law(xi, sij, v_n);
       // The measuring step also reads f_el: without this, F = f_el + f_vis
       // could fuse the multiply of f_el in a plain step only, and a
       // measurement would move the grains by a rounding.
       opaque(fc.elastic);
       opaque(fc.viscous);
-      const Simd4 f_over_r = select_or_zero(touch, fc.total() * inv_r);
+      const Simd4 f_over_r = select_or_zero(touch, fc.total() * g.inv_r);
       Simd4 fd[D];
-      for (int d = 0; d < D; ++d) {
-        fd[d] = f_over_r * dr[d];
-        fd[d].store(q[d] + k);
-        (-fd[d]).store(q_opposite[d] + k);
-      }
-      if constexpr (Measure) t.add(k, touch, dr, fd, select_or_zero(touch, fc.elastic * inv_r), law.energy(xi, sij),
+      for (int d = 0; d < D; ++d) fd[d] = f_over_r * dr[d];
+      store_slots(fd, q + k * kSlot, q_opposite + k * kSlot);
+      if constexpr (Measure) t.add(k, touch, dr, fd, select_or_zero(touch, fc.elastic * g.inv_r), law.energy(xi, sij),
                                    xi * Simd4::load(inv_smin + k));
+    };
+    // Software-pipelined: the next block's sqrt and divide are issued before
+    // this block's law, so that the divider (9 + 4.5 cycles a block, not
+    // pipelined) works while the law's chain waits on the results before;
+    // in program order one block at a time, the divider's users filled the
+    // scheduler and the next block's sqrt could not start.
+    if (k_begin < k_end) {
+      Front cur, next;
+      front(k_begin, cur);
+      for (std::size_t k = k_begin; k + 4 < k_end; k += 4) {
+        front(k + 4, next);
+        back(k, cur);
+        cur = next;
+      }
+      back(k_end - 4, cur);
     }
     sums_out = t;
   }
@@ -360,21 +406,43 @@ class SimdPairLoop {
   // Pass 2: the force on each grain of [g_lo, g_hi), the sum of its entries
   // (assigned, so p.f need not be cleared).
   void sum_per_grain(Particles<D>& p, std::size_t g_lo, std::size_t g_hi) const {
-    const std::uint32_t* start = entry_start_.data();
-    const std::uint32_t* entry = entry_.data();
-    std::array<const double*, D> q;
+    const std::uint32_t* const row = row_.data();
+    const double* const q = q_.data();
     std::array<double*, D> f;
-    for (int d = 0; d < D; ++d) {
-      q[d] = q_[d].data();
-      f[d] = p.f[d].data();
-    }
+    for (int d = 0; d < D; ++d) f[d] = p.f[d].data();
     for (std::size_t g = g_lo; g < g_hi; ++g) {
-      std::array<double, D> s{};
-      for (std::uint32_t e = start[g]; e < start[g + 1]; ++e) {
-        const std::uint32_t slot = entry[e];
-        for (int d = 0; d < D; ++d) s[d] += q[d][slot];
+      Term s(0.0);
+      for (std::uint32_t m = 0; m < kWidth; ++m) s = s + Term::load(q + row[g * kWidth + m]);
+      for (int d = 0; d < D; ++d) f[d][g] = lane(s, d);
+    }
+    // The entries past kWidth, in order: the same sums, term after term.
+    const auto first = std::lower_bound(extra_.begin(), extra_.end(), g_lo, [](const Extra& x, std::size_t g) { return x.g < g; });
+    for (auto x = first; x != extra_.end() && x->g < g_hi; ++x) {
+      const Term t = Term::load(q + x->entry);
+      for (int d = 0; d < D; ++d) f[d][x->g] += lane(t, d);
+    }
+  }
+
+  // Pass 1's stores: the four pairs' F/r dr (fd[d]: component d, lane by
+  // lane) into their slots from `at` on, their opposites from `opposite` on.
+  // A slot holds its D components side by side (kSlot doubles), so that pass
+  // 2 adds one 16- or 32-byte value per entry, not D scattered doubles.
+  [[gnu::always_inline]] static void store_slots(const Simd4 (&fd)[D], double* at, double* opposite) {
+    if constexpr (D == 2) {
+      Simd4 lo, hi;
+      interleave(fd[0], fd[1], lo, hi);
+      lo.store(at);
+      hi.store(at + 4);
+      (-lo).store(opposite);
+      (-hi).store(opposite + 4);
+    } else {
+      Simd4 rows[4], cols[4];
+      for (int r = 0; r < 4; ++r) rows[r] = r < D ? fd[r] : Simd4(0.0);
+      transpose(rows, cols);
+      for (std::size_t l = 0; l < 4; ++l) {
+        cols[l].store(at + l * kSlot);
+        (-cols[l]).store(opposite + l * kSlot);
       }
-      for (int d = 0; d < D; ++d) f[d][g] = s[d];
     }
   }
 
@@ -386,8 +454,16 @@ class SimdPairLoop {
   std::vector<std::uint32_t> pi_, pj_;
   std::vector<double> sij_, inv_smin_;       // sigma_ij and 1 / min(sigma_i, sigma_j) of each (a divide less in measuring)
   std::vector<double> inv_sigma_;            // scratch of prepare()
-  std::array<std::vector<double>, D> q_;     // F/r dr at k, its opposite at padded_ + k
+  std::vector<double> q_;                    // slots (kSlot doubles): F/r dr of pair k in slot k, its opposite in slot padded_ + k
   std::vector<std::uint32_t> entry_start_, entry_;  // each grain's slots in q_
+  // Pass 2's rows: kWidth entries per grain (the 2D bench case has 4.7 on
+  // average; 5 and 7 were slower), and the entries past them.
+  static constexpr std::uint32_t kWidth = D == 2 ? 6 : 11;
+  struct Extra {
+    std::uint32_t g, entry;  // sorted by g, in the grain's order
+  };
+  std::vector<std::uint32_t> row_;
+  std::vector<Extra> extra_;
   std::vector<std::uint32_t> next_, rank_;          // scratch of prepare()
 };
 
