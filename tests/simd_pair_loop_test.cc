@@ -29,17 +29,29 @@ static_assert(SimdLaw<Linear> && SimdLaw<HertzLaw> && SimdLaw<Contact<RepulsiveL
               SimdLaw<Contact<HalfIntegerPowerLaw, HertzDashpot>>);
 static_assert(!SimdLaw<Contact<PowerLaw, LinearDashpot>>, "pow() has no vector form: the scalar loop serves it");
 
+// The pairs of nl that grain g is part of: its entries in the kernel's pass 2.
+std::size_t entries_of(const NeighbourList& nl, std::uint32_t g) {
+  std::size_t c = std::count(nl.across_i.begin(), nl.across_i.end(), g) +
+                  std::count(nl.across_j.begin(), nl.across_j.end(), g) + std::count(nl.nbr.begin(), nl.nbr.end(), g);
+  if (g < nl.rows()) c += nl.start[g + 1] - nl.start[g];
+  return c;
+}
+
+// big_sigma > 0: grain 0 takes that diameter, so that it has more entries
+// than a row of pass 2 holds (the entries past the row are added after).
 template <int D, class Law>
 void check_against_reference(int n, double phi, const Law& law, Dispersion disp = Dispersion::poly,
-                             double v_scale = 0.1) {
+                             double v_scale = 0.1, double big_sigma = 0.0) {
   auto box = testing::cubic_box<D>(n, phi, 1e-2, disp);
   box.set_time(37.3);  // a non-trivial Lees-Edwards offset
   Particles<D> ref = testing::random_particles<D>(n, box, 11, v_scale, disp);
   ASSERT_EQ(ref.size(), static_cast<std::size_t>(n));
+  if (big_sigma > 0.0) ref.sigma[0] = big_sigma;
   Particles<D> fast = ref;
   ContactSums<D> s_ref, s_fast;
   const NeighbourList nl = build_cell_list(fast, box, 0.3);
   ASSERT_GT(nl.across_i.size(), 0u);  // the boundary pairs take the scalar loop's path
+  if (big_sigma > 0.0) ASSERT_GT(entries_of(nl, 0), 2u * (D == 2 ? 6u : 11u));  // kWidth (simd_pair_loop.h), twice
   compute_forces<true>(ref, box, build_all_pairs(ref, box, 0.3), law, &s_ref);
   SimdPairLoop<D> simd;
   simd.prepare(nl, fast);
@@ -77,6 +89,10 @@ TEST(SimdPairLoop, APartialBlockAndAPartialPackAddUp2D) {
 }
 TEST(SimdPairLoop, HertzForcesAndSumsAreTheScalarLoops3D) {
   check_against_reference<3>(1500, 0.64, HertzLaw{{1.0}, {1.0}});
+}
+TEST(SimdPairLoop, AGrainWithMoreEntriesThanARowHoldsAddsThemAll) {
+  check_against_reference<2>(2000, 0.84, Linear{{1.0}, {1.0}}, Dispersion::poly, 0.1, 6.0);
+  check_against_reference<3>(1500, 0.64, HertzLaw{{1.0}, {1.0}}, Dispersion::mono, 0.1, 4.0);
 }
 TEST(SimdPairLoop, HalfIntegerAndLennardJonesLawsAreTheScalarLoops) {
   check_against_reference<2>(1002, 0.84, Contact<HalfIntegerPowerLaw, LinearDashpot>{{1.0, 5}, {1.0}},
