@@ -149,13 +149,15 @@ class SimdPairLoop {
     for (std::size_t q = 0; q < m_across; ++q) set(interior_ + q, nl.across_i[q], nl.across_j[q]);
     pad(interior_ + m_across, padded_);
 
-    // Each grain's entries: where in q_ its terms are (entry / kSlot: the
-    // slot), those of the pairs it owns (F/r dr at slot k), then of those
-    // where it is j (-F/r dr at slot padded_ + k). Its own interior
-    // pairs are its row, contiguous; the rest are counted first.
-    // rank_[k]: pair k's place among the pairs where its j is j, taken while
-    // counting, so that the filling below is a plain scatter (a second
-    // read-modify-write of the counters made this pass twice as slow).
+    // Each grain's entries, in pass 2's rows of kWidth (padded with the zero
+    // slot after all the others; the entries past kWidth apart, in extra_):
+    // where in q_ its terms are (entry / kSlot: the slot). First those of the
+    // pairs it owns (F/r dr at slot k: its interior row, contiguous), then,
+    // in the order of k, those where it is j (-F/r dr at slot padded_ + k)
+    // and those of the pairs across a boundary that it owns.
+    // rank_[k]: pair k's place among the latter, taken while counting, so
+    // that the filling below is a plain scatter (a second read-modify-write
+    // of the counters made this pass twice as slow).
     next_.assign(n_, 0);
     rank_.resize(m_in + 2 * m_across);
     for (std::size_t k = 0; k < m_in; ++k) rank_[k] = next_[nl.nbr[k]]++;
@@ -163,34 +165,23 @@ class SimdPairLoop {
       rank_[m_in + q] = next_[nl.across_i[q]]++;
       rank_[m_in + m_across + q] = next_[nl.across_j[q]]++;
     }
-    entry_start_.resize(n_ + 1);
-    entry_start_[0] = 0;
-    entry_.resize(2 * (m_in + m_across));
-    for (std::size_t g = 0; g < n_; ++g) {
-      std::uint32_t e = entry_start_[g];
-      if (g < nl.rows())
-        for (std::uint32_t k = nl.start[g]; k < nl.start[g + 1]; ++k) entry_[e++] = at(k);
-      entry_start_[g + 1] = e + next_[g];
-      next_[g] = e;  // where g's other entries begin
-    }
-    // Pairs across a boundary own entries of both their grains; the counts
-    // above interleave them, so their ranks order them.
-    for (std::size_t k = 0; k < m_in; ++k) entry_[next_[nl.nbr[k]] + rank_[k]] = at(padded_ + k);
-    for (std::size_t q = 0; q < m_across; ++q) {
-      entry_[next_[nl.across_i[q]] + rank_[m_in + q]] = at(interior_ + q);
-      entry_[next_[nl.across_j[q]] + rank_[m_in + m_across + q]] = at(padded_ + interior_ + q);
-    }
-    assert(entry_start_[n_] == entry_.size());
-    // Pass 2's rows: each grain's first kWidth entries, padded with the zero
-    // slot after the others, and the entries past kWidth apart, grain by grain.
-    const std::uint32_t zero = at(2 * padded_);
-    row_.resize(n_ * kWidth);
+    row_.assign(n_ * kWidth, at(2 * padded_));
     extra_.clear();
-    for (std::size_t g = 0; g < n_; ++g) {
-      const std::uint32_t b = entry_start_[g], c = entry_start_[g + 1] - b;
-      for (std::uint32_t m = 0; m < kWidth; ++m) row_[g * kWidth + m] = m < c ? entry_[b + m] : zero;
-      for (std::uint32_t m = kWidth; m < c; ++m) extra_.push_back({static_cast<std::uint32_t>(g), entry_[b + m]});
+    const auto place = [&](std::uint32_t g, std::uint32_t m, std::uint32_t entry) {
+      if (m < kWidth)
+        row_[std::size_t{g} * kWidth + m] = entry;
+      else
+        extra_.push_back({g, m, entry});
+    };
+    const auto owned = [&](std::uint32_t g) { return g < nl.rows() ? nl.start[g + 1] - nl.start[g] : 0u; };
+    for (std::uint32_t g = 0; g < nl.rows(); ++g)
+      for (std::uint32_t k = nl.start[g]; k < nl.start[g + 1]; ++k) place(g, k - nl.start[g], at(k));
+    for (std::size_t k = 0; k < m_in; ++k) place(nl.nbr[k], owned(nl.nbr[k]) + rank_[k], at(padded_ + k));
+    for (std::size_t q = 0; q < m_across; ++q) {
+      place(nl.across_i[q], owned(nl.across_i[q]) + rank_[m_in + q], at(interior_ + q));
+      place(nl.across_j[q], owned(nl.across_j[q]) + rank_[m_in + m_across + q], at(padded_ + interior_ + q));
     }
+    std::sort(extra_.begin(), extra_.end(), [](const Extra& a, const Extra& b) { return a.g != b.g ? a.g < b.g : a.m < b.m; });
     q_.resize((2 * padded_ + 1) * kSlot);  // pass 1 writes every slot but the last, the zero slot
     std::fill(q_.end() - kSlot, q_.end(), 0.0);
     rec_.resize(n_ * kChunks);
@@ -455,12 +446,11 @@ class SimdPairLoop {
   std::vector<double> sij_, inv_smin_;       // sigma_ij and 1 / min(sigma_i, sigma_j) of each (a divide less in measuring)
   std::vector<double> inv_sigma_;            // scratch of prepare()
   std::vector<double> q_;                    // slots (kSlot doubles): F/r dr of pair k in slot k, its opposite in slot padded_ + k
-  std::vector<std::uint32_t> entry_start_, entry_;  // each grain's slots in q_
   // Pass 2's rows: kWidth entries per grain (the 2D bench case has 4.7 on
   // average; 5 and 7 were slower), and the entries past them.
   static constexpr std::uint32_t kWidth = D == 2 ? 6 : 11;
   struct Extra {
-    std::uint32_t g, entry;  // sorted by g, in the grain's order
+    std::uint32_t g, m, entry;  // the grain, the entry's place among its entries, the entry
   };
   std::vector<std::uint32_t> row_;
   std::vector<Extra> extra_;
