@@ -37,8 +37,10 @@ std::size_t entries_of(const NeighbourList& nl, std::uint32_t g) {
   return c;
 }
 
-// big_sigma > 0: grain 0 takes that diameter, so that it has more entries
-// than a row of pass 2 holds (the entries past the row are added after).
+// big_sigma > 0: the middle grain takes that diameter, so that it has more
+// entries than a row of pass 2 holds (the entries past the row are added
+// after), as the pair's i and as its j, and lies in the second of three
+// threads' slices.
 template <int D, class Law>
 void check_against_reference(int n, double phi, const Law& law, Dispersion disp = Dispersion::poly,
                              double v_scale = 0.1, double big_sigma = 0.0) {
@@ -46,12 +48,16 @@ void check_against_reference(int n, double phi, const Law& law, Dispersion disp 
   box.set_time(37.3);  // a non-trivial Lees-Edwards offset
   Particles<D> ref = testing::random_particles<D>(n, box, 11, v_scale, disp);
   ASSERT_EQ(ref.size(), static_cast<std::size_t>(n));
-  if (big_sigma > 0.0) ref.sigma[0] = big_sigma;
+  const std::uint32_t big = static_cast<std::uint32_t>(n / 2);
+  if (big_sigma > 0.0) ref.sigma[big] = big_sigma;
   Particles<D> fast = ref;
   ContactSums<D> s_ref, s_fast;
   const NeighbourList nl = build_cell_list(fast, box, 0.3);
   ASSERT_GT(nl.across_i.size(), 0u);  // the boundary pairs take the scalar loop's path
-  if (big_sigma > 0.0) ASSERT_GT(entries_of(nl, 0), 2u * (D == 2 ? 6u : 11u));  // kWidth (simd_pair_loop.h), twice
+  if (big_sigma > 0.0) {
+    ASSERT_GT(entries_of(nl, big), 2u * SimdPairLoop<D>::kWidth);
+    ASSERT_GT(std::count(nl.nbr.begin(), nl.nbr.end(), big), 0);  // the j of some pairs
+  }
   compute_forces<true>(ref, box, build_all_pairs(ref, box, 0.3), law, &s_ref);
   SimdPairLoop<D> simd;
   simd.prepare(nl, fast);

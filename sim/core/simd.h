@@ -1,5 +1,6 @@
 // Four doubles as one value: the lane type of the vector pair kernel
-// (simd_pair_loop.h). With AVX2 (chosen at build time: -march=native on a CPU
+// (simd_pair_loop.h); and Simd2, two doubles, a 2D force slot of its pass 2
+// (loads and adds only). With AVX2 (chosen at build time: -march=native on a CPU
 // that has it) each operation is one instruction on a 256-bit register; the
 // portable fallback does the same arithmetic lane by lane, so a build for any
 // CPU gives the same numbers up to the contraction of multiply-adds.

@@ -38,6 +38,7 @@
 #include <cassert>
 #include <omp.h>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "box.h"
@@ -116,6 +117,11 @@ struct SimdContactSums<D, true> {
 template <int D>
 class SimdPairLoop {
  public:
+  // The entries in a row of pass 2 (below): the 2D bench case has 4.7 per
+  // grain on average, 5 and 7 were slower than 6; the 3D one 8 (11 chosen
+  // among 6 to 15; docs/benchmarks.md, thirteenth session).
+  static constexpr std::uint32_t kWidth = D == 2 ? 6 : 11;
+
   // Takes the pairs of nl for the particles of p (their order and
   // diameters): call again whenever the list is made anew.
   void prepare(const NeighbourList& nl, const Particles<D>& p) {
@@ -152,12 +158,14 @@ class SimdPairLoop {
     // Each grain's entries, in pass 2's rows of kWidth (padded with the zero
     // slot after all the others; the entries past kWidth apart, in extra_):
     // where in q_ its terms are (entry / kSlot: the slot). First those of the
-    // pairs it owns (F/r dr at slot k: its interior row, contiguous), then,
-    // in the order of k, those where it is j (-F/r dr at slot padded_ + k)
-    // and those of the pairs across a boundary that it owns.
-    // rank_[k]: pair k's place among the latter, taken while counting, so
-    // that the filling below is a plain scatter (a second read-modify-write
-    // of the counters made this pass twice as slow).
+    // pairs it owns (F/r dr at slot k: its interior row, contiguous), then
+    // the others: the interior pairs where it is j (-F/r dr at slot
+    // padded_ + k) in the order of k, then the pairs across a boundary in the
+    // order of q, where it is i (slot interior_ + q) or j (-, slot
+    // padded_ + interior_ + q). rank_: each such entry's place among the
+    // others, taken while counting, so that the filling below is a plain
+    // scatter (a second read-modify-write of the counters made this pass
+    // twice as slow).
     next_.assign(n_, 0);
     rank_.resize(m_in + 2 * m_across);
     for (std::size_t k = 0; k < m_in; ++k) rank_[k] = next_[nl.nbr[k]]++;
@@ -165,6 +173,7 @@ class SimdPairLoop {
       rank_[m_in + q] = next_[nl.across_i[q]]++;
       rank_[m_in + m_across + q] = next_[nl.across_j[q]]++;
     }
+    assert((2 * padded_ + 1) * kSlot <= UINT32_MAX);  // every entry, the zero slot's too, fits at()
     row_.assign(n_ * kWidth, at(2 * padded_));
     extra_.clear();
     const auto place = [&](std::uint32_t g, std::uint32_t m, std::uint32_t entry) {
@@ -446,9 +455,7 @@ class SimdPairLoop {
   std::vector<double> sij_, inv_smin_;       // sigma_ij and 1 / min(sigma_i, sigma_j) of each (a divide less in measuring)
   std::vector<double> inv_sigma_;            // scratch of prepare()
   std::vector<double> q_;                    // slots (kSlot doubles): F/r dr of pair k in slot k, its opposite in slot padded_ + k
-  // Pass 2's rows: kWidth entries per grain (the 2D bench case has 4.7 on
-  // average; 5 and 7 were slower), and the entries past them.
-  static constexpr std::uint32_t kWidth = D == 2 ? 6 : 11;
+  // Pass 2's rows: kWidth entries per grain, and the entries past them.
   struct Extra {
     std::uint32_t g, m, entry;  // the grain, the entry's place among its entries, the entry
   };
