@@ -24,8 +24,9 @@
 //      Each grain's row has a fixed width of kWidth entries (padded with a
 //      zero slot, the rare entries past it added after), so the loop has no
 //      exit that depends on the grain: a trip count that changed from grain
-//      to grain mispredicted about once a grain and threw the loads in
-//      flight away (docs/benchmarks.md, thirteenth session).
+//      to grain likely mispredicted about once a grain and threw the loads
+//      in flight away (fixed rows took pass 2 from 25 to 18-20 % of a step;
+//      docs/benchmarks.md, thirteenth session).
 // The sums run in another order than the scalar loop's, so forces and
 // measured sums agree with it to round-off, not to the bit; a plain and a
 // measuring step share pass 1's arithmetic, so a measurement moves the grains
