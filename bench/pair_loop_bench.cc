@@ -280,6 +280,19 @@ void BM_simd_kernel(benchmark::State& bm) {
   report(bm, bad);
 }
 
+// What the kernel's prepare() costs (once per list made anew: at this rate
+// about every 30 steps, for the inner list's filterings), in the same units
+// as a pass: ns per particle.
+void BM_simd_prepare(benchmark::State& bm) {
+  const LiveState& st = state();
+  SimdPairLoop<2> simd;
+  for (auto _ : bm) {
+    simd.prepare(st.interior, st.p);
+    benchmark::ClobberMemory();
+  }
+  report(bm, 0);
+}
+
 BENCHMARK(BM_scalar<false>)->Name("scalar_plain");
 BENCHMARK(BM_scalar<true>)->Name("scalar_measuring");
 BENCHMARK(BM_packed_records)->Name("packed_records");
@@ -287,6 +300,7 @@ BENCHMARK(BM_flat_owner)->Name("flat_owner");
 BENCHMARK(BM_float_test)->Name("float_test");
 BENCHMARK(BM_simd_kernel<false>)->Name("simd_kernel_plain");
 BENCHMARK(BM_simd_kernel<true>)->Name("simd_kernel_measuring");
+BENCHMARK(BM_simd_prepare)->Name("simd_prepare");
 
 }  // namespace
 }  // namespace jamscale

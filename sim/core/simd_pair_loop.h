@@ -136,26 +136,30 @@ class SimdPairLoop {
     inv_smin_.resize(padded_);
     inv_sigma_.resize(n_);
     for (std::size_t i = 0; i < n_; ++i) inv_sigma_[i] = 1.0 / p.sigma[i];  // a divide per grain, not per pair
+    // Raw pointers here and below: the rare push_back of place() would
+    // otherwise make the compiler load the members and the list's arrays
+    // again at every entry.
+    std::uint32_t* const pi = pi_.data();
+    std::uint32_t* const pj = pj_.data();
+    double* const sij = sij_.data();
+    double* const inv_smin = inv_smin_.data();
+    const double* const sigma = p.sigma.data();
+    const double* const inv_sigma = inv_sigma_.data();
     const auto set = [&](std::size_t k, std::uint32_t i, std::uint32_t j) {
-      pi_[k] = i;
-      pj_[k] = j;
-      sij_[k] = 0.5 * (p.sigma[i] + p.sigma[j]);
-      inv_smin_[k] = std::max(inv_sigma_[i], inv_sigma_[j]);
+      pi[k] = i;
+      pj[k] = j;
+      sij[k] = 0.5 * (sigma[i] + sigma[j]);
+      inv_smin[k] = std::max(inv_sigma[i], inv_sigma[j]);
     };
     // Padding pairs (0, 0) have sigma_ij = 0: never in contact, so F/r = 0.
     const auto pad = [&](std::size_t from, std::size_t to) {
       for (std::size_t k = from; k < to; ++k) {
-        pi_[k] = pj_[k] = 0;
-        sij_[k] = 0.0;
-        inv_smin_[k] = 1.0;
+        pi[k] = pj[k] = 0;
+        sij[k] = 0.0;
+        inv_smin[k] = 1.0;
       }
     };
-    for (std::size_t i = 0; i < nl.rows(); ++i)
-      for (std::uint32_t k = nl.start[i]; k < nl.start[i + 1]; ++k) set(k, static_cast<std::uint32_t>(i), nl.nbr[k]);
-    pad(m_in, interior_);
-    for (std::size_t q = 0; q < m_across; ++q) set(interior_ + q, nl.across_i[q], nl.across_j[q]);
-    pad(interior_ + m_across, padded_);
-
+    assert((2 * padded_ + 1) * kSlot <= UINT32_MAX);  // every entry, the zero slot's too, fits at()
     // Each grain's entries, in pass 2's rows of kWidth (padded with the zero
     // slot after all the others; the entries past kWidth apart, in extra_):
     // where in q_ its terms are (entry / kSlot: the slot). First those of the
@@ -163,33 +167,44 @@ class SimdPairLoop {
     // the others: the interior pairs where it is j (-F/r dr at slot
     // padded_ + k) in the order of k, then the pairs across a boundary in the
     // order of q, where it is i (slot interior_ + q) or j (-, slot
-    // padded_ + interior_ + q). rank_: each such entry's place among the
-    // others, taken while counting, so that the filling below is a plain
-    // scatter (a second read-modify-write of the counters made this pass
-    // twice as slow).
-    next_.assign(n_, 0);
-    rank_.resize(m_in + 2 * m_across);
-    for (std::size_t k = 0; k < m_in; ++k) rank_[k] = next_[nl.nbr[k]]++;
-    for (std::size_t q = 0; q < m_across; ++q) {
-      rank_[m_in + q] = next_[nl.across_i[q]]++;
-      rank_[m_in + m_across + q] = next_[nl.across_j[q]]++;
-    }
-    assert((2 * padded_ + 1) * kSlot <= UINT32_MAX);  // every entry, the zero slot's too, fits at()
+    // padded_ + interior_ + q). next_[g]: the place of g's next entry.
     row_.assign(n_ * kWidth, at(2 * padded_));
     extra_.clear();
+    next_.assign(n_, 0);
+    std::uint32_t* const row = row_.data();
+    std::uint32_t* const next = next_.data();
     const auto place = [&](std::uint32_t g, std::uint32_t m, std::uint32_t entry) {
-      if (m < kWidth)
-        row_[std::size_t{g} * kWidth + m] = entry;
+      if (m < kWidth) [[likely]]
+        row[std::size_t{g} * kWidth + m] = entry;
       else
         extra_.push_back({g, m, entry});
     };
-    const auto owned = [&](std::uint32_t g) { return g < nl.rows() ? nl.start[g + 1] - nl.start[g] : 0u; };
-    for (std::uint32_t g = 0; g < nl.rows(); ++g)
-      for (std::uint32_t k = nl.start[g]; k < nl.start[g + 1]; ++k) place(g, k - nl.start[g], at(k));
-    for (std::size_t k = 0; k < m_in; ++k) place(nl.nbr[k], owned(nl.nbr[k]) + rank_[k], at(padded_ + k));
+    // One pass over the interior rows: each pair's terms, and its entry
+    // among those of the grain that owns it; then one read-modify-write of
+    // next_ per further entry. A pass that counted ranks first, then placed
+    // them, took 42 us a call in bench/pair_loop_bench's simd_prepare, this
+    // 34, and with the raw pointers 29 to 31 (docs/benchmarks.md, fourteenth
+    // session): at 1e-4 a call comes about every 30 steps.
+    const std::uint32_t* const start = nl.start.data();
+    const std::uint32_t* const nbr = nl.nbr.data();
+    for (std::uint32_t g = 0; g < nl.rows(); ++g) {
+      const std::uint32_t k_lo = start[g], k_hi = start[g + 1];
+      next[g] = k_hi - k_lo;
+      for (std::uint32_t k = k_lo; k < k_hi; ++k) {
+        set(k, g, nbr[k]);
+        place(g, k - k_lo, at(k));
+      }
+    }
+    pad(m_in, interior_);
+    for (std::size_t q = 0; q < m_across; ++q) set(interior_ + q, nl.across_i[q], nl.across_j[q]);
+    pad(interior_ + m_across, padded_);
+    for (std::size_t k = 0; k < m_in; ++k) {
+      const std::uint32_t j = nbr[k];
+      place(j, next[j]++, at(padded_ + k));
+    }
     for (std::size_t q = 0; q < m_across; ++q) {
-      place(nl.across_i[q], owned(nl.across_i[q]) + rank_[m_in + q], at(interior_ + q));
-      place(nl.across_j[q], owned(nl.across_j[q]) + rank_[m_in + m_across + q], at(padded_ + interior_ + q));
+      place(nl.across_i[q], next[nl.across_i[q]]++, at(interior_ + q));
+      place(nl.across_j[q], next[nl.across_j[q]]++, at(padded_ + interior_ + q));
     }
     std::sort(extra_.begin(), extra_.end(), [](const Extra& a, const Extra& b) { return a.g != b.g ? a.g < b.g : a.m < b.m; });
     q_.resize((2 * padded_ + 1) * kSlot);  // pass 1 writes every slot but the last, the zero slot
@@ -462,7 +477,7 @@ class SimdPairLoop {
   };
   std::vector<std::uint32_t> row_;
   std::vector<Extra> extra_;
-  std::vector<std::uint32_t> next_, rank_;          // scratch of prepare()
+  std::vector<std::uint32_t> next_;                 // scratch of prepare()
 };
 
 JAMSCALE_SIMD_NAMESPACE_END
