@@ -25,6 +25,10 @@ template <int D>
 void check_cell_list_equals_all_pairs(int n, double phi) {
   auto box = testing::cubic_box<D>(n, phi, 1e-3);
   auto p = testing::random_particles<D>(n, box, 11 * D);
+  // The same grains in cell order, as production runs keep them (a spatial
+  // sort at each build): the builder then skips the cells below a grain's.
+  auto in_cell_order = p;
+  in_cell_order.permute(sort_into_cells(p, list_grid(p, box, 0.3)).members);
   // Many offsets, wrapping the boundary many times over, including offsets
   // that are not multiples of the cell side.
   for (int k = 0; k < 60; ++k) {
@@ -38,6 +42,16 @@ void check_cell_list_equals_all_pairs(int n, double phi) {
     ASSERT_EQ(fast.nbr, slow.nbr);
     ASSERT_EQ(fast.across_i, slow.across_i);
     ASSERT_EQ(fast.across_j, slow.across_j);
+    // In cell order (the stencil's lower half skipped): the same list as
+    // the twin's, for those grains, on one thread and on three.
+    const auto slow_sorted = build_all_pairs(in_cell_order, box, 0.3);
+    for (const int threads : {1, 3}) {
+      const auto sorted = build_cell_list(in_cell_order, box, 0.3, nullptr, threads);
+      ASSERT_EQ(sorted.start, slow_sorted.start) << "offset " << box.offset();
+      ASSERT_EQ(sorted.nbr, slow_sorted.nbr);
+      ASSERT_EQ(sorted.across_i, slow_sorted.across_i);
+      ASSERT_EQ(sorted.across_j, slow_sorted.across_j);
+    }
     // Searched on three threads: the same list.
     const auto threaded = build_cell_list(p, box, 0.3, nullptr, 3);
     ASSERT_EQ(threaded.start, fast.start);

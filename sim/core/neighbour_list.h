@@ -264,6 +264,22 @@ NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& bo
     folds[cflat] = fold;
   }
 
+  // Whether the grains are in cell order (particle m is member m, as after
+  // the spatial sort of every production build): then every j > i lies in
+  // i's own cell past i or in a cell numbered above i's, and the cells below
+  // are skipped, about half of the stencil. The list is the same (those cells
+  // hold only j < i); the build's share of a 3D run fell from 14 to 9 %
+  // (docs/benchmarks.md, fourteenth session).
+  bool in_cell_order = true;
+  for (std::size_t m = 0; m < n; ++m) in_cell_order &= members[m] == m;
+  // The first of each cell's stencil (ascending) at or above the cell itself.
+  std::vector<std::uint32_t> stencil_from(ncells);
+  for (std::size_t c = 0; c < ncells; ++c)
+    stencil_from[c] = in_cell_order ? static_cast<std::uint32_t>(std::lower_bound(stencil.begin() + stencil_start[c],
+                                                                                 stencil.begin() + stencil_start[c + 1], c) -
+                                                                stencil.begin())
+                                    : stencil_start[c];
+
   // The most grains in any cell's stencil: room enough for one row.
   std::size_t most = 0;
   for (std::size_t c = 0; c < ncells; ++c) {
@@ -286,9 +302,10 @@ NeighbourList build_cell_list(const Particles<D>& p, const LeesEdwardsBox<D>& bo
       const std::uint32_t ci = cell_of[i];
       const bool fold = folds[ci];
       std::size_t n_interior = 0, n_across = 0;
-      for (std::uint32_t s = stencil_start[ci]; s < stencil_start[ci + 1]; ++s) {
+      for (std::uint32_t s = stencil_from[ci]; s < stencil_start[ci + 1]; ++s) {
         const std::uint32_t cj = stencil[s];
-        for (std::uint32_t m = cell_start[cj]; m < cell_start[cj + 1]; ++m) {
+        const std::uint32_t m_from = in_cell_order && cj == ci ? static_cast<std::uint32_t>(i + 1) : cell_start[cj];
+        for (std::uint32_t m = m_from; m < cell_start[cj + 1]; ++m) {
           const std::uint32_t j = members[m];
           const Vec<D> rj = p.position(j);
           PairSeparation<D> sep;

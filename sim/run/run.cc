@@ -32,7 +32,9 @@ namespace {
 
 // Production runs reorder the particles in space (cache locality).
 SimOptions production_options(const RunParams& p) {
-  SimOptions o{p.threads, true};
+  SimOptions o;
+  o.threads = p.threads;
+  o.spatial_sort = true;
   o.simd = p.simd;
   return o;
 }
