@@ -282,7 +282,8 @@ void BM_simd_kernel(benchmark::State& bm) {
 
 // What the kernel's prepare() costs (once per list made anew: at this rate
 // about every 30 steps, for the inner list's filterings), in the same units
-// as a pass: ns per particle.
+// as a pass: ns per particle (the time per call divided by N), on the
+// interior pairs as the other variants.
 void BM_simd_prepare(benchmark::State& bm) {
   const LiveState& st = state();
   SimdPairLoop<2> simd;

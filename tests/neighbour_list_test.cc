@@ -29,6 +29,10 @@ void check_cell_list_equals_all_pairs(int n, double phi) {
   // sort at each build): the builder then skips the cells below a grain's.
   auto in_cell_order = p;
   in_cell_order.permute(sort_into_cells(p, list_grid(p, box, 0.3)).members);
+  {
+    const auto members = sort_into_cells(in_cell_order, list_grid(in_cell_order, box, 0.3)).members;
+    for (std::size_t m = 0; m < members.size(); ++m) ASSERT_EQ(members[m], m);  // the builder's skip applies
+  }
   // Many offsets, wrapping the boundary many times over, including offsets
   // that are not multiples of the cell side.
   for (int k = 0; k < 60; ++k) {

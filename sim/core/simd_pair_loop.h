@@ -181,10 +181,11 @@ class SimdPairLoop {
     };
     // One pass over the interior rows: each pair's terms, and its entry
     // among those of the grain that owns it; then one read-modify-write of
-    // next_ per further entry. A pass that counted ranks first, then placed
-    // them, took 42 us a call in bench/pair_loop_bench's simd_prepare, this
-    // 34, and with the raw pointers 29 to 31 (docs/benchmarks.md, fourteenth
-    // session): at 1e-4 a call comes about every 30 steps.
+    // next_ per further entry. On the bench case's interior pairs
+    // (bench/pair_loop_bench, simd_prepare) a pass that counted ranks first,
+    // then placed them, took 42 us a call (21 ns a grain), this 34, and with
+    // the raw pointers 29 to 31 (docs/benchmarks.md, fourteenth session): at
+    // gdot = 1e-4 a call comes about every 30 steps.
     const std::uint32_t* const start = nl.start.data();
     const std::uint32_t* const nbr = nl.nbr.data();
     for (std::uint32_t g = 0; g < nl.rows(); ++g) {
