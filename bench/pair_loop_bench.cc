@@ -56,7 +56,7 @@ LiveState make_state() {
     return static_cast<double>(s >> 11) * 0x1.0p-53;
   };
   for (int i = 0; i < n; ++i) p.set_position(i, {u() * L[0], u() * L[1]});
-  Simulation<2, Linear> sim(std::move(p), box, Linear{{1.0}, {1.0}}, 0.2, 0.3, {1, true});
+  Simulation<2, Linear> sim(std::move(p), box, Linear{{1.0}, {1.0}}, 0.2, 0.3, {.threads = 1, .spatial_sort = true});
   sim.relax(5000, 0.2, 0.2, 0.02);
   for (int k = 0; k < 20000; ++k) sim.step();
   LiveState st{sim.particles(), sim.box(), sim.law(), {}, {}, {}, {}};

@@ -97,7 +97,7 @@ void check_inner_list_gives_the_outer_lists_forces(int n, double phi) {
   auto box = testing::cubic_box<D>(n, phi, 0.01);
   auto p = testing::random_particles<D>(n, box, 8, 0.05);
   using Law = Contact<LinearSpring, LinearDashpot>;
-  Simulation<D, Law> sim(std::move(p), box, Law{{1.0}, {1.0}}, 0.1, 0.3, {1, true});
+  Simulation<D, Law> sim(std::move(p), box, Law{{1.0}, {1.0}}, 0.1, 0.3, {.threads = 1, .spatial_sort = true});
   ASSERT_LT(sim.verlet().inner_skin(), sim.verlet().skin());
   sim.relax(5000, 0.2, 0.2, 0.02);
   std::size_t inner = 0, outer = 0;

@@ -107,7 +107,7 @@ template <int D>
 void check_interior_pairs_skip_the_image_exactly(int n, double phi) {
   auto box = testing::cubic_box<D>(n, phi, 0.05);
   auto p = testing::random_particles<D>(n, box, 21, 0.05);
-  Simulation<D, Linear> sim(std::move(p), box, Linear{{1.0}, {1.0}}, 0.1, 0.3, {1, true});
+  Simulation<D, Linear> sim(std::move(p), box, Linear{{1.0}, {1.0}}, 0.1, 0.3, {.threads = 1, .spatial_sort = true});
   sim.relax(5000, 0.2, 0.2, 0.02);
   std::size_t interior = 0, across = 0;
   for (int s = 0; s < 1500; ++s) {

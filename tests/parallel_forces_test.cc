@@ -84,7 +84,7 @@ TEST(Parallel, ThreadedSortedRunFollowsTheSerialRun) {
   plain.relax(20000, 0.1, 0.2, 0.02);
   for (int s = 0; s < 200; ++s) plain.step();  // leave the soft start behind
   const auto st = plain.state();
-  SimOptions threaded{2, true};
+  SimOptions threaded{.threads = 2, .spatial_sort = true};
   threaded.simd = false;  // ParallelForces and the sliced update, not the vector kernel
   Simulation<2, Linear> fast(st.particles, box, Linear{{1.0}, {1.0}}, 0.2, 0.3, threaded);
   fast.restore(st);

@@ -158,10 +158,10 @@ TEST(SimdPairLoop, TwoThreadsRunTheOneThreadTrajectoryToTheBit) {
   const int n = 2000;
   auto box = testing::cubic_box<2>(n, 0.85, 1e-3);
   Particles<2> p = testing::random_particles<2>(n, box, 5, 0.0);
-  Simulation<2, Linear> one(p, box, Linear{{1.0}, {1.0}}, 0.2, 0.3, SimOptions{1, true});
+  Simulation<2, Linear> one(p, box, Linear{{1.0}, {1.0}}, 0.2, 0.3, SimOptions{.threads = 1, .spatial_sort = true});
   one.relax(20000, 0.1, 0.2, 0.02);
   const auto st = one.state();
-  Simulation<2, Linear> two(st.particles, box, Linear{{1.0}, {1.0}}, 0.2, 0.3, SimOptions{2, true});
+  Simulation<2, Linear> two(st.particles, box, Linear{{1.0}, {1.0}}, 0.2, 0.3, SimOptions{.threads = 2, .spatial_sort = true});
   two.restore(st);
   for (int s = 0; s < 600; ++s) {
     if (s % 10 == 0) {
