@@ -280,6 +280,29 @@ void BM_simd_kernel(benchmark::State& bm) {
   report(bm, bad);
 }
 
+// A bound, not a variant: the kernel on the interior pairs in contact only
+// (the list filtered with no skin), the same forces (a pair out of contact
+// adds zero). What a kernel that listed no pair out of contact would save;
+// docs/benchmarks.md, fourteenth session.
+void BM_simd_kernel_contacts_only(benchmark::State& bm) {
+  const LiveState& st = state();
+  const NeighbourList touching = filter_list(st.interior, st.p, st.box, 0.0);
+  Particles<2> q = st.p;
+  SimdPairLoop<2> simd;
+  simd.prepare(touching, q);
+  for (auto _ : bm) {
+    simd.template compute<false>(q, st.box, touching, st.law, nullptr);
+    benchmark::DoNotOptimize(q.f[0].data());
+  }
+  double fmax = 0.0;
+  for (std::size_t i = 0; i < q.size(); ++i) fmax = std::max({fmax, std::abs(st.fx_ref[i]), std::abs(st.fy_ref[i])});
+  long bad = 0;
+  for (std::size_t i = 0; i < q.size(); ++i)
+    bad += (std::abs(q.f[0][i] - st.fx_ref[i]) > 1e-13 * fmax) + (std::abs(q.f[1][i] - st.fy_ref[i]) > 1e-13 * fmax);
+  report(bm, bad);
+  bm.counters["pairs_per_particle"] = static_cast<double>(touching.pairs()) / static_cast<double>(q.size());
+}
+
 // What the kernel's prepare() costs (once per list made anew: at this rate
 // about every 30 steps, for the inner list's filterings), in the same units
 // as a pass: ns per particle (the time per call divided by N), on the
@@ -301,6 +324,7 @@ BENCHMARK(BM_flat_owner)->Name("flat_owner");
 BENCHMARK(BM_float_test)->Name("float_test");
 BENCHMARK(BM_simd_kernel<false>)->Name("simd_kernel_plain");
 BENCHMARK(BM_simd_kernel<true>)->Name("simd_kernel_measuring");
+BENCHMARK(BM_simd_kernel_contacts_only)->Name("simd_kernel_contacts_only");
 BENCHMARK(BM_simd_prepare)->Name("simd_prepare");
 
 }  // namespace
