@@ -260,16 +260,21 @@ void BM_float_test(benchmark::State& bm) {
 // The vector kernel (sim/core/simd_pair_loop.h) that production runs use, on
 // the same pairs: its forces agree with the scalar loop's to round-off, not
 // to the bit (other order of the sums), so `mismatches` counts forces that
-// differ by more than 1e-13 of the largest.
-template <bool Measure>
+// differ by more than 1e-13 of the largest. ContactsOnly: a bound, not a
+// variant: the kernel on the interior pairs in contact only (the list
+// filtered with no skin), the same forces (a pair out of contact adds zero);
+// what a kernel that listed no pair out of contact would save
+// (docs/benchmarks.md, fourteenth session).
+template <bool Measure, bool ContactsOnly = false>
 void BM_simd_kernel(benchmark::State& bm) {
   const LiveState& st = state();
+  const NeighbourList pairs = ContactsOnly ? filter_list(st.interior, st.p, st.box, 0.0) : st.interior;
   Particles<2> q = st.p;
   ContactSums<2> sums;
   SimdPairLoop<2> simd;
-  simd.prepare(st.interior, q);
+  simd.prepare(pairs, q);
   for (auto _ : bm) {
-    simd.template compute<Measure>(q, st.box, st.interior, st.law, Measure ? &sums : nullptr);
+    simd.template compute<Measure>(q, st.box, pairs, st.law, Measure ? &sums : nullptr);
     benchmark::DoNotOptimize(q.f[0].data());
   }
   double fmax = 0.0;
@@ -278,29 +283,7 @@ void BM_simd_kernel(benchmark::State& bm) {
   for (std::size_t i = 0; i < q.size(); ++i)
     bad += (std::abs(q.f[0][i] - st.fx_ref[i]) > 1e-13 * fmax) + (std::abs(q.f[1][i] - st.fy_ref[i]) > 1e-13 * fmax);
   report(bm, bad);
-}
-
-// A bound, not a variant: the kernel on the interior pairs in contact only
-// (the list filtered with no skin), the same forces (a pair out of contact
-// adds zero). What a kernel that listed no pair out of contact would save;
-// docs/benchmarks.md, fourteenth session.
-void BM_simd_kernel_contacts_only(benchmark::State& bm) {
-  const LiveState& st = state();
-  const NeighbourList touching = filter_list(st.interior, st.p, st.box, 0.0);
-  Particles<2> q = st.p;
-  SimdPairLoop<2> simd;
-  simd.prepare(touching, q);
-  for (auto _ : bm) {
-    simd.template compute<false>(q, st.box, touching, st.law, nullptr);
-    benchmark::DoNotOptimize(q.f[0].data());
-  }
-  double fmax = 0.0;
-  for (std::size_t i = 0; i < q.size(); ++i) fmax = std::max({fmax, std::abs(st.fx_ref[i]), std::abs(st.fy_ref[i])});
-  long bad = 0;
-  for (std::size_t i = 0; i < q.size(); ++i)
-    bad += (std::abs(q.f[0][i] - st.fx_ref[i]) > 1e-13 * fmax) + (std::abs(q.f[1][i] - st.fy_ref[i]) > 1e-13 * fmax);
-  report(bm, bad);
-  bm.counters["pairs_per_particle"] = static_cast<double>(touching.pairs()) / static_cast<double>(q.size());
+  bm.counters["pairs_per_particle"] = static_cast<double>(pairs.pairs()) / static_cast<double>(q.size());
 }
 
 // What the kernel's prepare() costs (once per list made anew: at this rate
@@ -324,7 +307,7 @@ BENCHMARK(BM_flat_owner)->Name("flat_owner");
 BENCHMARK(BM_float_test)->Name("float_test");
 BENCHMARK(BM_simd_kernel<false>)->Name("simd_kernel_plain");
 BENCHMARK(BM_simd_kernel<true>)->Name("simd_kernel_measuring");
-BENCHMARK(BM_simd_kernel_contacts_only)->Name("simd_kernel_contacts_only");
+BENCHMARK(BM_simd_kernel<false, true>)->Name("simd_kernel_contacts_only");
 BENCHMARK(BM_simd_prepare)->Name("simd_prepare");
 
 }  // namespace

@@ -177,7 +177,7 @@ class SimdPairLoop {
       if (m < kWidth) [[likely]]
         row[std::size_t{g} * kWidth + m] = entry;
       else
-        extra_.push_back({g, m, entry});
+        extra_.push_back({g, entry});
     };
     // One pass over the interior rows: each pair's terms, and its entry
     // among those of the grain that owns it; then one read-modify-write of
@@ -207,7 +207,9 @@ class SimdPairLoop {
       place(nl.across_i[q], next[nl.across_i[q]]++, at(interior_ + q));
       place(nl.across_j[q], next[nl.across_j[q]]++, at(padded_ + interior_ + q));
     }
-    std::sort(extra_.begin(), extra_.end(), [](const Extra& a, const Extra& b) { return a.g != b.g ? a.g < b.g : a.m < b.m; });
+    // A grain's entries were placed in their order (its m only grows), so
+    // sorting by grain alone, stably, keeps each grain's in order.
+    std::stable_sort(extra_.begin(), extra_.end(), [](const Extra& a, const Extra& b) { return a.g < b.g; });
     q_.resize((2 * padded_ + 1) * kSlot);  // pass 1 writes every slot but the last, the zero slot
     std::fill(q_.end() - kSlot, q_.end(), 0.0);
     rec_.resize(n_ * kChunks);
@@ -474,7 +476,7 @@ class SimdPairLoop {
   std::vector<double> q_;                    // slots (kSlot doubles): F/r dr of pair k in slot k, its opposite in slot padded_ + k
   // Pass 2's rows: kWidth entries per grain, and the entries past them.
   struct Extra {
-    std::uint32_t g, m, entry;  // the grain, the entry's place among its entries, the entry
+    std::uint32_t g, entry;  // sorted by g, in the grain's order
   };
   std::vector<std::uint32_t> row_;
   std::vector<Extra> extra_;
