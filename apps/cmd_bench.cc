@@ -80,6 +80,9 @@ void strain_costs(const BenchOptions& o, nlohmann::json& j) {
               o.cost_steps, o.cost_warm_steps);
   std::printf("  %-26s %7s %6s %12s %9s %7s %8s %10s %8s %7s %6s\n", "system", "gdot", "every", "CPU s/strain",
               "ns/p-step", "builds", "pair", "meas.pair", "meas.rest", "update", "lists");
+  if (!o.scalar_pairs)
+    std::printf("  (in 2D the vector kernel does a plain step's kick and drift in its pass 2: pair includes them there,\n"
+                "  update is the measuring steps' own; sim/core/simd_pair_loop.h, kFusedUpdate)\n");
   j["strain_costs"] = nlohmann::json::array();
   for (const auto& c : strain_cost_cases()) {
     BenchCase cc = c;

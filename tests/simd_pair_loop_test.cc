@@ -151,6 +151,66 @@ TEST(SimdPairLoop, TheFusedUpdateIsItsTwinAndWritesTheRecords) {
   check_fused_update<3>(999, 0.64, Dispersion::mono);
 }
 
+// A plain step with the kick and drift in the kernel's pass 2 (advance(),
+// 2D) against the two passes apart (compute, then kick_drift_fused), to the
+// bit: forces, positions, velocities, the rebuild count and the records the
+// next step reads; with a grain whose entries overflow its row (added after
+// it, before its update), a partial block of four grains, and on 1 and 3
+// threads.
+void check_fused_pass2(int n, int threads) {
+  auto box = testing::cubic_box<2>(n, 0.84, 1e-2, Dispersion::bi);
+  box.set_time(5.0);
+  Particles<2> p = testing::random_particles<2>(n, box, 23, 0.1, Dispersion::bi);
+  ASSERT_EQ(p.size(), static_cast<std::size_t>(n));
+  const std::uint32_t big = static_cast<std::uint32_t>(n / 2);
+  p.sigma[big] = 6.0;
+  VerletList<2> list(0.3, 0.05);
+  list.build(p, box, 5.0);
+  ASSERT_GT(entries_of(list.list(), big), 2u * SimdPairLoop<2>::kWidth);
+  const Linear law{{1.0}, {1.0}};
+  KickDrift<2> kd{0.2, 0.2, 0.004, 0.0, &list.state().x0};
+  SimdPairLoop<2> apart, fused;
+  apart.prepare(list.list(), p);
+  fused.prepare(list.list(), p);
+  Particles<2> a = p, b = p;
+  for (int d = 0; d < 2; ++d) std::fill(b.f[d].begin(), b.f[d].end(), 1e300);  // assigned, not added to
+  apart.compute<false>(a, box, list.list(), law, nullptr, threads);
+  // The bound at the median displacement: about half the grains past it.
+  std::vector<double> u2(n);
+  Particles<2> probe = a;
+  kick_drift_reference(probe, 0, n, kd, list, u2.data());
+  std::nth_element(u2.begin(), u2.begin() + n / 2, u2.end());
+  kd.u2_rebuild = u2[n / 2];
+  const long count_a = kick_drift_fused(a, 0, n, kd, &apart);
+  apart.records_written();
+  const long count_b = fused.advance(b, box, list.list(), law, kd, threads);
+  EXPECT_EQ(count_b, count_a);
+  EXPECT_GT(count_a, n / 3);
+  EXPECT_LT(count_a, 2 * n / 3);
+  for (int d = 0; d < 2; ++d) {
+    EXPECT_EQ(b.f[d], a.f[d]);
+    EXPECT_EQ(b.x[d], a.x[d]);
+    EXPECT_EQ(b.v[d], a.v[d]);
+  }
+  // The records fused wrote: the next forces as the packing from p gives them.
+  apart.compute<false>(a, box, list.list(), law, nullptr);
+  fused.compute<false>(b, box, list.list(), law, nullptr);
+  SimdPairLoop<2> packing;
+  Particles<2> c = b;
+  packing.prepare(list.list(), c);
+  packing.compute<false>(c, box, list.list(), law, nullptr);
+  for (int d = 0; d < 2; ++d) {
+    EXPECT_EQ(b.f[d], a.f[d]);
+    EXPECT_EQ(b.f[d], c.f[d]);
+  }
+}
+
+TEST(SimdPairLoop, TheUpdateInPass2IsThePassesApartToTheBit) {
+  static_assert(SimdPairLoop<2>::kFusedUpdate && !SimdPairLoop<3>::kFusedUpdate);
+  check_fused_pass2(1998, 1);  // 1998: a partial block of four grains
+  check_fused_pass2(1998, 3);
+}
+
 // With the kernel the thread count changes no trajectory: two runs from one
 // state, on one thread and on two, stay equal to the bit through list builds
 // and reorderings.

@@ -10,7 +10,7 @@
 // operations are what the laws need: + - * /, sqrt, fused multiply-add, a
 // comparison to a mask and a select; and what the kernel needs: loads,
 // stores, rounding to an integer (the minimum image), a 4 x 4 transpose, an
-// interleave and horizontal sums.
+// interleave, unpacks and horizontal sums.
 #pragma once
 
 #include <cmath>
@@ -117,6 +117,15 @@ inline void interleave(Simd4 a, Simd4 b, Simd4& lo, Simd4& hi) {
   hi = Simd4(_mm256_permute2f128_pd(t0, t1, 0x31));
 }
 
+// Two slots of two doubles in one vector: lo0 lo1 hi0 hi1 (pass 2 sums two
+// 2D grains at once).
+inline Simd4 load_halves(const double* lo, const double* hi) {
+  return Simd4(_mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(lo)), _mm_loadu_pd(hi), 1));
+}
+// The even lanes of a and b in pairs, and the odd ones: a0 b0 a2 b2, a1 b1 a3 b3.
+inline Simd4 unpack_even(Simd4 a, Simd4 b) { return Simd4(_mm256_unpacklo_pd(a.v, b.v)); }
+inline Simd4 unpack_odd(Simd4 a, Simd4 b) { return Simd4(_mm256_unpackhi_pd(a.v, b.v)); }
+
 #else  // the portable fallback: the same operations lane by lane
 
 struct Simd4 {
@@ -177,6 +186,9 @@ inline void interleave(Simd4 a, Simd4 b, Simd4& lo, Simd4& hi) {
   lo = {a.v[0], b.v[0], a.v[1], b.v[1]};
   hi = {a.v[2], b.v[2], a.v[3], b.v[3]};
 }
+inline Simd4 load_halves(const double* lo, const double* hi) { return {lo[0], lo[1], hi[0], hi[1]}; }
+inline Simd4 unpack_even(Simd4 a, Simd4 b) { return {a.v[0], b.v[0], a.v[2], b.v[2]}; }
+inline Simd4 unpack_odd(Simd4 a, Simd4 b) { return {a.v[1], b.v[1], a.v[3], b.v[3]}; }
 
 #endif
 

@@ -26,7 +26,9 @@
 //      exit that depends on the grain: a trip count that changed from grain
 //      to grain likely mispredicted about once a grain and threw the loads
 //      in flight away (fixed rows took pass 2 from 25 to 18-20 % of a step;
-//      docs/benchmarks.md, thirteenth session).
+//      docs/benchmarks.md, thirteenth session). In 2D four grains at a
+//      time, so that their forces come out as vectors, and in a plain step
+//      their kick and drift follow at once (advance(), kFusedUpdate).
 // The sums run in another order than the scalar loop's, so forces and
 // measured sums agree with it to round-off, not to the bit; a plain and a
 // measuring step share pass 1's arithmetic, so a measurement moves the grains
@@ -39,10 +41,12 @@
 #include <cassert>
 #include <omp.h>
 #include <cstdint>
+#include <optional>
 #include <type_traits>
 #include <vector>
 
 #include "box.h"
+#include "kick_drift.h"
 #include "neighbour_list.h"
 #include "pair_loop.h"
 #include "particles.h"
@@ -122,6 +126,15 @@ class SimdPairLoop {
   // grain on average, 5 and 7 were slower than 6; the 3D one 8 (11 chosen
   // among 6 to 15; docs/benchmarks.md, thirteenth session).
   static constexpr std::uint32_t kWidth = D == 2 ? 6 : 11;
+
+  // Whether a plain step's kick and drift are done in pass 2 (advance()):
+  // in 2D, where that took the bench case from 10.3 to 9.9 ns per
+  // particle-step. In 3D pass 2 waits on slots mostly outside the L2 cache,
+  // and work added to it (the update, or four grains' sums and a transpose
+  // to give their forces as vectors) left fewer grains' loads in flight:
+  // 14 % more time in pass 2 and the update together, 28.5 against 26.6 ns
+  // in all (docs/benchmarks.md, fifteenth session).
+  static constexpr bool kFusedUpdate = D == 2;
 
   // Takes the pairs of nl for the particles of p (their order and
   // diameters): call again whenever the list is made anew.
@@ -246,6 +259,27 @@ class SimdPairLoop {
   template <bool Measure, class Law>
   void compute(Particles<D>& p, const LeesEdwardsBox<D>& box, const NeighbourList& nl, const Law& law,
                ContactSums<D>* sums, int threads = 1) {
+    run<Measure, false>(p, box, nl, law, sums, nullptr, threads);
+  }
+
+  // A plain step: the forces as compute<false> gives them, and in the same
+  // pass 2 each grain's kick and drift with them (kick_drift.h, the same
+  // arithmetic as kick_drift_fused in update.h) and its record for the next
+  // step, while its force is still in registers. Returns the grains past the
+  // rebuild bound. A separate update pass read the forces back from memory
+  // (see kFusedUpdate).
+  template <class Law>
+  long advance(Particles<D>& p, const LeesEdwardsBox<D>& box, const NeighbourList& nl, const Law& law,
+               const KickDrift<D>& kd, int threads = 1) {
+    const long displaced = run<false, true>(p, box, nl, law, nullptr, &kd, threads);
+    records_fresh_ = true;
+    return displaced;
+  }
+
+ private:
+  template <bool Measure, bool Update, class Law>
+  long run(Particles<D>& p, const LeesEdwardsBox<D>& box, const NeighbourList& nl, const Law& law,
+           ContactSums<D>* sums, const KickDrift<D>* kd, int threads) {
     assert(p.size() == n_ && nl.nbr.size() <= interior_ && interior_ < nl.nbr.size() + 4);
     (void)nl;
     const bool pack_now = !records_fresh_;
@@ -256,10 +290,10 @@ class SimdPairLoop {
       forces_of_pairs<false>(law, box, 0, interior_, t);
       forces_of_pairs<true>(law, box, interior_, padded_, t);
       if constexpr (Measure) t.add_to(*sums, pi_, pj_);
-      sum_per_grain(p, 0, n_);
-      return;
+      return sum_per_grain<Update>(p, 0, n_, kd);
     }
     std::vector<SimdContactSums<D, Measure>> part(threads);
+    std::vector<long> displaced(threads, 0);
     const std::size_t blocks = padded_ / 4, interior_blocks = interior_ / 4;
     int slices = threads;  // the threads the runtime gives: slices are cut for those
 #pragma omp parallel num_threads(threads)
@@ -276,13 +310,15 @@ class SimdPairLoop {
       forces_of_pairs<false>(law, box, 4 * std::min(b_lo, interior_blocks), 4 * std::min(b_hi, interior_blocks), part[t]);
       forces_of_pairs<true>(law, box, 4 * std::max(b_lo, interior_blocks), 4 * std::max(b_hi, interior_blocks), part[t]);
 #pragma omp barrier
-      sum_per_grain(p, g_lo, g_hi);
+      displaced[t] = sum_per_grain<Update>(p, g_lo, g_hi, kd);
     }
     if constexpr (Measure)
       for (const auto& t : part) t.add_to(*sums, pi_, pj_);
+    long all = 0;
+    for (long d : displaced) all += d;
+    return all;
   }
 
- private:
   // A grain's record: x_0 .. x_{D-1}, v_0 .. v_{D-1}, zeros, in chunks of four.
   static constexpr int kChunks = (2 * D + 3) / 4;
   // A slot of q_: F/r dr of one pair, its D components side by side (16
@@ -423,23 +459,69 @@ class SimdPairLoop {
   }
 
   // Pass 2: the force on each grain of [g_lo, g_hi), the sum of its entries
-  // (assigned, so p.f need not be cleared).
-  void sum_per_grain(Particles<D>& p, std::size_t g_lo, std::size_t g_hi) const {
+  // (assigned, so p.f need not be cleared). In 2D four grains at a time, two
+  // grains' slots side by side in a vector, so that the forces come out as
+  // the particles' arrays hold them; each grain's sum runs in the order of
+  // its entries, as one grain at a time adds them. With Update (2D: see
+  // kFusedUpdate), then at once the grains' kick and drift with *kd and
+  // their records; returns how many are past the rebuild bound (0 without
+  // Update).
+  template <bool Update>
+  long sum_per_grain(Particles<D>& p, std::size_t g_lo, std::size_t g_hi, const KickDrift<D>* kd) {
     const std::uint32_t* const row = row_.data();
     const double* const q = q_.data();
     std::array<double*, D> f;
     for (int d = 0; d < D; ++d) f[d] = p.f[d].data();
-    for (std::size_t g = g_lo; g < g_hi; ++g) {
+    std::optional<KickDriftPass<D>> pass;
+    if constexpr (Update) pass.emplace(p, *kd);
+    // The entries past kWidth, in order, after the rows: the same sums, term
+    // after term.
+    auto x = std::lower_bound(extra_.begin(), extra_.end(), g_lo, [](const Extra& e, std::size_t g) { return e.g < g; });
+    const auto add_extras = [&](std::size_t g_end) {
+      for (; x != extra_.end() && x->g < g_end; ++x) {
+        const Term t = Term::load(q + x->entry);
+        for (int d = 0; d < D; ++d) f[d][x->g] += lane(t, d);
+      }
+    };
+    long count = 0;
+    std::size_t g = g_lo;
+    if constexpr (kFusedUpdate) {
+      for (; g + 4 <= g_hi; g += 4) {
+        // Grains g and g+2 in a, g+1 and g+3 in b: then x and y unpack in
+        // grain order.
+        const std::uint32_t* const r = row + g * kWidth;
+        Simd4 a(0.0), b(0.0);
+        for (std::uint32_t m = 0; m < kWidth; ++m) {
+          a = a + load_halves(q + r[m], q + r[2 * kWidth + m]);
+          b = b + load_halves(q + r[kWidth + m], q + r[3 * kWidth + m]);
+        }
+        Simd4 fg[D] = {unpack_even(a, b), unpack_odd(a, b)};
+        for (int d = 0; d < D; ++d) fg[d].store(f[d] + g);
+        if (x != extra_.end() && x->g < g + 4) [[unlikely]] {
+          add_extras(g + 4);
+          for (int d = 0; d < D; ++d) fg[d] = Simd4::load(f[d] + g);
+        }
+        if constexpr (Update) {
+          Simd4 xv[2 * D];
+          count += pass->block(g, fg, xv);
+          write_records(g, xv);
+        }
+      }
+    }
+    for (; g < g_hi; ++g) {  // a grain at a time: the tail, or all in 3D and 4D
       Term s(0.0);
       for (std::uint32_t m = 0; m < kWidth; ++m) s = s + Term::load(q + row[g * kWidth + m]);
       for (int d = 0; d < D; ++d) f[d][g] = lane(s, d);
+      if constexpr (Update) {
+        add_extras(g + 1);
+        double fg[D], xv[2 * D];
+        for (int d = 0; d < D; ++d) fg[d] = f[d][g];
+        count += pass->one(g, fg, xv);
+        write_record(g, xv);
+      }
     }
-    // The entries past kWidth, in order: the same sums, term after term.
-    const auto first = std::lower_bound(extra_.begin(), extra_.end(), g_lo, [](const Extra& x, std::size_t g) { return x.g < g; });
-    for (auto x = first; x != extra_.end() && x->g < g_hi; ++x) {
-      const Term t = Term::load(q + x->entry);
-      for (int d = 0; d < D; ++d) f[d][x->g] += lane(t, d);
-    }
+    add_extras(g_hi);
+    return count;
   }
 
   // Pass 1's stores: the four pairs' F/r dr (fd[d]: component d, lane by

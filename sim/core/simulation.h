@@ -47,10 +47,10 @@ struct SimOptions {
 // (two clock reads a part: about 0.1 us a step).
 struct StepParts {
   double lists = 0;            // cell builds and inner-list filterings
-  double forces = 0;           // the pair loop of plain steps
+  double forces = 0;           // the pair loop of plain steps (with their kick and drift where the kernel fuses them: SimdPairLoop::kFusedUpdate)
   double measured_forces = 0;  // the pair loop of measuring steps (with the contact sums)
   double measure = 0;          // the kinetic sums and checks of measuring steps
-  double update = 0;           // kick, drift and the rebuild test
+  double update = 0;           // kick, drift and the rebuild test, where a pass of their own
   long steps = 0, measured_steps = 0;
   double total() const { return lists + forces + measured_forces + measure + update; }
 };
@@ -161,16 +161,35 @@ class Simulation {
   // Whether the vector kernel gives the forces: it serves the law and is on.
   bool uses_simd() const { return SimdLaw<Law> && options_.simd; }
 
+  // The vector kernel takes the list afresh after each build or filtering.
+  void prepare_simd() {
+    if (simd_version_ != list_.version()) {
+      simd_.prepare(list_.list(), p_);
+      simd_version_ = list_.version();
+    }
+  }
+
   // The forces by the vector kernel, where uses_simd().
   template <bool Measure>
   bool simd_forces() {
     if constexpr (SimdLaw<Law>) {
       if (!uses_simd()) return false;
-      if (simd_version_ != list_.version()) {
-        simd_.prepare(list_.list(), p_);
-        simd_version_ = list_.version();
-      }
+      prepare_simd();
       simd_.template compute<Measure>(p_, box_, list_.list(), law_, &csum_, parallel_.threads());
+      return true;
+    } else {
+      return false;
+    }
+  }
+
+  // A plain step's forces, kick and drift in one by the vector kernel, where
+  // uses_simd() and the kernel fuses them: *displaced gets the rebuild
+  // test's count.
+  bool simd_plain_step(const KickDrift<D>& kd, long* displaced) {
+    if constexpr (SimdLaw<Law> && SimdPairLoop<D>::kFusedUpdate) {
+      if (!uses_simd()) return false;
+      prepare_simd();
+      *displaced = simd_.advance(p_, box_, list_.list(), law_, kd, parallel_.threads());
       return true;
     } else {
       return false;
@@ -240,6 +259,28 @@ class Simulation {
     const bool due = due_known_ ? rebuild_due_ : list_.needs_rebuild(p_, box_, time_);
     if (due) rebuild();
     laps.lap(parts_.lists);
+    const double t_new = time_ + dt_;
+    const KickDrift<D> kd{dt_ / p_.mass, dt_, list_.dgamma(box_, t_new), list_.rebuild_u2(box_, t_new),
+                          &list_.state().x0};
+    long displaced = 0;
+    if (!Measure && simd_plain_step(kd, &displaced))
+      laps.lap(parts_.forces);  // the kick and drift are in the kernel's pass 2
+    else
+      displaced = forces_measure_update<Measure>(out, kd, laps);
+    rebuild_due_ = displaced > 0;
+    due_known_ = true;
+    time_ = t_new;
+    ++steps_;
+    box_.set_time(time_);
+    laps.lap(parts_.update);
+    ++parts_.steps;
+  }
+
+  // A step's forces, its measurement at the current time (with Measure) and
+  // its kick and drift, each a pass of its own; returns the rebuild test's
+  // count.
+  template <bool Measure>
+  long forces_measure_update(Sample* out, const KickDrift<D>& kd, Laps& laps) {
     if constexpr (Measure) csum_ = ContactSums<D>{};
     if (!simd_forces<Measure>()) {
       if (parallel_.threads() > 1)
@@ -250,14 +291,13 @@ class Simulation {
     laps.lap(Measure ? parts_.measured_forces : parts_.forces);
 
     const std::size_t n = p_.size();
-    const double h = dt_ / p_.mass;
+    const int T = parallel_.threads();
     if constexpr (Measure) {
       // The kinetic sums over slices of the particles (one per thread),
       // joined in slice order: the same for a given thread count.
-      const int T = parallel_.threads();
       std::vector<KineticSlice<D>> slices(T);
 #pragma omp parallel for num_threads(T) schedule(static, 1) if (T > 1)
-      for (int t = 0; t < T; ++t) slices[t] = kinetic_sums(p_, box_, h, n * t / T, n * (t + 1) / T);
+      for (int t = 0; t < T; ++t) slices[t] = kinetic_sums(p_, box_, kd.h, n * t / T, n * (t + 1) / T);
       KineticSlice<D> all = slices[0];
       for (int t = 1; t < T; ++t) all.join(slices[t]);
       *out = make_sample(csum_, all.sums, n, box_.volume());
@@ -269,9 +309,6 @@ class Simulation {
     // fused pass that also writes the vector kernel's records where the
     // kernel runs, else plain loops over the arrays slice by slice (one slice
     // per thread), which GCC vectorises.
-    const double t_new = time_ + dt_;
-    const KickDrift<D> kd{h, dt_, list_.dgamma(box_, t_new), list_.rebuild_u2(box_, t_new), &list_.state().x0};
-    const int T = parallel_.threads();
     long displaced = 0;
     u2_.resize(n);
     const bool fused = uses_simd();
@@ -285,13 +322,7 @@ class Simulation {
       displaced = slice(0, n);
     }
     if (fused) simd_.records_written();
-    rebuild_due_ = displaced > 0;
-    due_known_ = true;
-    time_ = t_new;
-    ++steps_;
-    box_.set_time(time_);
-    laps.lap(parts_.update);
-    ++parts_.steps;
+    return displaced;
   }
 
   Particles<D> p_;

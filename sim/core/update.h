@@ -13,7 +13,9 @@
 // builds), so they agree to the bit (tests/simd_pair_loop_test.cc). In the 2D bench case the fused pass takes
 // 10.7 % of a step, where the kernel's packing (6.6 %), the rebuild test
 // (5.1 %) and the kick and drift took more: the step went from 12.9 to 12.6 ns
-// per grain (docs/benchmarks.md).
+// per grain (docs/benchmarks.md). In 2D a plain step's kick and drift are
+// done in the kernel's pass 2 (SimdPairLoop::advance), with the same
+// arithmetic (kick_drift.h); this pass serves the measuring steps and 3D.
 #pragma once
 
 #include <array>
@@ -21,6 +23,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "kick_drift.h"
 #include "neighbour_list.h"
 #include "particles.h"
 #include "simd.h"
@@ -28,16 +31,6 @@
 
 namespace jamscale {
 JAMSCALE_SIMD_NAMESPACE_BEGIN
-
-// What the update of one step needs besides the particles.
-template <int D>
-struct KickDrift {
-  double h = 0;           // dt / m
-  double dt = 0;
-  double dgamma = 0;      // the shear strain since the inner list's filtering, at the new time
-  double u2_rebuild = 0;  // VerletList::rebuild_u2 at the new time
-  const std::array<std::vector<double>, D>* x0 = nullptr;  // the positions at that filtering
-};
 
 template <int D>
 long kick_drift_reference(Particles<D>& p, std::size_t lo, std::size_t hi, const KickDrift<D>& k,
@@ -57,46 +50,21 @@ long kick_drift_reference(Particles<D>& p, std::size_t lo, std::size_t hi, const
 template <int D>
 long kick_drift_fused(Particles<D>& p, std::size_t lo, std::size_t hi, const KickDrift<D>& k,
                       SimdPairLoop<D>* records) {
-  const auto& x0 = *k.x0;
-  std::array<double*, D> x, v;
-  std::array<const double*, D> f, r0;
-  for (int d = 0; d < D; ++d) {
-    x[d] = p.x[d].data();
-    v[d] = p.v[d].data();
-    f[d] = p.f[d].data();
-    r0[d] = x0[d].data();
-  }
+  const KickDriftPass<D> pass(p, k);
+  std::array<const double*, D> f_of;  // (p.f[d].data() in the loop would be read again after each store)
+  for (int d = 0; d < D; ++d) f_of[d] = p.f[d].data();
   long count = 0;
   std::size_t i = lo;
-  const Simd4 h(k.h), dt(k.dt), minus_dgamma(-k.dgamma), bound(k.u2_rebuild);
   for (; i + 4 <= hi; i += 4) {
-    Simd4 xv[2 * D], u2;
-    for (int d = 0; d < D; ++d) {
-      const Simd4 vd = mul_add(h, Simd4::load(f[d] + i), Simd4::load(v[d] + i));
-      const Simd4 xd = mul_add(dt, vd, Simd4::load(x[d] + i));
-      vd.store(v[d] + i);
-      xd.store(x[d] + i);
-      xv[d] = xd;
-      xv[D + d] = vd;
-      Simd4 u = xd - Simd4::load(r0[d] + i);
-      if (d == 0) u = mul_add(minus_dgamma, Simd4::load(r0[1] + i), u);
-      u2 = d == 0 ? u * u : mul_add(u, u, u2);
-    }
-    count += std::popcount(static_cast<unsigned>((u2 >= bound).bits()));
+    Simd4 f[D], xv[2 * D];
+    for (int d = 0; d < D; ++d) f[d] = Simd4::load(f_of[d] + i);
+    count += pass.block(i, f, xv);
     if (records) records->write_records(i, xv);
   }
   for (; i < hi; ++i) {
-    double xv[2 * D], u2 = 0.0;
-    for (int d = 0; d < D; ++d) {
-      v[d][i] = mul_add_scalar(k.h, f[d][i], v[d][i]);
-      x[d][i] = mul_add_scalar(k.dt, v[d][i], x[d][i]);
-      xv[d] = x[d][i];
-      xv[D + d] = v[d][i];
-      double u = x[d][i] - r0[d][i];
-      if (d == 0) u = mul_add_scalar(-k.dgamma, r0[1][i], u);
-      u2 = d == 0 ? u * u : mul_add_scalar(u, u, u2);
-    }
-    count += u2 >= k.u2_rebuild;
+    double f[D], xv[2 * D];
+    for (int d = 0; d < D; ++d) f[d] = f_of[d][i];
+    count += pass.one(i, f, xv);
     if (records) records->write_record(i, xv);
   }
   return count;
