@@ -105,6 +105,8 @@ void strain_costs(const BenchOptions& o, nlohmann::json& j) {
                                  {"cpu_seconds_per_strain", s.cpu_seconds_per_strain},
                                  {"ns_per_particle_step", s.ns_per_particle_step},
                                  {"list_builds", s.list_builds},
+                                 // Where pair_loop holds the plain steps' kick and drift too (kFusedUpdate).
+                                 {"update_in_pair_loop", c.params.dim == 2 && !o.scalar_pairs},
                                  {"share", {{"pair_loop", s.forces},
                                             {"measuring_pair_loop", s.measured_forces},
                                             {"measuring_rest", s.measure},

@@ -154,19 +154,23 @@ TEST(SimdPairLoop, TheFusedUpdateIsItsTwinAndWritesTheRecords) {
 // A plain step with the kick and drift in the kernel's pass 2 (advance(),
 // 2D) against the two passes apart (compute, then kick_drift_fused), to the
 // bit: forces, positions, velocities, the rebuild count and the records the
-// next step reads; with a grain whose entries overflow its row (added after
-// it, before its update), a partial block of four grains, and on 1 and 3
-// threads.
+// next step reads; with grains whose entries overflow their rows (added
+// after them, before their update: one in a block of four, one in the tail),
+// a partial block of four grains, and on 1 and 3 threads. (Both sides run
+// the same four-grain sums; that these give the forces of one grain at a
+// time, to the bit, the reference scans hold: tests/reference_scan_test.cc.)
 void check_fused_pass2(int n, int threads) {
   auto box = testing::cubic_box<2>(n, 0.84, 1e-2, Dispersion::bi);
   box.set_time(5.0);
   Particles<2> p = testing::random_particles<2>(n, box, 23, 0.1, Dispersion::bi);
   ASSERT_EQ(p.size(), static_cast<std::size_t>(n));
-  const std::uint32_t big = static_cast<std::uint32_t>(n / 2);
+  const std::uint32_t big = static_cast<std::uint32_t>(n / 2), last = static_cast<std::uint32_t>(n - 1);
   p.sigma[big] = 6.0;
+  p.sigma[last] = 4.0;
   VerletList<2> list(0.3, 0.05);
   list.build(p, box, 5.0);
   ASSERT_GT(entries_of(list.list(), big), 2u * SimdPairLoop<2>::kWidth);
+  ASSERT_GT(entries_of(list.list(), last), SimdPairLoop<2>::kWidth);
   const Linear law{{1.0}, {1.0}};
   KickDrift<2> kd{0.2, 0.2, 0.004, 0.0, &list.state().x0};
   SimdPairLoop<2> apart, fused;
@@ -192,9 +196,20 @@ void check_fused_pass2(int n, int threads) {
     EXPECT_EQ(b.x[d], a.x[d]);
     EXPECT_EQ(b.v[d], a.v[d]);
   }
-  // The records fused wrote: the next forces as the packing from p gives them.
+  // The records fused wrote: the next forces as the packing from p gives them,
+  // and read (not packed again) by the next step: a grain moved behind the
+  // kernel's back does not change them.
   apart.compute<false>(a, box, list.list(), law, nullptr);
+  const std::uint32_t moved = list.list().nbr[0];
+  const double x_moved = b.x[0][moved];
+  b.x[0][moved] += 0.05;
+  Particles<2> repacked = b;  // what packing the moved grain would give
+  SimdPairLoop<2> repacking;
+  repacking.prepare(list.list(), repacked);
+  repacking.compute<false>(repacked, box, list.list(), law, nullptr);
+  ASSERT_NE(repacked.f[0], a.f[0]);
   fused.compute<false>(b, box, list.list(), law, nullptr);
+  b.x[0][moved] = x_moved;
   SimdPairLoop<2> packing;
   Particles<2> c = b;
   packing.prepare(list.list(), c);

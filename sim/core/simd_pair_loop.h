@@ -20,7 +20,8 @@
 //      never idle waiting for the scheduler to drain;
 //   2. for each grain, the sum of its pairs' entries, + for the pairs it owns
 //      and - for those where it is j: a gather of one 16- or 32-byte slot
-//      per entry, one store per grain, and no read-modify-write of f at all.
+//      per entry, the force stored once (in 3D per grain, in 2D as vectors
+//      of four grains), and no read-modify-write of f at all.
 //      Each grain's row has a fixed width of kWidth entries (padded with a
 //      zero slot, the rare entries past it added after), so the loop has no
 //      exit that depends on the grain: a trip count that changed from grain
@@ -127,13 +128,16 @@ class SimdPairLoop {
   // among 6 to 15; docs/benchmarks.md, thirteenth session).
   static constexpr std::uint32_t kWidth = D == 2 ? 6 : 11;
 
-  // Whether a plain step's kick and drift are done in pass 2 (advance()):
-  // in 2D, where that took the bench case from 10.3 to 9.9 ns per
-  // particle-step. In 3D pass 2 waits on slots mostly outside the L2 cache,
-  // and work added to it (the update, or four grains' sums and a transpose
-  // to give their forces as vectors) left fewer grains' loads in flight:
-  // 14 % more time in pass 2 and the update together, 28.5 against 26.6 ns
-  // in all (docs/benchmarks.md, fifteenth session).
+  // Whether pass 2 sums four grains at a time (for every step) and a plain
+  // step's kick and drift follow in it (advance()): in 2D, where that took
+  // the bench case from 10.3 to 9.8-10.0 ns per particle-step. In 3D pass 2
+  // waits on slots mostly outside the L2 cache, and work added to it (the
+  // update, or four grains' sums and a transpose to give their forces as
+  // vectors) made it slower, likely by leaving fewer grains' loads in
+  // flight: 14 % more time in pass 2 and the update together, 28.5 against
+  // 26.6 ns in all. (3D, its loops the same instructions as before, still
+  // read 3-4 % slower after this change, for a cause not found;
+  // docs/benchmarks.md, fifteenth session.)
   static constexpr bool kFusedUpdate = D == 2;
 
   // Takes the pairs of nl for the particles of p (their order and
@@ -231,9 +235,10 @@ class SimdPairLoop {
 
   // The grains' records (positions and velocities as the pair passes read
   // them) are packed from p at every compute(), unless the caller wrote them
-  // since the particles last changed: the fused update (update.h) has the
-  // four grains i .. i+3 in registers, xv[c] their component c of x_0 ..
-  // x_{D-1}, v_0 .. v_{D-1}, and writes them so, then calls records_written().
+  // since the particles last changed: the fused update (update.h) and the
+  // kernel's own advance() have the four grains i .. i+3 in registers, xv[c]
+  // their component c of x_0 .. x_{D-1}, v_0 .. v_{D-1}, and write them so
+  // (the former then calls records_written(); advance() needs no call).
   void write_records(std::size_t i, const Simd4 (&xv)[2 * D]) {
     for (int c = 0; c < kChunks; ++c) {
       Simd4 rows[4], cols[4];

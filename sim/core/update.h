@@ -1,8 +1,6 @@
 // The leap-frog's kick and drift (simulation.h) with the rebuild test of the
-// next step, for the grains [lo, hi):
-//   v += F dt / m,  x += v dt,
-//   u_i = r_i - r_i(t0) - dgamma y_i(t0) e_x,  counted where |u_i|^2 >= u2_rebuild
-// (VerletList::displaced, neighbour_list.h). Two twins:
+// next step (the formulas: kick_drift.h), for the grains [lo, hi), as a pass
+// of its own. Two twins:
 //   kick_drift_reference: plain loops over each array, then the list's own test
 //     (u2: scratch of p.size());
 //   kick_drift_fused: one pass, four grains at a time in registers (simd.h),
@@ -10,16 +8,16 @@
 //     the next step's forces, so that the kernel need not pack them again.
 // Both round alike (the same fused multiply-adds, written out, as is the
 // list's test: not left to the compiler's contraction, which differs between
-// builds), so they agree to the bit (tests/simd_pair_loop_test.cc). In the 2D bench case the fused pass takes
-// 10.7 % of a step, where the kernel's packing (6.6 %), the rebuild test
-// (5.1 %) and the kick and drift took more: the step went from 12.9 to 12.6 ns
-// per grain (docs/benchmarks.md). In 2D a plain step's kick and drift are
+// builds), so they agree to the bit (tests/simd_pair_loop_test.cc). When it
+// was made, the fused pass took 10.7 % of a 2D bench case step, where the
+// kernel's packing (6.6 %), the rebuild test (5.1 %) and the kick and drift
+// had taken more: the step went from 12.9 to 12.6 ns per grain
+// (docs/benchmarks.md). Since then, in 2D a plain step's kick and drift are
 // done in the kernel's pass 2 (SimdPairLoop::advance), with the same
 // arithmetic (kick_drift.h); this pass serves the measuring steps and 3D.
 #pragma once
 
 #include <array>
-#include <bit>
 #include <cstddef>
 #include <vector>
 
