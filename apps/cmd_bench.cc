@@ -78,21 +78,21 @@ void strain_costs(const BenchOptions& o, nlohmann::json& j) {
   std::printf("\nCPU seconds per unit strain (one thread; the production cadence, sim/run/cadence.h, and lists; %ld timed steps\n"
               "after min(%ld steps, 1 strain) of shear) and the share of each part of the step:\n",
               o.cost_steps, o.cost_warm_steps);
-  std::printf("  %-26s %7s %6s %12s %9s %7s %8s %10s %8s %7s %6s\n", "system", "gdot", "every", "CPU s/strain",
+  std::printf("  %-26s %7s %6s %12s %9s %7s %8s %11s %8s %7s %6s\n", "system", "gdot", "every", "CPU s/strain",
               "ns/p-step", "builds", "pair", "meas.pair", "meas.rest", "update", "lists");
-  if (!o.scalar_pairs)
-    std::printf("  (in 2D the vector kernel does a plain step's kick and drift in its pass 2: pair includes them there,\n"
-                "  update is the measuring steps' own; sim/core/simd_pair_loop.h, kFusedUpdate)\n");
   j["strain_costs"] = nlohmann::json::array();
+  bool fused_any = false;
   for (const auto& c : strain_cost_cases()) {
     BenchCase cc = c;
     cc.params.sample_every = o.sample_every;
     cc.params.simd = !o.scalar_pairs;
     const long warm = std::min<long>(o.cost_warm_steps, static_cast<long>(1.0 / (c.params.gdot * c.params.dt)));
     const StrainCost s = measure_strain_cost(cc.params, warm, o.cost_steps);
-    std::printf("  %-26s %7.0e %6d %12.1f %9.1f %7ld %7.1f%% %9.1f%% %8.1f%% %6.1f%% %5.1f%%\n", c.name, c.params.gdot,
+    std::printf("  %-26s %7.0e %6d %12.1f %9.1f %7ld %7.1f%%%c %9.1f%% %8.1f%% %6.1f%% %5.1f%%\n", c.name, c.params.gdot,
                 s.sample_every, s.cpu_seconds_per_strain, s.ns_per_particle_step, s.list_builds, 100 * s.forces,
-                100 * s.measured_forces, 100 * s.measure, 100 * s.update, 100 * s.lists);
+                s.update_in_pair_loop ? '*' : ' ', 100 * s.measured_forces, 100 * s.measure, 100 * s.update,
+                100 * s.lists);
+    fused_any |= s.update_in_pair_loop;
     std::fflush(stdout);
     j["strain_costs"].push_back({{"name", c.name},
                                  {"dim", c.params.dim},
@@ -105,14 +105,16 @@ void strain_costs(const BenchOptions& o, nlohmann::json& j) {
                                  {"cpu_seconds_per_strain", s.cpu_seconds_per_strain},
                                  {"ns_per_particle_step", s.ns_per_particle_step},
                                  {"list_builds", s.list_builds},
-                                 // Where pair_loop holds the plain steps' kick and drift too (kFusedUpdate).
-                                 {"update_in_pair_loop", c.params.dim == 2 && !o.scalar_pairs},
+                                 {"update_in_pair_loop", s.update_in_pair_loop},
                                  {"share", {{"pair_loop", s.forces},
                                             {"measuring_pair_loop", s.measured_forces},
                                             {"measuring_rest", s.measure},
                                             {"update", s.update},
                                             {"lists", s.lists}}}});
   }
+  if (fused_any)
+    std::printf("  * pair includes the plain steps' kick and drift, done in the vector kernel's pass 2 (sim/core/simd_pair_loop.h,\n"
+                "    kFusedUpdate); update is then the measuring steps' own\n");
 }
 
 nlohmann::json case_json(const BenchCase& c, const Throughput& t, int threads) {

@@ -119,6 +119,16 @@ TEST(StrainCost, PartsAddUpAndTheCostIsPerUnitStrain) {
   EXPECT_GT(c.measured_forces, 0.0);
   EXPECT_NEAR(c.cpu_seconds_per_strain, c.ns_per_particle_step * 1e-9 * p.n / (p.gdot * p.dt),
               1e-9 * c.cpu_seconds_per_strain);
+  // In 2D the vector kernel does a plain step's kick and drift in its pass 2, and says so; the scalar loop and
+  // 3D keep the update a part of its own.
+  EXPECT_TRUE(c.update_in_pair_loop);
+  RunParams scalar = p;
+  scalar.simd = false;
+  EXPECT_FALSE(measure_strain_cost(scalar, 10, 60).update_in_pair_loop);
+  RunParams three = p;
+  three.dim = 3;
+  three.phi = 0.64;
+  EXPECT_FALSE(measure_strain_cost(three, 10, 60).update_in_pair_loop);
 }
 
 }  // namespace

@@ -129,7 +129,7 @@ void check_fused_update(int n, double phi, Dispersion disp) {
   kd.u2_rebuild = sorted[n / 2];  // about half the grains past it
   a = p;
   const long count_a = kick_drift_reference(a, 0, n, kd, list, u2.data());
-  const long count_b = kick_drift_fused(b, 0, n, kd, &simd);
+  const long count_b = kick_drift_fused(b, 0, n, kd, simd);
   simd.records_written();
   EXPECT_EQ(count_b, count_a);
   EXPECT_GT(count_a, n / 3);
@@ -185,7 +185,7 @@ void check_fused_pass2(int n, int threads) {
   kick_drift_reference(probe, 0, n, kd, list, u2.data());
   std::nth_element(u2.begin(), u2.begin() + n / 2, u2.end());
   kd.u2_rebuild = u2[n / 2];
-  const long count_a = kick_drift_fused(a, 0, n, kd, &apart);
+  const long count_a = kick_drift_fused(a, 0, n, kd, apart);
   apart.records_written();
   const long count_b = fused.advance(b, box, list.list(), law, kd, threads);
   EXPECT_EQ(count_b, count_a);

@@ -37,8 +37,7 @@ struct KickDrift {
 template <int D>
 class KickDriftPass {
  public:
-  KickDriftPass(Particles<D>& p, const KickDrift<D>& k)
-      : h_(k.h), dt_(k.dt), minus_dgamma_(-k.dgamma), bound_(k.u2_rebuild), k_(k) {
+  KickDriftPass(Particles<D>& p, const KickDrift<D>& k) : k_(k) {
     for (int d = 0; d < D; ++d) {
       x_[d] = p.x[d].data();
       v_[d] = p.v[d].data();
@@ -48,20 +47,22 @@ class KickDriftPass {
 
   // Grains i .. i+3, their forces f[d] (component d, lane by lane); returns
   // how many are past the rebuild bound.
+  // (The broadcasts of k_ are hoisted out of the callers' loops, into which
+  // this is inlined.)
   [[gnu::always_inline]] int block(std::size_t i, const Simd4 (&f)[D], Simd4 (&xv)[2 * D]) const {
     Simd4 u2;
     for (int d = 0; d < D; ++d) {
-      const Simd4 vd = mul_add(h_, f[d], Simd4::load(v_[d] + i));
-      const Simd4 xd = mul_add(dt_, vd, Simd4::load(x_[d] + i));
+      const Simd4 vd = mul_add(Simd4(k_.h), f[d], Simd4::load(v_[d] + i));
+      const Simd4 xd = mul_add(Simd4(k_.dt), vd, Simd4::load(x_[d] + i));
       vd.store(v_[d] + i);
       xd.store(x_[d] + i);
       xv[d] = xd;
       xv[D + d] = vd;
       Simd4 u = xd - Simd4::load(r0_[d] + i);
-      if (d == 0) u = mul_add(minus_dgamma_, Simd4::load(r0_[1] + i), u);
+      if (d == 0) u = mul_add(Simd4(-k_.dgamma), Simd4::load(r0_[1] + i), u);
       u2 = d == 0 ? u * u : mul_add(u, u, u2);
     }
-    return std::popcount(static_cast<unsigned>((u2 >= bound_).bits()));
+    return std::popcount(static_cast<unsigned>((u2 >= Simd4(k_.u2_rebuild)).bits()));
   }
 
   // Grain i alone (a slice's tail), its force f.
@@ -82,7 +83,6 @@ class KickDriftPass {
  private:
   std::array<double*, D> x_, v_;
   std::array<const double*, D> r0_;
-  Simd4 h_, dt_, minus_dgamma_, bound_;
   KickDrift<D> k_;
 };
 

@@ -94,6 +94,9 @@ class Simulation {
   long steps() const { return steps_; }
   const ContactSums<D>& last_contact_sums() const { return csum_; }
   const StepParts& parts() const { return parts_; }
+  // Whether a plain step's kick and drift are done in the vector kernel's
+  // pass 2 (SimdPairLoop::kFusedUpdate), so that parts().forces holds them.
+  bool update_in_pair_loop() const { return uses_simd() && SimdPairLoop<D>::kFusedUpdate; }
   void reset_parts() { parts_ = {}; }
 
   // One step without measurement.
@@ -187,7 +190,7 @@ class Simulation {
   // test's count.
   bool simd_plain_step(const KickDrift<D>& kd, long* displaced) {
     if constexpr (SimdLaw<Law> && SimdPairLoop<D>::kFusedUpdate) {
-      if (!uses_simd()) return false;
+      if (!update_in_pair_loop()) return false;
       prepare_simd();
       *displaced = simd_.advance(p_, box_, list_.list(), law_, kd, parallel_.threads());
       return true;
@@ -313,7 +316,7 @@ class Simulation {
     u2_.resize(n);
     const bool fused = uses_simd();
     const auto slice = [&](std::size_t lo, std::size_t hi) {
-      return fused ? kick_drift_fused(p_, lo, hi, kd, &simd_) : kick_drift_reference(p_, lo, hi, kd, list_, u2_.data());
+      return fused ? kick_drift_fused(p_, lo, hi, kd, simd_) : kick_drift_reference(p_, lo, hi, kd, list_, u2_.data());
     };
     if (T > 1) {  // (one thread: no OpenMP region at every step)
 #pragma omp parallel for num_threads(T) schedule(static, 1) reduction(+ : displaced)

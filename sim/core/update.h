@@ -47,7 +47,7 @@ long kick_drift_reference(Particles<D>& p, std::size_t lo, std::size_t hi, const
 
 template <int D>
 long kick_drift_fused(Particles<D>& p, std::size_t lo, std::size_t hi, const KickDrift<D>& k,
-                      SimdPairLoop<D>* records) {
+                      SimdPairLoop<D>& records) {
   const KickDriftPass<D> pass(p, k);
   std::array<const double*, D> f_of;  // (p.f[d].data() in the loop would be read again after each store)
   for (int d = 0; d < D; ++d) f_of[d] = p.f[d].data();
@@ -57,13 +57,13 @@ long kick_drift_fused(Particles<D>& p, std::size_t lo, std::size_t hi, const Kic
     Simd4 f[D], xv[2 * D];
     for (int d = 0; d < D; ++d) f[d] = Simd4::load(f_of[d] + i);
     count += pass.block(i, f, xv);
-    if (records) records->write_records(i, xv);
+    records.write_records(i, xv);
   }
   for (; i < hi; ++i) {
     double f[D], xv[2 * D];
     for (int d = 0; d < D; ++d) f[d] = f_of[d][i];
     count += pass.one(i, f, xv);
-    if (records) records->write_record(i, xv);
+    records.write_record(i, xv);
   }
   return count;
 }

@@ -353,6 +353,7 @@ StrainCost strain_cost_with(const RunParams& given, const Law& law, long warm_st
   c.measured_forces = q.measured_forces / all;
   c.measure = q.measure / all;
   c.update = q.update / all;
+  c.update_in_pair_loop = sim.update_in_pair_loop();
   return c;
 }
 

@@ -154,6 +154,7 @@ struct StrainCost {
   // Fractions of the clocked parts' time.
   double lists = 0, forces = 0, measured_forces = 0, measure = 0, update = 0;
   double clocked = 0;  // the parts' total over the timed steps' wall time (just below 1)
+  bool update_in_pair_loop = false;  // forces holds the plain steps' kick and drift (Simulation::update_in_pair_loop)
 };
 StrainCost measure_strain_cost(const RunParams& params, long warm_steps, long timed_steps);
 
