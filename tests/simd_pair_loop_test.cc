@@ -56,7 +56,11 @@ void check_against_reference(int n, double phi, const Law& law, Dispersion disp 
   ASSERT_GT(nl.across_i.size(), 0u);  // the boundary pairs take the scalar loop's path
   if (big_sigma > 0.0) {
     ASSERT_GT(entries_of(nl, big), 2u * SimdPairLoop<D>::kWidth);
-    ASSERT_GT(std::count(nl.nbr.begin(), nl.nbr.end(), big), 0);  // the j of some pairs
+    // The j of more pairs than a row's subtracted part holds (3D), and of some (2D).
+    const auto as_j = std::count(nl.nbr.begin(), nl.nbr.end(), big) +
+                      std::count(nl.across_j.begin(), nl.across_j.end(), big);
+    ASSERT_GT(as_j, std::max<long>(SimdPairLoop<D>::kSub, 1));
+    ASSERT_GT(entries_of(nl, big) - as_j, SimdPairLoop<D>::kAdd);  // and the i of more than its added part holds
   }
   compute_forces<true>(ref, box, build_all_pairs(ref, box, 0.3), law, &s_ref);
   SimdPairLoop<D> simd;

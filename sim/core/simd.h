@@ -58,6 +58,7 @@ struct Simd2 {
   static Simd2 load(const double* p) { return Simd2(_mm_loadu_pd(p)); }
 };
 inline Simd2 operator+(Simd2 a, Simd2 b) { return Simd2(_mm_add_pd(a.v, b.v)); }
+inline Simd2 operator-(Simd2 a, Simd2 b) { return Simd2(_mm_sub_pd(a.v, b.v)); }
 inline double lane(Simd2 a, int l) { return l == 0 ? _mm_cvtsd_f64(a.v) : _mm_cvtsd_f64(_mm_unpackhi_pd(a.v, a.v)); }
 
 // The lanes where a comparison held.
@@ -150,6 +151,7 @@ struct Simd2 {
   static Simd2 load(const double* p) { return {p[0], p[1]}; }
 };
 inline Simd2 operator+(Simd2 a, Simd2 b) { return {a.v[0] + b.v[0], a.v[1] + b.v[1]}; }
+inline Simd2 operator-(Simd2 a, Simd2 b) { return {a.v[0] - b.v[0], a.v[1] - b.v[1]}; }
 inline double lane(Simd2 a, int l) { return a.v[l]; }
 struct Mask4 {
   bool m[4];

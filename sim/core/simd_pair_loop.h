@@ -21,7 +21,11 @@
 //   2. for each grain, the sum of its pairs' entries, + for the pairs it owns
 //      and - for those where it is j: a gather of one 16- or 32-byte slot
 //      per entry, the force stored once (in 3D per grain, in 2D as vectors
-//      of four grains), and no read-modify-write of f at all.
+//      of four grains), and no read-modify-write of f at all. In 2D pass 1
+//      stores each pair's opposite too, and a grain's row adds them all; in
+//      3D a row adds the pairs the grain is the i of and subtracts those it
+//      is the j of, from the pairs' own slots (kSub: half the stores, and
+//      slots that fit the L2 cache).
 //      Each grain's row has a fixed width of kWidth entries (padded with a
 //      zero slot, the rare entries past it added after), so the loop has no
 //      exit that depends on the grain: a trip count that changed from grain
@@ -127,6 +131,19 @@ class SimdPairLoop {
   // grain on average, 5 and 7 were slower than 6; the 3D one 8 (11 chosen
   // among 6 to 15; docs/benchmarks.md, thirteenth session).
   static constexpr std::uint32_t kWidth = D == 2 ? 6 : 11;
+  // How a row is split: its first kAdd entries are added, the other kSub
+  // subtracted. In 2D all are added (kSub = 0): pass 1 stores each pair's
+  // opposite as well, in a slot of its own, and the entries of the pairs a
+  // grain is the j of point there. In 3D a grain's row holds kAdd entries of
+  // the pairs it is the i of, then kSub of those it is the j of, all pointing
+  // at the pairs' own slots: one slot per pair, half the stores of pass 1 and
+  // half the memory that pass 2 reads (q_ 512 KB with opposites, more than
+  // the L2 cache). That took the 3D case from 19.1-19.6 to 17.3-18.3 ns per
+  // particle-step (6 + 5 and 5 + 5 alike); 2D rows of 3 + 3 were slower, 8.0
+  // and 8.3 against 6.9 (docs/benchmarks.md, sixteenth session).
+  static constexpr std::uint32_t kSub = D == 2 ? 0 : kWidth / 2;
+  static constexpr std::uint32_t kAdd = kWidth - kSub;
+  static constexpr bool kOpposites = kSub == 0;
 
   // Whether pass 2 sums four grains at a time (for every step) and a plain
   // step's kick and drift follow in it (advance()): in 2D, where that took
@@ -176,25 +193,42 @@ class SimdPairLoop {
         inv_smin[k] = 1.0;
       }
     };
-    assert((2 * padded_ + 1) * kSlot <= UINT32_MAX);  // every entry, the zero slot's too, fits at()
+    const std::size_t zero_slot = (kOpposites ? 2 : 1) * padded_;  // after every pair's slot (and opposite)
+    assert((zero_slot + 1) * kSlot <= UINT32_MAX);  // every entry, the zero slot's too, fits at()
     // Each grain's entries, in pass 2's rows of kWidth (padded with the zero
-    // slot after all the others; the entries past kWidth apart, in extra_):
-    // where in q_ its terms are (entry / kSlot: the slot). First those of the
-    // pairs it owns (F/r dr at slot k: its interior row, contiguous), then
-    // the others: the interior pairs where it is j (-F/r dr at slot
-    // padded_ + k) in the order of k, then the pairs across a boundary in the
-    // order of q, where it is i (slot interior_ + q) or j (-, slot
-    // padded_ + interior_ + q). next_[g]: the place of g's next entry.
-    row_.assign(n_ * kWidth, at(2 * padded_));
+    // slot after all the others; the entries past the row apart, in
+    // extra_): where in q_ its terms are (entry / kSlot: the slot). The
+    // added part (kAdd) first holds the pairs the grain owns (F/r dr at slot
+    // k: its interior row, contiguous), then those across a boundary where it
+    // is i (slot interior_ + q). Those where it is j, in the order of k, then
+    // of q: with kOpposites, added too, after them (-F/r dr at slot
+    // padded_ + k, padded_ + interior_ + q); else in the subtracted part
+    // (kSub), pointing at the pair's own slot k or interior_ + q.
+    // next_[g], next_sub_[g]: the place of g's next entry in each part.
+    row_.assign(n_ * kWidth, at(zero_slot));
     extra_.clear();
     next_.assign(n_, 0);
+    next_sub_.assign(n_, 0);
     std::uint32_t* const row = row_.data();
     std::uint32_t* const next = next_.data();
+    std::uint32_t* const next_sub = next_sub_.data();
     const auto place = [&](std::uint32_t g, std::uint32_t m, std::uint32_t entry) {
-      if (m < kWidth) [[likely]]
+      if (m < kAdd) [[likely]]
         row[std::size_t{g} * kWidth + m] = entry;
       else
-        extra_.push_back({g, entry});
+        extra_.push_back({g, entry, false});
+    };
+    // A pair's term where grain j is its j.
+    const auto place_j = [&](std::uint32_t j, std::size_t slot) {
+      if constexpr (kOpposites) {
+        place(j, next[j]++, at(padded_ + slot));
+      } else {
+        const std::uint32_t m = next_sub[j]++;
+        if (m < kSub) [[likely]]
+          row[std::size_t{j} * kWidth + kAdd + m] = at(slot);
+        else
+          extra_.push_back({j, at(slot), true});
+      }
     };
     // One pass over the interior rows: each pair's terms, and its entry
     // among those of the grain that owns it; then one read-modify-write of
@@ -216,18 +250,17 @@ class SimdPairLoop {
     pad(m_in, interior_);
     for (std::size_t q = 0; q < m_across; ++q) set(interior_ + q, nl.across_i[q], nl.across_j[q]);
     pad(interior_ + m_across, padded_);
-    for (std::size_t k = 0; k < m_in; ++k) {
-      const std::uint32_t j = nbr[k];
-      place(j, next[j]++, at(padded_ + k));
-    }
+    if constexpr (!kOpposites)  // the added part: the pairs across where the grain is i
+      for (std::size_t q = 0; q < m_across; ++q) place(nl.across_i[q], next[nl.across_i[q]]++, at(interior_ + q));
+    for (std::size_t k = 0; k < m_in; ++k) place_j(nbr[k], k);
     for (std::size_t q = 0; q < m_across; ++q) {
-      place(nl.across_i[q], next[nl.across_i[q]]++, at(interior_ + q));
-      place(nl.across_j[q], next[nl.across_j[q]]++, at(padded_ + interior_ + q));
+      if constexpr (kOpposites) place(nl.across_i[q], next[nl.across_i[q]]++, at(interior_ + q));
+      place_j(nl.across_j[q], interior_ + q);
     }
     // A grain's entries were placed in their order (its m only grows), so
     // sorting by grain alone, stably, keeps each grain's in order.
     std::stable_sort(extra_.begin(), extra_.end(), [](const Extra& a, const Extra& b) { return a.g < b.g; });
-    q_.resize((2 * padded_ + 1) * kSlot);  // pass 1 writes every slot but the last, the zero slot
+    q_.resize((zero_slot + 1) * kSlot);  // pass 1 writes every slot but the last, the zero slot
     std::fill(q_.end() - kSlot, q_.end(), 0.0);
     rec_.resize(n_ * kChunks);
     records_fresh_ = false;
@@ -362,7 +395,8 @@ class SimdPairLoop {
 
 
   // Pass 1 over the pairs [k_begin, k_end) (whole blocks of four): F/r dr of
-  // each into slot k of q_, and its opposite into slot padded_ + k; the contact sums into
+  // each into slot k of q_ (with kOpposites its opposite into slot
+  // padded_ + k); the contact sums into
   // t. Across: the pairs across a boundary, with the box's sheared minimum
   // image (LeesEdwardsBox::separation, the same arithmetic lane by lane) and
   // the image's velocity; the interior pairs take r_i - r_j as it stands
@@ -485,7 +519,7 @@ class SimdPairLoop {
     const auto add_extras = [&](std::size_t g_end) {
       for (; x != extra_.end() && x->g < g_end; ++x) {
         const Term t = Term::load(q + x->entry);
-        for (int d = 0; d < D; ++d) f[d][x->g] += lane(t, d);
+        for (int d = 0; d < D; ++d) f[d][x->g] += x->sub ? -lane(t, d) : lane(t, d);
       }
     };
     long count = 0;
@@ -496,9 +530,13 @@ class SimdPairLoop {
         // grain order.
         const std::uint32_t* const r = row + g * kWidth;
         Simd4 a(0.0), b(0.0);
-        for (std::uint32_t m = 0; m < kWidth; ++m) {
+        for (std::uint32_t m = 0; m < kAdd; ++m) {
           a = a + load_halves(q + r[m], q + r[2 * kWidth + m]);
           b = b + load_halves(q + r[kWidth + m], q + r[3 * kWidth + m]);
+        }
+        for (std::uint32_t m = kAdd; m < kWidth; ++m) {
+          a = a - load_halves(q + r[m], q + r[2 * kWidth + m]);
+          b = b - load_halves(q + r[kWidth + m], q + r[3 * kWidth + m]);
         }
         Simd4 fg[D] = {unpack_even(a, b), unpack_odd(a, b)};
         for (int d = 0; d < D; ++d) fg[d].store(f[d] + g);
@@ -515,7 +553,9 @@ class SimdPairLoop {
     }
     for (; g < g_hi; ++g) {  // a grain at a time: the tail, or all in 3D and 4D
       Term s(0.0);
-      for (std::uint32_t m = 0; m < kWidth; ++m) s = s + Term::load(q + row[g * kWidth + m]);
+      const std::uint32_t* const r = row + g * kWidth;
+      for (std::uint32_t m = 0; m < kAdd; ++m) s = s + Term::load(q + r[m]);
+      for (std::uint32_t m = kAdd; m < kWidth; ++m) s = s - Term::load(q + r[m]);
       for (int d = 0; d < D; ++d) f[d][g] = lane(s, d);
       if constexpr (Update) {
         add_extras(g + 1);
@@ -530,24 +570,27 @@ class SimdPairLoop {
   }
 
   // Pass 1's stores: the four pairs' F/r dr (fd[d]: component d, lane by
-  // lane) into their slots from `at` on, their opposites from `opposite` on.
-  // A slot holds its D components side by side (kSlot doubles), so that pass
-  // 2 adds one 16- or 32-byte value per entry, not D scattered doubles.
+  // lane) into their slots from `at` on, and with kOpposites their opposites
+  // from `opposite` on. A slot holds its D components side by side (kSlot
+  // doubles), so that pass 2 adds one 16- or 32-byte value per entry, not D
+  // scattered doubles.
   [[gnu::always_inline]] static void store_slots(const Simd4 (&fd)[D], double* at, double* opposite) {
     if constexpr (D == 2) {
       Simd4 lo, hi;
       interleave(fd[0], fd[1], lo, hi);
       lo.store(at);
       hi.store(at + 4);
-      (-lo).store(opposite);
-      (-hi).store(opposite + 4);
+      if constexpr (kOpposites) {
+        (-lo).store(opposite);
+        (-hi).store(opposite + 4);
+      }
     } else {
       Simd4 rows[4], cols[4];
       for (int r = 0; r < 4; ++r) rows[r] = r < D ? fd[r] : Simd4(0.0);
       transpose(rows, cols);
       for (std::size_t l = 0; l < 4; ++l) {
         cols[l].store(at + l * kSlot);
-        (-cols[l]).store(opposite + l * kSlot);
+        if constexpr (kOpposites) (-cols[l]).store(opposite + l * kSlot);
       }
     }
   }
@@ -560,14 +603,15 @@ class SimdPairLoop {
   std::vector<std::uint32_t> pi_, pj_;
   std::vector<double> sij_, inv_smin_;       // sigma_ij and 1 / min(sigma_i, sigma_j) of each (a divide less in measuring)
   std::vector<double> inv_sigma_;            // scratch of prepare()
-  std::vector<double> q_;                    // slots (kSlot doubles): F/r dr of pair k in slot k, its opposite in slot padded_ + k
+  std::vector<double> q_;                    // slots (kSlot doubles): F/r dr of pair k in slot k, with kOpposites its opposite in slot padded_ + k; then the zero slot
   // Pass 2's rows: kWidth entries per grain, and the entries past them.
   struct Extra {
     std::uint32_t g, entry;  // sorted by g, in the grain's order
+    bool sub;                // subtracted (a j entry of a row split in two)
   };
   std::vector<std::uint32_t> row_;
   std::vector<Extra> extra_;
-  std::vector<std::uint32_t> next_;                 // scratch of prepare()
+  std::vector<std::uint32_t> next_, next_sub_;      // scratch of prepare()
 };
 
 JAMSCALE_SIMD_NAMESPACE_END
