@@ -23,9 +23,12 @@ TEST(Pipeline, BudgetScalesTheSceneDownAndSaysWhatChanged) {
   // S alone: the budget and the reuse are the point here, not the fits of every observable.
   text.replace(text.find("gdot = [1e-2, 3e-3]"), 19, "gdot = [3e-2, 2e-2, 1e-2, 5e-3, 3e-3, 1e-3]\nobservables = [\"S\"]");
   const std::string scene = write_scene(d + "_scene", text);
-  const Outcome o = sh(std::string(JAMSCALE_BINARY) + " pipeline " + scene + " --out " + d + " --budget 2s --bootstrap 0 --jobs 2");
+  // A budget well below the scan's cost on any host seen (2 s at 20 ns per
+  // particle-step on a Zen 5, 3 s on a Zen 3): at 2 s the scan fitted as it
+  // was on the faster host now and then.
+  const Outcome o = sh(std::string(JAMSCALE_BINARY) + " pipeline " + scene + " --out " + d + " --budget 0.5s --bootstrap 0 --jobs 2");
   ASSERT_EQ(o.status, 0) << o.out;
-  EXPECT_NE(o.out.find("--budget 2 s: estimated"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("--budget 0.5 s: estimated"), std::string::npos) << o.out;
   EXPECT_NE(o.out.find("run.strain 40 -> 20"), std::string::npos) << o.out;
   const Scene scaled = load_scene(d + "/budget-scene.toml");
   EXPECT_LT(scaled.base.strain, 40.0);
@@ -37,7 +40,7 @@ TEST(Pipeline, BudgetScalesTheSceneDownAndSaysWhatChanged) {
   // The load's PIDs are killed by number: a non-interactive sh has no job
   // control, so "kill %1" left them running after the test.
   const Outcome again = sh("(yes > /dev/null & a=$!; yes > /dev/null & b=$!; " + std::string(JAMSCALE_BINARY) + " pipeline " +
-                           scene + " --out " + d + " --budget 2s --bootstrap 0 --jobs 2; s=$?; kill $a $b; exit $s)");
+                           scene + " --out " + d + " --budget 0.5s --bootstrap 0 --jobs 2; s=$?; kill $a $b; exit $s)");
   ASSERT_EQ(again.status, 0) << again.out;
   EXPECT_NE(again.out.find("reusing the scaled scene"), std::string::npos) << again.out;
   EXPECT_NE(again.out.find("0 computed"), std::string::npos) << again.out;
