@@ -25,9 +25,9 @@
 //      stores each pair's opposite too, and a grain's row adds them all; in
 //      3D a row adds the pairs the grain is the i of and subtracts those it
 //      is the j of, from the pairs' own slots (kSub: half the stores, and
-//      slots that fit the L2 cache).
+//      half the slots to read).
 //      Each grain's row has a fixed width of kWidth entries (padded with a
-//      zero slot, the rare entries past it added after), so the loop has no
+//      zero slot, the rare entries past their part added after), so the loop has no
 //      exit that depends on the grain: a trip count that changed from grain
 //      to grain likely mispredicted about once a grain and threw the loads
 //      in flight away (fixed rows took pass 2 from 25 to 18-20 % of a step;
@@ -137,8 +137,9 @@ class SimdPairLoop {
   // grain is the j of point there. In 3D a grain's row holds kAdd entries of
   // the pairs it is the i of, then kSub of those it is the j of, all pointing
   // at the pairs' own slots: one slot per pair, half the stores of pass 1 and
-  // half the memory that pass 2 reads (q_ 512 KB with opposites, more than
-  // the L2 cache). That took the 3D case from 19.1-19.6 to 17.3-18.3 ns per
+  // half the memory that pass 2 reads (in the 3D bench case q_ is 256 KB
+  // now, 512 KB with opposites: it competes less with the records and rows
+  // for the L2 cache). That took the 3D case from 19.1-19.6 to 17.3-18.3 ns per
   // particle-step (6 + 5 and 5 + 5 alike); 2D rows of 3 + 3 were slower, 8.0
   // and 8.3 against 6.9 (docs/benchmarks.md, sixteenth session).
   static constexpr std::uint32_t kSub = D == 2 ? 0 : kWidth / 2;
@@ -147,14 +148,13 @@ class SimdPairLoop {
 
   // Whether pass 2 sums four grains at a time (for every step) and a plain
   // step's kick and drift follow in it (advance()): in 2D, where that took
-  // the bench case from 10.3 to 9.8-10.0 ns per particle-step. In 3D pass 2
-  // waits on slots mostly outside the L2 cache, and work added to it (the
-  // update, or four grains' sums and a transpose to give their forces as
-  // vectors) made it slower, likely by leaving fewer grains' loads in
-  // flight: 14 % more time in pass 2 and the update together, 28.5 against
-  // 26.6 ns in all. (3D, its loops the same instructions as before, still
-  // read 3-4 % slower after this change, for a cause not found;
-  // docs/benchmarks.md, fifteenth session.)
+  // the bench case from 10.3 to 9.8-10.0 ns per particle-step. In 3D, work
+  // added to pass 2 (the update, or four grains' sums and a transpose to
+  // give their forces as vectors) made it slower, likely by leaving fewer
+  // grains' loads in flight: with opposite slots, 14 % more time in pass 2
+  // and the update together, 28.5 against 26.6 ns in all (docs/benchmarks.md,
+  // fifteenth session); with one slot per pair, 27.4-28.1 against 26.2-26.4
+  // (sixteenth session).
   static constexpr bool kFusedUpdate = D == 2;
 
   // Takes the pairs of nl for the particles of p (their order and
@@ -405,7 +405,7 @@ class SimdPairLoop {
   void forces_of_pairs(const Law& given_law, const LeesEdwardsBox<D>& box, std::size_t k_begin, std::size_t k_end,
                        SimdContactSums<D, Measure>& sums_out) {
     double* const q = q_.data();
-    double* const q_opposite = q + padded_ * kSlot;
+    double* const q_opposite = q + padded_ * kSlot;  // (without kOpposites store_slots ignores it)
     // Local copies: the stores to q cannot then force reloads of the law's
     // constants, the box's or the sums (a thread's sums beside another's in
     // memory would also share its cache lines).
@@ -513,7 +513,8 @@ class SimdPairLoop {
     for (int d = 0; d < D; ++d) f[d] = p.f[d].data();
     std::optional<KickDriftPass<D>> pass;
     if constexpr (Update) pass.emplace(p, *kd);
-    // The entries past kWidth, in order, after the rows: the same sums, term
+    // The entries past their part of a row, in order, after the rows (each
+    // added or subtracted as it would have been there): the same sums, term
     // after term.
     auto x = std::lower_bound(extra_.begin(), extra_.end(), g_lo, [](const Extra& e, std::size_t g) { return e.g < g; });
     const auto add_extras = [&](std::size_t g_end) {
