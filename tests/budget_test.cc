@@ -23,9 +23,9 @@ TEST(Pipeline, BudgetScalesTheSceneDownAndSaysWhatChanged) {
   // S alone: the budget and the reuse are the point here, not the fits of every observable.
   text.replace(text.find("gdot = [1e-2, 3e-3]"), 19, "gdot = [3e-2, 2e-2, 1e-2, 5e-3, 3e-3, 1e-3]\nobservables = [\"S\"]");
   const std::string scene = write_scene(d + "_scene", text);
-  // A budget well below the scan's cost on any host seen (2 s at 20 ns per
-  // particle-step on a Zen 5, 3 s on a Zen 3): at 2 s the scan fitted as it
-  // was on the faster host now and then.
+  // A budget well below the scan's estimated cost (2 s at about 20 ns per
+  // particle-step on the Zen 5 host of the sixteenth session, more on slower
+  // ones): with a budget of 2 s the scan sometimes fitted as it was there.
   const Outcome o = sh(std::string(JAMSCALE_BINARY) + " pipeline " + scene + " --out " + d + " --budget 0.5s --bootstrap 0 --jobs 2");
   ASSERT_EQ(o.status, 0) << o.out;
   EXPECT_NE(o.out.find("--budget 0.5 s: estimated"), std::string::npos) << o.out;
