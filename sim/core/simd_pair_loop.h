@@ -212,23 +212,22 @@ class SimdPairLoop {
     std::uint32_t* const row = row_.data();
     std::uint32_t* const next = next_.data();
     std::uint32_t* const next_sub = next_sub_.data();
-    const auto place = [&](std::uint32_t g, std::uint32_t m, std::uint32_t entry) {
-      if (m < kAdd) [[likely]]
-        row[std::size_t{g} * kWidth + m] = entry;
+    // Entry m of g's added part (Sub = false) or subtracted part, or past it.
+    const auto place_in = [&]<bool Sub>(std::uint32_t g, std::uint32_t m, std::uint32_t entry) {
+      if (m < (Sub ? kSub : kAdd)) [[likely]]
+        row[std::size_t{g} * kWidth + (Sub ? kAdd : 0) + m] = entry;
       else
-        extra_.push_back({g, entry, false});
+        extra_.push_back({g, entry, Sub});
+    };
+    const auto place = [&](std::uint32_t g, std::uint32_t m, std::uint32_t entry) {
+      place_in.template operator()<false>(g, m, entry);
     };
     // A pair's term where grain j is its j.
     const auto place_j = [&](std::uint32_t j, std::size_t slot) {
-      if constexpr (kOpposites) {
+      if constexpr (kOpposites)
         place(j, next[j]++, at(padded_ + slot));
-      } else {
-        const std::uint32_t m = next_sub[j]++;
-        if (m < kSub) [[likely]]
-          row[std::size_t{j} * kWidth + kAdd + m] = at(slot);
-        else
-          extra_.push_back({j, at(slot), true});
-      }
+      else
+        place_in.template operator()<true>(j, next_sub[j]++, at(slot));
     };
     // One pass over the interior rows: each pair's terms, and its entry
     // among those of the grain that owns it; then one read-modify-write of
